@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# Installs every Debian 12 package the project needs to build, test and run. Safe to re-run.
+set -euo pipefail
+packages=(
+  build-essential cmake pkg-config git
+  cyclonedds-dev cyclonedds-tools libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
+  libeigen3-dev libprotobuf-dev protobuf-compiler
+  libgtest-dev libgmock-dev
+  libyaml-cpp-dev libcli11-dev libspdlog-dev libfmt-dev libnanoflann-dev
+  libwebsocketpp-dev libasio-dev nlohmann-json3-dev libpng-dev
+  iproute2 procps
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  sudo_cmd=()
+  [[ $(id -u) -ne 0 ]] && sudo_cmd=(sudo)
+  echo "installing: ${missing[*]}"
+  "${sudo_cmd[@]}" apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi

@@ -1,0 +1,11 @@
+#!/usr/bin/env bash
+# Builds everything, then runs the whole test suite (unit, DDS and integration tests).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/build.sh
+# Fast DDS leaves shared-memory segments behind when a process is killed; start from a clean /dev/shm.
+fastdds shm clean >/dev/null 2>&1 || true
+status=0
+ctest --test-dir build --output-on-failure --timeout 600 -j 2 || status=$?
+fastdds shm clean >/dev/null 2>&1 || true
+exit $status

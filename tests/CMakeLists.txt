@@ -1,0 +1,6 @@
+# Each test area joins as soon as it has a CMakeLists.txt.
+foreach(dir core eval transport launch nodes integration)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
