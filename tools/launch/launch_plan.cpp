@@ -1,0 +1,170 @@
+#include "launch_plan.hpp"
+
+#include <unistd.h>
+
+#include <cstdlib>
+#include <sstream>
+
+#include "substitute.hpp"
+
+namespace dtrrt::launch {
+namespace {
+
+namespace fs = std::filesystem;
+
+bool is_executable_file(const fs::path& path) {
+  std::error_code ec;
+  return fs::is_regular_file(path, ec) && ::access(path.c_str(), X_OK) == 0;
+}
+
+std::vector<fs::path> path_dirs() {
+  std::vector<fs::path> dirs;
+  const char* path = std::getenv("PATH");
+  std::stringstream in(path ? path : "");
+  for (std::string dir; std::getline(in, dir, ':');) dirs.emplace_back(dir.empty() ? "." : dir);
+  return dirs;
+}
+
+// Applies --domain/--namespace/--dds/--grace/--set to a copy of the file's settings.
+Result<NodeSet> apply_overrides(NodeSet set, const Overrides& overrides) {
+  if (overrides.domain) set.domain = *overrides.domain;
+  if (overrides.ns) set.ns = *overrides.ns;
+  if (overrides.dds) set.dds = *overrides.dds;
+  if (overrides.grace_period_s) set.grace_period_s = *overrides.grace_period_s;
+  if (set.domain < 0 || set.domain > kMaxDomain) {
+    return Result<NodeSet>::failure("domain " + std::to_string(set.domain) + " is outside 0.." +
+                                    std::to_string(kMaxDomain));
+  }
+  if (!is_known_vendor(set.dds)) {
+    return Result<NodeSet>::failure("dds must be fastdds or cyclonedds, got '" + set.dds + "'");
+  }
+  for (const auto& kv : overrides.sets) {
+    const auto eq = kv.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      return Result<NodeSet>::failure("--set expects key=value, got '" + kv + "'");
+    }
+    const std::string key = kv.substr(0, eq);
+    if (!set.vars.count(key)) set.warnings.push_back("--set " + key + ": not declared under 'vars:'");
+    set.vars[key] = kv.substr(eq + 1);
+  }
+  return set;
+}
+
+Variables builtin_variables(const NodeSet& set, const fs::path& bin_dir) {
+  return {{"domain", std::to_string(set.domain)}, {"namespace", set.ns},          {"dds", set.dds},
+          {"yaml_dir", set.yaml_dir.string()},    {"bin_dir", bin_dir.string()}};
+}
+
+// The variables every string of the file may use: the built-ins, then `vars` (each substituted once).
+Result<Variables> global_variables(const NodeSet& set, const fs::path& bin_dir) {
+  const Variables builtins = builtin_variables(set, bin_dir);
+  Variables vars = builtins;
+  for (const auto& [name, value] : set.vars) {
+    if (builtins.count(name)) return Result<Variables>::failure("'vars' may not redefine built-in ${" + name + "}");
+    auto expanded = substitute(value, builtins);
+    if (!expanded.ok()) return Result<Variables>::failure("vars." + name + ": " + expanded.error());
+    vars[name] = std::move(expanded).value();
+  }
+  return vars;
+}
+
+// Fills one node's argv and env; throws nothing, reports the first problem.
+std::string plan_node(const NodeSpec& spec, const NodeSet& set, Variables vars, const fs::path& bin_dir,
+                      PlannedNode& node) {
+  node.name = spec.name;
+  node.dds = spec.dds.value_or(set.dds);
+  vars["dds"] = node.dds;
+  vars["node"] = spec.name;
+  const std::string ctx = "node '" + spec.name + "': ";
+  auto exec = substitute(spec.exec, vars);
+  if (!exec.ok()) return ctx + "exec: " + exec.error();
+  auto path = find_executable(exec.value(), bin_dir, set.yaml_dir);
+  if (!path.ok()) return ctx + path.error();
+  node.exec_path = path.value();
+  node.argv = {node.exec_path.string()};
+  for (const auto& arg : spec.args) {
+    auto value = substitute(arg, vars);
+    if (!value.ok()) return ctx + "args: " + value.error();
+    node.argv.push_back(value.value());
+  }
+  if (spec.transport_args) {
+    node.argv.insert(node.argv.end(), {"--dds", node.dds, "--domain", std::to_string(set.domain), "--namespace",
+                                       set.ns});
+  }
+  node.env = {{"DTRRT_DDS", node.dds}, {"DTRRT_DOMAIN", std::to_string(set.domain)}, {"DTRRT_NAMESPACE", set.ns}};
+  for (const auto& [key, raw] : spec.env) {
+    auto value = substitute(raw, vars);
+    if (!value.ok()) return ctx + "env." + key + ": " + value.error();
+    node.env[key] = value.value();
+  }
+  return "";
+}
+
+std::string plan_readiness(const NodeSpec& spec, PlannedNode& node) {
+  node.ready_pattern = spec.ready.value_or("");
+  try {
+    node.ready = std::regex(node.ready_pattern, std::regex::ECMAScript);
+  } catch (const std::regex_error& e) {
+    return "node '" + spec.name + "': 'ready' is not a valid regex (" + e.what() + "): " + node.ready_pattern;
+  }
+  node.ready_timeout_s = spec.ready_timeout_s;
+  node.required = spec.required;
+  node.exit_with = spec.exit_with;
+  node.stop_signal = spec.stop_signal;
+  return "";
+}
+
+}  // namespace
+
+Result<fs::path> find_executable(const std::string& exec, const fs::path& bin_dir, const fs::path& yaml_dir) {
+  if (exec.empty()) return Result<fs::path>::failure("'exec' is empty");
+  const fs::path as_written(exec);
+  if (as_written.is_absolute()) {
+    if (is_executable_file(as_written)) return as_written;
+    return Result<fs::path>::failure("executable '" + exec + "' not found or not executable");
+  }
+  std::vector<fs::path> candidates{bin_dir / as_written};
+  if (exec.find('/') == std::string::npos) {
+    for (const auto& dir : path_dirs()) candidates.push_back(dir / as_written);
+  }
+  candidates.push_back(yaml_dir / as_written);
+  for (const auto& candidate : candidates) {
+    if (is_executable_file(candidate)) return fs::absolute(candidate).lexically_normal();
+  }
+  return Result<fs::path>::failure("executable '" + exec + "' not found in " + bin_dir.string() +
+                                   (exec.find('/') == std::string::npos ? ", on PATH" : "") + " or in " +
+                                   yaml_dir.string());
+}
+
+fs::path own_bin_dir() {
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  return ec ? fs::current_path() : exe.parent_path();
+}
+
+Result<LaunchPlan> make_plan(const NodeSet& file_set, const Overrides& overrides, const fs::path& bin_dir) {
+  NodeSet copy = file_set;
+  copy.warnings.clear();  // the caller has the file's warnings already; the plan adds only its own
+  auto set = apply_overrides(std::move(copy), overrides);
+  if (!set.ok()) return Result<LaunchPlan>::failure(set.error());
+  auto vars = global_variables(set.value(), bin_dir);
+  if (!vars.ok()) return Result<LaunchPlan>::failure(vars.error());
+  LaunchPlan plan;
+  plan.domain = set.value().domain;
+  plan.ns = set.value().ns;
+  plan.grace_period_s = set.value().grace_period_s;
+  plan.warnings = set.value().warnings;
+  std::map<std::string, std::size_t> index;
+  for (std::size_t i = 0; i < set.value().nodes.size(); ++i) index[set.value().nodes[i].name] = i;
+  for (const auto& spec : set.value().nodes) {
+    PlannedNode node;
+    std::string error = plan_node(spec, set.value(), vars.value(), bin_dir, node);
+    if (error.empty()) error = plan_readiness(spec, node);
+    if (!error.empty()) return Result<LaunchPlan>::failure(error);
+    for (const auto& dep : spec.after) node.after.push_back(index.at(dep));
+    plan.nodes.push_back(std::move(node));
+  }
+  return plan;
+}
+
+}  // namespace dtrrt::launch

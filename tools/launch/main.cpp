@@ -1,0 +1,78 @@
+// dtrrt_launch: starts a node set from a YAML file and supervises it. See tools/launch/README.md.
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include <iostream>
+
+#include "launch_plan.hpp"
+#include "node_set.hpp"
+#include "output.hpp"
+#include "supervisor.hpp"
+
+namespace {
+
+using namespace dtrrt::launch;
+
+struct Options {
+  std::string file;
+  Overrides overrides;
+  bool dry_run = false;
+};
+
+void add_options(CLI::App& app, Options& options) {
+  app.add_option("nodeset", options.file, "node-set YAML file")->required();
+  app.add_option("--domain", options.overrides.domain, "DDS domain id for every node (overrides the file)")
+      ->check(CLI::Range(0, kMaxDomain));
+  app.add_option("--dds", options.overrides.dds, "default DDS vendor (a node's own 'dds' still wins)")
+      ->check(CLI::IsMember({"fastdds", "cyclonedds"}));
+  app.add_option("--namespace", options.overrides.ns, "topic namespace for every node (overrides the file)");
+  app.add_option("--set", options.overrides.sets, "override a 'vars' entry: key=value (repeatable)");
+  app.add_option("--grace", options.overrides.grace_period_s,
+                 "seconds between the stop signal and SIGKILL (overrides grace_period_s)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_flag("--dry-run", options.dry_run, "check the node set, print each node's command and exit");
+}
+
+std::vector<std::string> node_names(const NodeSet& set) {
+  std::vector<std::string> names;
+  for (const auto& node : set.nodes) names.push_back(node.name);
+  return names;
+}
+
+void print_plan(const LaunchPlan& plan) {
+  for (const auto& node : plan.nodes) {
+    spdlog::info("{} ({}{}{}): {}", node.name, node.dds, node.required ? ", required" : "",
+                 node.exit_with ? ", exit_with" : "", fmt::join(node.argv, " "));
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Starts a node set from a YAML file, prefixes each node's output with its name, waits for the nodes "
+               "to be ready, and stops them all on Ctrl-C or when a required node dies."};
+  Options options;
+  add_options(app, options);
+  CLI11_PARSE(app, argc, argv);
+
+  setup_launcher_log(prefix_width({}));
+  auto set = load_node_set(options.file);
+  if (!set.ok()) {
+    spdlog::error("{}", set.error());
+    return kExitBadConfig;
+  }
+  setup_launcher_log(prefix_width(node_names(set.value())));
+  for (const auto& warning : set.value().warnings) spdlog::warn("{}: {}", options.file, warning);
+  auto plan = make_plan(set.value(), options.overrides, own_bin_dir());
+  if (!plan.ok()) {
+    spdlog::error("{}: {}", options.file, plan.error());
+    return kExitBadConfig;
+  }
+  for (const auto& warning : plan.value().warnings) spdlog::warn("{}", warning);
+  if (options.dry_run) {
+    print_plan(plan.value());
+    return 0;
+  }
+  Supervisor supervisor(plan.value());
+  return supervisor.run();
+}

@@ -1,0 +1,50 @@
+#pragma once
+// The node-set file as written: what tools/launch/README.md documents, before substitution and path look-up.
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "result.hpp"
+
+namespace dtrrt::launch {
+
+struct NodeSpec {
+  std::string name;
+  std::string exec;
+  std::vector<std::string> args;
+  std::optional<std::string> dds;  // unset: the node set's vendor
+  std::map<std::string, std::string> env;
+  std::optional<std::string> ready;  // regex searched in each output line; unset: ready once started
+  double ready_timeout_s = 0.0;      // 0: wait for ever
+  std::vector<std::string> after;
+  bool required = true;
+  bool exit_with = false;
+  bool transport_args = true;
+  int stop_signal = 2;  // SIGINT
+};
+
+struct NodeSet {
+  int domain = 0;
+  std::string ns;
+  std::string dds = "fastdds";
+  double grace_period_s = 3.0;
+  std::map<std::string, std::string> vars;
+  std::vector<NodeSpec> nodes;
+  std::filesystem::path yaml_dir;     // absolute
+  std::vector<std::string> warnings;  // unknown keys and the like; loading still succeeded
+};
+
+// Reads and checks a node-set file: structure, types, duplicate names, `after` naming known nodes, no cycle.
+Result<NodeSet> load_node_set(const std::filesystem::path& file);
+
+// The same from text (tests); `yaml_dir` stands for the file's directory.
+Result<NodeSet> parse_node_set(const std::string& text, const std::filesystem::path& yaml_dir);
+
+// Empty when `after` has no cycle, else the names along one cycle, e.g. "a -> b -> a".
+std::string find_cycle(const std::vector<NodeSpec>& nodes);
+
+bool is_known_vendor(const std::string& dds);
+
+}  // namespace dtrrt::launch

@@ -1,0 +1,320 @@
+#include "supervisor.hpp"
+
+#include <poll.h>
+#include <spdlog/spdlog.h>
+#include <sys/prctl.h>
+#include <sys/signalfd.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <csignal>
+#include <cstring>
+
+namespace dtrrt::launch {
+namespace {
+
+constexpr auto kReminderPeriod = std::chrono::seconds(5);
+constexpr auto kGiveUpAfterKill = std::chrono::seconds(2);
+
+// The signals the loop reads from a signalfd instead of taking them asynchronously.
+sigset_t loop_signals() {
+  sigset_t set;
+  sigemptyset(&set);
+  for (int sig : {SIGINT, SIGTERM, SIGHUP, SIGCHLD}) sigaddset(&set, sig);
+  return set;
+}
+
+int open_signal_fd() {
+  const sigset_t set = loop_signals();
+  ::sigprocmask(SIG_BLOCK, &set, nullptr);
+  return ::signalfd(-1, &set, SFD_CLOEXEC | SFD_NONBLOCK);
+}
+
+std::string regex_hint(const PlannedNode& spec) { return "/" + spec.ready_pattern + "/"; }
+
+}  // namespace
+
+Supervisor::Supervisor(const LaunchPlan& plan) : plan_(plan), nodes_(plan.nodes.size()) {
+  std::vector<std::string> names;
+  for (const auto& spec : plan.nodes) names.push_back(spec.name);
+  const std::size_t width = prefix_width(names);
+  for (std::size_t i = 0; i < nodes_.size(); ++i) {
+    nodes_[i].spec = &plan.nodes[i];
+    nodes_[i].prefix = make_prefix(plan.nodes[i].name, width);
+  }
+}
+
+Supervisor::~Supervisor() {
+  if (signal_fd_ >= 0) ::close(signal_fd_);
+}
+
+double Supervisor::seconds_since_start() const {
+  return std::chrono::duration<double>(Clock::now() - start_time_).count();
+}
+
+int Supervisor::run() {
+  start_time_ = Clock::now();
+  signal_fd_ = open_signal_fd();
+  if (signal_fd_ < 0) {
+    spdlog::error("cannot create a signalfd: {}", std::strerror(errno));
+    return kExitNodeFailed;
+  }
+  ::signal(SIGPIPE, SIG_IGN);  // a closed stdout must not kill the launcher before it has stopped the nodes
+  // Orphaned grandchildren come to us, so that they can be reaped rather than linger.
+  ::prctl(PR_SET_CHILD_SUBREAPER, 1);
+  spdlog::info("starting {} node(s) on domain {}, namespace '{}'", nodes_.size(), plan_.domain, plan_.ns);
+  while (true) {
+    if (!stopping_) start_eligible();
+    if (finished()) break;
+    poll_once();
+    reap();
+    check_deadlines();
+  }
+  final_cleanup();
+  return exit_code_;
+}
+
+void Supervisor::start_eligible() {
+  for (auto& node : nodes_) {
+    if (node.started || stopping_) continue;
+    const bool deps_ready = std::all_of(node.spec->after.begin(), node.spec->after.end(),
+                                        [&](std::size_t dep) { return nodes_[dep].ready; });
+    if (deps_ready) start(node);
+  }
+}
+
+void Supervisor::start(Node& node) {
+  node.started = true;
+  node.started_at = Clock::now();
+  node.next_reminder = node.started_at + kReminderPeriod;
+  auto child = spawn_child(*node.spec);
+  if (!child.ok()) {
+    node.exited = true;
+    spdlog::error("{}: {}", node.spec->name, child.error());
+    if (node.spec->required || node.spec->exit_with || has_dependents(node)) {
+      begin_stop(kExitNodeFailed, "node '" + node.spec->name + "' could not start");
+    }
+    return;
+  }
+  node.child = child.value();
+  spdlog::info("started {} (pid {}, {}): {}", node.spec->name, node.child.pid, node.spec->dds,
+               fmt::join(node.spec->argv, " "));
+  if (node.spec->ready_pattern.empty()) mark_ready(node, "started");
+}
+
+void Supervisor::mark_ready(Node& node, const char* how) {
+  if (node.ready) return;
+  node.ready = true;
+  const double secs = std::chrono::duration<double>(Clock::now() - node.started_at).count();
+  spdlog::info("{} ready ({}, {:.2f} s)", node.spec->name, how, secs);
+  if (!all_ready_reported_ && std::all_of(nodes_.begin(), nodes_.end(), [](const Node& n) { return n.ready; })) {
+    all_ready_reported_ = true;
+    spdlog::info("all {} node(s) ready after {:.2f} s", nodes_.size(), seconds_since_start());
+  }
+}
+
+bool Supervisor::has_dependents(const Node& node) const {
+  const auto index = static_cast<std::size_t>(&node - nodes_.data());
+  return std::any_of(plan_.nodes.begin(), plan_.nodes.end(), [&](const PlannedNode& other) {
+    return std::find(other.after.begin(), other.after.end(), index) != other.after.end();
+  });
+}
+
+void Supervisor::poll_once() {
+  std::vector<pollfd> fds{{signal_fd_, POLLIN, 0}};
+  std::vector<std::pair<Node*, bool>> owners{{nullptr, false}};
+  for (auto& node : nodes_) {
+    if (node.child.out_fd >= 0) fds.push_back({node.child.out_fd, POLLIN, 0}), owners.push_back({&node, false});
+    if (node.child.err_fd >= 0) fds.push_back({node.child.err_fd, POLLIN, 0}), owners.push_back({&node, true});
+  }
+  const int n = ::poll(fds.data(), fds.size(), poll_timeout_ms());
+  if (n <= 0) return;
+  for (std::size_t i = 1; i < fds.size(); ++i) {
+    if (fds[i].revents == 0) continue;
+    auto& [node, is_err] = owners[i];
+    read_pipe(*node, is_err ? node->child.err_fd : node->child.out_fd, is_err);
+  }
+  if (fds[0].revents & POLLIN) handle_signals();
+}
+
+// Reads all that is there now; closes the pipe at end of stream.
+void Supervisor::read_pipe(Node& node, int& fd, bool is_err) {
+  if (fd < 0) return;
+  LineSplitter& splitter = is_err ? node.err : node.out;
+  const auto on_line = [&](std::string_view line) { print_line(node, is_err, line); };
+  char buffer[8192];
+  while (true) {
+    const ssize_t n = ::read(fd, buffer, sizeof buffer);
+    if (n > 0) {
+      splitter.feed(std::string_view(buffer, static_cast<std::size_t>(n)), on_line);
+      continue;
+    }
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0 && errno == EAGAIN) return;
+    splitter.finish(on_line);  // end of stream or a read error: either way nothing more will come
+    ::close(fd);
+    fd = -1;
+    return;
+  }
+}
+
+void Supervisor::print_line(Node& node, bool is_err, std::string_view line) {
+  write_prefixed(is_err ? STDERR_FILENO : STDOUT_FILENO, node.prefix, line);
+  if (!node.ready && !node.exited && !node.spec->ready_pattern.empty() &&
+      std::regex_search(line.begin(), line.end(), node.spec->ready)) {
+    mark_ready(node, "output matched");
+  }
+}
+
+void Supervisor::handle_signals() {
+  signalfd_siginfo info{};
+  while (::read(signal_fd_, &info, sizeof info) == static_cast<ssize_t>(sizeof info)) {
+    const int sig = static_cast<int>(info.ssi_signo);
+    if (sig == SIGCHLD) continue;  // reap() runs after every poll
+    if (stopping_) {
+      spdlog::warn("{} again: killing all nodes now", ::strsignal(sig));
+      kill_all(true);
+      continue;
+    }
+    begin_stop(128 + sig, std::string("received ") + ::strsignal(sig));
+  }
+}
+
+void Supervisor::reap() {
+  int status = 0;
+  pid_t pid;
+  while ((pid = ::waitpid(-1, &status, WNOHANG)) > 0) {
+    auto it = std::find_if(nodes_.begin(), nodes_.end(), [&](const Node& n) { return n.child.pid == pid; });
+    if (it == nodes_.end() || it->exited) continue;  // an orphaned grandchild, now reaped
+    // Print what the node wrote before it died ahead of the news that it died.
+    read_pipe(*it, it->child.out_fd, false);
+    read_pipe(*it, it->child.err_fd, true);
+    it->exited = true;
+    on_exit(*it, status);
+  }
+}
+
+void Supervisor::on_exit(Node& node, int wait_status) {
+  const std::string& name = node.spec->name;
+  const std::string status = describe_status(wait_status);
+  if (stopping_) {
+    spdlog::info("{} stopped ({})", name, status);
+  } else if (node.spec->exit_with) {
+    spdlog::info("{} exited ({}); it is exit_with: stopping the others", name, status);
+    begin_stop(exit_code_of(wait_status), name + " finished");
+  } else if (node.spec->required) {
+    spdlog::error("required node {} died ({})", name, status);
+    begin_stop(kExitNodeFailed, "required node " + name + " died");
+  } else {
+    on_optional_exit(node, wait_status);
+  }
+}
+
+// A node that is not required may finish; one that finishes cleanly before it is ready counts as ready.
+void Supervisor::on_optional_exit(Node& node, int wait_status) {
+  const std::string& name = node.spec->name;
+  const bool clean = WIFEXITED(wait_status) && WEXITSTATUS(wait_status) == 0;
+  if (clean) {
+    spdlog::info("{} finished ({})", name, describe_status(wait_status));
+    mark_ready(node, "finished");
+    return;
+  }
+  spdlog::warn("{} (not required) exited ({})", name, describe_status(wait_status));
+  if (!node.ready && has_dependents(node)) {
+    begin_stop(kExitNodeFailed, name + " failed before it was ready, and other nodes wait for it");
+  }
+}
+
+void Supervisor::check_deadlines() {
+  const auto now = Clock::now();
+  if (stopping_) {
+    if (!killed_ && now >= kill_deadline_) kill_all(true);
+    return;
+  }
+  for (auto& node : nodes_) {
+    if (!node.started || node.ready || node.exited) continue;
+    const double waited = std::chrono::duration<double>(now - node.started_at).count();
+    if (node.spec->ready_timeout_s > 0.0 && waited >= node.spec->ready_timeout_s) {
+      spdlog::error("{} not ready after {:.1f} s (no output line matched {})", node.spec->name, waited,
+                    regex_hint(*node.spec));
+      begin_stop(kExitNodeFailed, node.spec->name + " was not ready in time");
+      return;
+    }
+    if (now >= node.next_reminder) {
+      node.next_reminder = now + kReminderPeriod;
+      spdlog::info("still waiting for {} to print a line matching {} ({:.0f} s)", node.spec->name,
+                   regex_hint(*node.spec), waited);
+    }
+  }
+}
+
+void Supervisor::begin_stop(int exit_code, const std::string& why) {
+  if (stopping_) return;
+  stopping_ = true;
+  exit_code_ = exit_code;
+  kill_deadline_ = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                      std::chrono::duration<double>(plan_.grace_period_s));
+  spdlog::info("{}: stopping all nodes (grace {:.1f} s)", why, plan_.grace_period_s);
+  for (auto& node : nodes_) {
+    if (node.started) signal_group(node.child.pid, node.spec->stop_signal);
+  }
+}
+
+void Supervisor::kill_all(bool verbose) {
+  if (!killed_) give_up_deadline_ = Clock::now() + kGiveUpAfterKill;
+  killed_ = true;
+  for (auto& node : nodes_) {
+    if (!node.started || !group_alive(node.child.pid)) continue;
+    if (verbose) spdlog::warn("{} still running: sending SIGKILL", node.spec->name);
+    signal_group(node.child.pid, SIGKILL);
+  }
+}
+
+bool Supervisor::finished() const {
+  const bool all_gone = std::all_of(nodes_.begin(), nodes_.end(), [](const Node& n) {
+    return !n.started || (n.exited && !group_alive(n.child.pid));
+  });
+  if (!stopping_) return all_gone;
+  return all_gone || (killed_ && Clock::now() >= give_up_deadline_);
+}
+
+int Supervisor::poll_timeout_ms() const {
+  // While stopping, a node's leader may be gone while its children linger; look again soon.
+  if (stopping_) return 50;
+  auto next = Clock::now() + std::chrono::seconds(1);
+  for (const auto& node : nodes_) {
+    if (!node.started || node.ready || node.exited) continue;
+    next = std::min(next, node.next_reminder);
+    if (node.spec->ready_timeout_s > 0.0) {
+      next = std::min(next, node.started_at + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(
+                                                  node.spec->ready_timeout_s)));
+    }
+  }
+  const auto ms = std::chrono::duration_cast<std::chrono::milliseconds>(next - Clock::now()).count();
+  return static_cast<int>(std::clamp<long long>(ms + 1, 0, 1000));
+}
+
+void Supervisor::final_cleanup() {
+  kill_all(false);  // nothing of ours outlives the launcher, whatever ended the run
+  for (auto& node : nodes_) {
+    read_pipe(node, node.child.out_fd, false);
+    read_pipe(node, node.child.err_fd, true);
+    for (int* fd : {&node.child.out_fd, &node.child.err_fd}) {
+      if (*fd >= 0) ::close(*fd);
+      *fd = -1;
+    }
+    node.out.finish([&](std::string_view l) { print_line(node, false, l); });
+    node.err.finish([&](std::string_view l) { print_line(node, true, l); });
+  }
+  const auto deadline = Clock::now() + kGiveUpAfterKill;
+  while (Clock::now() < deadline) {
+    const pid_t pid = ::waitpid(-1, nullptr, WNOHANG);
+    if (pid < 0) break;  // ECHILD: nothing left
+    if (pid == 0) ::usleep(10000);
+  }
+  spdlog::info("all nodes stopped; exit code {}", exit_code_);
+}
+
+}  // namespace dtrrt::launch
