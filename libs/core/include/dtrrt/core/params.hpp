@@ -1,0 +1,56 @@
+#pragma once
+// Planner parameters (one struct, defaults in class) and the YAML readers for them and the robot.
+#include <cstdint>
+#include <string>
+
+#include "dtrrt/core/expected.hpp"
+#include "dtrrt/core/types.hpp"
+
+namespace dtrrt::core {
+
+/// Which factor multiplies (gamma + k3*delta) in the Aicardi controller's omega.
+enum class AicardiFactor {
+  SinCosOverGamma,  ///< De Luca et al.'s original sin(g)cos(g)/g: the default (see README: it converges)
+  SinOverGamma,     ///< as printed in the DT-RRT paper
+};
+
+struct ControllerGains {
+  double k1 = 0.8;      ///< Aicardi: v = k1 rho cos(gamma)
+  double k2 = 2.0;      ///< Aicardi: omega = k2 gamma + ...
+  double k3 = 1.0;      ///< Aicardi: heading term
+  double kx = 1.0;      ///< Kanayama
+  double ky = 1.5;      ///< Kanayama
+  double ktheta = 2.0;  ///< Kanayama
+  AicardiFactor aicardiFactor = AicardiFactor::SinCosOverGamma;
+};
+
+struct PlannerParams {
+  double controlCycle = 0.1;     ///< t_cycle (s): one trajectory point per cycle
+  double extendRadius = 0.5;     ///< E_r (m): a state node must end this close to its workspace node
+  double reconnectRadius = 1.5;  ///< B_r (m): ReConnectTrees neighbourhood (paper 0.5; larger = better paths)
+  double stepLength = 1.5;       ///< ExtendWorkspace step (m)
+  double goalBias = 0.2;         ///< probability that RandomSample returns the goal
+  double goalFocusBias = 0.3;    ///< after a solution: probability of sampling the informed ellipse
+  double stopNodeProbability = 0.1;  ///< ExtendWorkspace: chance of a stop node where there is room
+  double tightClearance = 0.25;  ///< m beyond the radius under which new nodes are stop nodes (tight spots)
+  double goalConnectRadius =
+      6.0;                        ///< after adding a node, try an edge straight to the goal within this range
+  double segmentLength = 1.0;     ///< BranchingTree segments the root edges into pieces this long (m)
+  double maxEdgeDuration = 30.0;  ///< s; edges are simulated at most this long
+  int maxParentCandidates = 64;   ///< FindParentState: ancestors tried at most (depth cap)
+  bool stopFallback = true;       ///< FindParentState: retry a failed move extension as a stop node
+  ControllerGains gains;
+
+  /// Empty string when usable, else the first bad field.
+  std::string validate() const;
+};
+
+/// Reads the robot file (robot.yaml format: angular values in DEGREES there, SI/radians here).
+Expected<RobotLimits> loadRobotLimits(const std::string& yamlPath);
+/// Reads optional planner keys (same names as the fields, snake_case, angles none) from a YAML file;
+/// missing keys keep their defaults. Accepts the robot file too (planner keys may sit in it under
+/// `planner:`).
+Expected<PlannerParams> loadPlannerParams(const std::string& yamlPath);
+std::string validate(const RobotLimits& limits);
+
+}  // namespace dtrrt::core

@@ -1,0 +1,136 @@
+#include "dtrrt/core/params.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <filesystem>
+
+namespace dtrrt::core {
+namespace {
+
+bool positive(double v) {
+  return std::isfinite(v) && v > 0.0;
+}
+
+// Reads root[key] into out when present; returns an error message on a bad value.
+template <typename T>
+std::string readKey(const YAML::Node& root, const char* key, T& out) {
+  const YAML::Node n = root[key];
+  if (!n) return {};
+  try {
+    out = n.as<T>();
+  } catch (const std::exception&) {
+    return std::string("bad value for '") + key + "'";
+  }
+  return {};
+}
+
+Expected<YAML::Node> loadYaml(const std::string& path) {
+  try {
+    if (!std::filesystem::exists(path)) return Expected<YAML::Node>::failure("file not found: " + path);
+    YAML::Node n = YAML::LoadFile(path);
+    if (!n.IsMap()) return Expected<YAML::Node>::failure(path + ": expected a YAML mapping");
+    return n;
+  } catch (const std::exception& e) {
+    return Expected<YAML::Node>::failure(path + " is not valid YAML: " + e.what());
+  }
+}
+
+}  // namespace
+
+std::string validate(const RobotLimits& l) {
+  if (!positive(l.radius)) return "radius must be > 0";
+  if (!positive(l.maxV)) return "max_linear_velocity must be > 0";
+  if (!positive(l.maxOmega)) return "max_angular_velocity must be > 0";
+  if (!positive(l.maxAccel)) return "max_linear_acceleration must be > 0";
+  if (!positive(l.maxAlpha)) return "max_angular_acceleration must be > 0";
+  return {};
+}
+
+std::string PlannerParams::validate() const {
+  if (!positive(controlCycle) || controlCycle > 1.0) return "control_cycle must be in (0, 1] s";
+  if (!positive(extendRadius)) return "extend_radius must be > 0";
+  if (!(std::isfinite(reconnectRadius) && reconnectRadius >= 0.0)) return "reconnect_radius must be >= 0";
+  if (!positive(stepLength)) return "step_length must be > 0";
+  if (!(goalBias >= 0.0 && goalBias <= 1.0)) return "goal_bias must be in [0, 1]";
+  if (!(goalFocusBias >= 0.0 && goalFocusBias + goalBias <= 1.0))
+    return "goal_focus_bias + goal_bias must be <= 1";
+  if (!(stopNodeProbability >= 0.0 && stopNodeProbability <= 1.0))
+    return "stop_node_probability must be in [0, 1]";
+  if (!(std::isfinite(tightClearance) && tightClearance >= 0.0)) return "tight_clearance must be >= 0";
+  if (!(std::isfinite(goalConnectRadius) && goalConnectRadius >= 0.0))
+    return "goal_connect_radius must be >= 0";
+  if (!positive(segmentLength)) return "segment_length must be > 0";
+  if (!positive(maxEdgeDuration)) return "max_edge_duration must be > 0";
+  if (maxParentCandidates < 1) return "max_parent_candidates must be >= 1";
+  const ControllerGains& g = gains;
+  if (!positive(g.k1) || !positive(g.k2) || !positive(g.k3)) return "Aicardi gains k1, k2, k3 must be > 0";
+  if (!positive(g.kx) || !positive(g.ky) || !positive(g.ktheta))
+    return "Kanayama gains kx, ky, ktheta must be > 0";
+  return {};
+}
+
+Expected<RobotLimits> loadRobotLimits(const std::string& yamlPath) {
+  auto root = loadYaml(yamlPath);
+  if (!root) return Expected<RobotLimits>::failure(root.error());
+  RobotLimits l;
+  double omegaDeg = l.maxOmega * 180.0 / kPi;
+  double alphaDeg = l.maxAlpha * 180.0 / kPi;
+  for (const std::string& err :
+       {readKey(*root, "name", l.name), readKey(*root, "radius", l.radius),
+        readKey(*root, "max_linear_velocity", l.maxV), readKey(*root, "max_angular_velocity", omegaDeg),
+        readKey(*root, "max_linear_acceleration", l.maxAccel),
+        readKey(*root, "max_angular_acceleration", alphaDeg)}) {
+    if (!err.empty()) return Expected<RobotLimits>::failure(yamlPath + ": " + err);
+  }
+  l.maxOmega = degToRad(omegaDeg);
+  l.maxAlpha = degToRad(alphaDeg);
+  if (std::string err = validate(l); !err.empty())
+    return Expected<RobotLimits>::failure(yamlPath + ": " + err);
+  return l;
+}
+
+Expected<PlannerParams> loadPlannerParams(const std::string& yamlPath) {
+  auto file = loadYaml(yamlPath);
+  if (!file) return Expected<PlannerParams>::failure(file.error());
+  const YAML::Node root = (*file)["planner"] ? (*file)["planner"] : *file;
+  PlannerParams p;
+  ControllerGains& g = p.gains;
+  std::string factor =
+      g.aicardiFactor == AicardiFactor::SinOverGamma ? "sin_over_gamma" : "sin_cos_over_gamma";
+  for (const std::string& err : {readKey(root, "control_cycle", p.controlCycle),
+                                 readKey(root, "extend_radius", p.extendRadius),
+                                 readKey(root, "reconnect_radius", p.reconnectRadius),
+                                 readKey(root, "step_length", p.stepLength),
+                                 readKey(root, "goal_bias", p.goalBias),
+                                 readKey(root, "goal_focus_bias", p.goalFocusBias),
+                                 readKey(root, "stop_node_probability", p.stopNodeProbability),
+                                 readKey(root, "tight_clearance", p.tightClearance),
+                                 readKey(root, "goal_connect_radius", p.goalConnectRadius),
+                                 readKey(root, "segment_length", p.segmentLength),
+                                 readKey(root, "max_edge_duration", p.maxEdgeDuration),
+                                 readKey(root, "max_parent_candidates", p.maxParentCandidates),
+                                 readKey(root, "stop_fallback", p.stopFallback),
+                                 readKey(root, "k1", g.k1),
+                                 readKey(root, "k2", g.k2),
+                                 readKey(root, "k3", g.k3),
+                                 readKey(root, "kx", g.kx),
+                                 readKey(root, "ky", g.ky),
+                                 readKey(root, "ktheta", g.ktheta),
+                                 readKey(root, "aicardi_factor", factor)}) {
+    if (!err.empty()) return Expected<PlannerParams>::failure(yamlPath + ": " + err);
+  }
+  if (factor == "sin_over_gamma") {
+    g.aicardiFactor = AicardiFactor::SinOverGamma;
+  } else if (factor == "sin_cos_over_gamma") {
+    g.aicardiFactor = AicardiFactor::SinCosOverGamma;
+  } else {
+    return Expected<PlannerParams>::failure(yamlPath +
+                                            ": aicardi_factor must be sin_over_gamma or sin_cos_over_gamma");
+  }
+  if (std::string err = p.validate(); !err.empty())
+    return Expected<PlannerParams>::failure(yamlPath + ": " + err);
+  return p;
+}
+
+}  // namespace dtrrt::core

@@ -1,0 +1,191 @@
+// Map loading, grids and the distance field.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include "dtrrt/core/distance_field.hpp"
+#include "dtrrt/core/map_loader.hpp"
+#include "dtrrt/core/params.hpp"
+#include "dtrrt/core/scenario.hpp"
+
+using namespace dtrrt::core;
+namespace fs = std::filesystem;
+
+namespace {
+
+struct TempDir {
+  fs::path path;
+  TempDir() {
+    path = fs::temp_directory_path() /
+           ("dtrrt_core_test_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) + "_" +
+            std::to_string(std::random_device{}()));
+    fs::create_directories(path);
+  }
+  ~TempDir() { fs::remove_all(path); }
+  std::string write(const std::string& name, const std::string& content) const {
+    std::ofstream(path / name, std::ios::binary) << content;
+    return (path / name).string();
+  }
+};
+
+const std::string kYaml =
+    "image: m.pgm\nresolution: 0.5\norigin: [1.0, 2.0, 0.0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: "
+    "0.196\n";
+
+}  // namespace
+
+TEST(MapLoader, P5RowOrderThresholdsAndOrigin) {
+  TempDir dir;
+  // 3x2 image, top row: black, white, mid-grey; bottom row: white, white, black.
+  std::string pgm = "P5\n# comment\n3 2\n255\n";
+  pgm += std::string{'\x00', '\xfe', '\x80', '\xfe', '\xfe', '\x00'};
+  dir.write("m.pgm", pgm);
+  auto g = loadMap(dir.write("m.yaml", kYaml));
+  ASSERT_TRUE(g.ok()) << g.error();
+  EXPECT_EQ(g->width, 3);
+  EXPECT_EQ(g->height, 2);
+  EXPECT_DOUBLE_EQ(g->origin.x, 1.0);
+  EXPECT_DOUBLE_EQ(g->origin.y, 2.0);
+  // Image row 0 (top) is grid row 1.
+  EXPECT_EQ(g->at(0, 1), kOccupied);
+  EXPECT_EQ(g->at(1, 1), kFree);
+  EXPECT_EQ(g->at(2, 1), kUnknown);  // p = 0.498: between the thresholds
+  EXPECT_EQ(g->at(0, 0), kFree);
+  EXPECT_EQ(g->at(2, 0), kOccupied);
+  int i = 0, j = 0;
+  g->worldToCell(2.2, 2.9, i, j);
+  EXPECT_EQ(i, 2);
+  EXPECT_EQ(j, 1);
+}
+
+TEST(MapLoader, P2AndNegate) {
+  TempDir dir;
+  dir.write("m.pgm", "P2\n2 1\n15\n0 15\n");
+  std::string yaml = kYaml;
+  yaml.replace(yaml.find("negate: 0"), 9, "negate: 1");
+  auto g = loadMap(dir.write("m.yaml", yaml));
+  ASSERT_TRUE(g.ok()) << g.error();
+  EXPECT_EQ(g->at(0, 0), kFree);      // negated: black is free
+  EXPECT_EQ(g->at(1, 0), kOccupied);  // and white occupied
+}
+
+TEST(MapLoader, BadFilesGiveClearErrors) {
+  TempDir dir;
+  auto missing = loadMap((dir.path / "nope.yaml").string());
+  EXPECT_FALSE(missing.ok());
+  EXPECT_NE(missing.error().find("not found"), std::string::npos) << missing.error();
+
+  auto badYaml = loadMap(dir.write("bad.yaml", "image: [unclosed\n"));
+  EXPECT_FALSE(badYaml.ok());
+  EXPECT_NE(badYaml.error().find("YAML"), std::string::npos) << badYaml.error();
+
+  auto noRes = loadMap(dir.write("nores.yaml", "image: m.pgm\norigin: [0,0,0]\n"));
+  EXPECT_FALSE(noRes.ok());
+  EXPECT_NE(noRes.error().find("resolution"), std::string::npos) << noRes.error();
+
+  auto noImage = loadMap(dir.write("noimg.yaml", kYaml));
+  EXPECT_FALSE(noImage.ok());
+  EXPECT_NE(noImage.error().find("m.pgm"), std::string::npos) << noImage.error();
+
+  dir.write("m.pgm", "P5\n10 10\n255\n" + std::string(50, '\0'));
+  auto truncated = loadMap(dir.write("t.yaml", kYaml));
+  EXPECT_FALSE(truncated.ok());
+  EXPECT_NE(truncated.error().find("truncated"), std::string::npos) << truncated.error();
+
+  dir.write("m.pgm", "P5\nten 10\n255\n");
+  auto header = loadMap(dir.write("h.yaml", kYaml));
+  EXPECT_FALSE(header.ok());
+  EXPECT_NE(header.error().find("header"), std::string::npos) << header.error();
+
+  dir.write("m.pgm", "GIF89a....");
+  EXPECT_FALSE(loadMap(dir.write("g.yaml", kYaml)).ok());
+
+  dir.write("m.pgm", std::string("\x89PNG\r\n\x1a\n", 8) + "garbage");
+  auto png = loadMap(dir.write("p.yaml", kYaml));
+  EXPECT_FALSE(png.ok());
+  EXPECT_NE(png.error().find("PNG"), std::string::npos) << png.error();
+
+  auto neg = loadMap(dir.write("r.yaml", "image: m.pgm\nresolution: -1\norigin: [0,0,0]\n"));
+  EXPECT_FALSE(neg.ok());
+}
+
+TEST(MapLoader, PublicScenariosLoad) {
+  for (const char* name : {"open", "obstacles", "narrow"}) {
+    auto s = loadScenarioWithMap(std::string(DTRRT_SCENARIO_DIR) + "/" + name + ".scenario.yaml");
+    ASSERT_TRUE(s.ok()) << s.error();
+    EXPECT_GT(s->grid.width, 100);
+    EXPECT_DOUBLE_EQ(s->grid.resolution, 0.025);
+    DistanceField field(s->grid);
+    const RobotLimits robot;
+    EXPECT_TRUE(field.discFree(s->scenario.start.x, s->scenario.start.y, robot.radius)) << name;
+    EXPECT_TRUE(field.discFree(s->scenario.goal.x, s->scenario.goal.y, robot.radius)) << name;
+    EXPECT_FALSE(field.discFree(0.01, 0.01, robot.radius)) << name;  // border wall
+  }
+}
+
+TEST(Params, RobotFileInDegrees) {
+  auto r = loadRobotLimits(std::string(DTRRT_SCENARIO_DIR) + "/robot.yaml");
+  ASSERT_TRUE(r.ok()) << r.error();
+  EXPECT_DOUBLE_EQ(r->radius, 0.25);
+  EXPECT_DOUBLE_EQ(r->maxV, 1.0);
+  EXPECT_NEAR(r->maxOmega, 30.0 * kPi / 180.0, 1e-12);
+  EXPECT_NEAR(r->maxAlpha, 30.0 * kPi / 180.0, 1e-12);
+  EXPECT_DOUBLE_EQ(r->maxAccel, 0.6);
+  TempDir dir;
+  EXPECT_FALSE(loadRobotLimits(dir.write("r.yaml", "radius: -2\n")).ok());
+  EXPECT_FALSE(loadRobotLimits(dir.write("r2.yaml", "radius: abc\n")).ok());
+  auto p = loadPlannerParams(
+      dir.write("p.yaml", "planner:\n  step_length: 2.0\n  aicardi_factor: sin_over_gamma\n"));
+  ASSERT_TRUE(p.ok()) << p.error();
+  EXPECT_DOUBLE_EQ(p->stepLength, 2.0);
+  EXPECT_EQ(p->gains.aicardiFactor, AicardiFactor::SinOverGamma);
+  EXPECT_FALSE(loadPlannerParams(dir.write("p2.yaml", "goal_bias: 3\n")).ok());
+}
+
+TEST(DistanceField, MatchesBruteForceOnRandomGrid) {
+  std::mt19937 rng(7);
+  OccupancyGrid g;
+  g.width = 37;
+  g.height = 23;
+  g.resolution = 0.1;
+  g.cells.resize(static_cast<std::size_t>(g.width) * g.height);
+  for (auto& c : g.cells) c = (rng() % 13 == 0) ? kOccupied : ((rng() % 17 == 0) ? kUnknown : kFree);
+  for (bool unknownIsOccupied : {true, false}) {
+    DistanceField f(g, {unknownIsOccupied, 50});
+    for (int j = 0; j < g.height; ++j) {
+      for (int i = 0; i < g.width; ++i) {
+        double best = std::numeric_limits<double>::infinity();
+        for (int b = 0; b < g.height; ++b) {
+          for (int a = 0; a < g.width; ++a) {
+            const auto c = g.at(a, b);
+            if (c >= 50 || (c < 0 && unknownIsOccupied))
+              best = std::min(best, std::hypot(a - i, b - j) * 0.1);
+          }
+        }
+        ASSERT_NEAR(f.cellDistance(i, j), best, 1e-5) << i << "," << j;
+      }
+    }
+  }
+}
+
+TEST(DistanceField, ClearanceIsConservativeAndPatchUpdates) {
+  OccupancyGrid g =
+      gridFromAscii({"..........", "..........", "....#.....", "..........", ".........."}, 0.1);
+  DistanceField f(g);
+  // The obstacle square is [0.4,0.5]x[0.2,0.3]. A point 0.25 m to its right: x = 0.75.
+  EXPECT_LE(f.clearance(0.75, 0.25), 0.25 + 1e-9);
+  EXPECT_GT(f.clearance(0.75, 0.25), 0.25 - 0.1 * std::sqrt(2.0) - 0.05);
+  EXPECT_FALSE(f.discFree(0.45, 0.25, 0.01));
+  EXPECT_FALSE(f.discFree(-0.1, 0.25, 0.01));  // outside the map
+  EXPECT_FALSE(f.discFree(std::nan(""), 0.25, 0.01));
+  // Clear the obstacle with a patch, add another one.
+  EXPECT_TRUE(f.applyPatch(4, 2, 1, 1, {kFree}).empty());
+  EXPECT_TRUE(f.applyPatch(0, 0, 1, 1, {kOccupied}).empty());
+  EXPECT_GT(f.clearance(0.45, 0.25), 0.2);
+  EXPECT_FALSE(f.discFree(0.05, 0.05, 0.01));
+  EXPECT_FALSE(f.applyPatch(9, 4, 2, 1, {kFree, kFree}).empty());  // outside
+  EXPECT_FALSE(f.applyPatch(0, 0, 2, 2, {kFree}).empty());         // wrong size
+}
