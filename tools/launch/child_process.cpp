@@ -49,8 +49,8 @@ std::vector<char*> c_strings(std::vector<std::string>& strings) {
 }
 
 // Runs in the child between fork and exec: async-signal-safe calls only.
-[[noreturn]] void exec_in_child(const char* path, char* const* argv, char* const* envp, pid_t launcher, int out,
-                                int err, int status) {
+[[noreturn]] void exec_in_child(const char* path, char* const* argv, char* const* envp, pid_t launcher,
+                                int out, int err, int status) {
   ::setpgid(0, 0);
   ::prctl(PR_SET_PDEATHSIG, SIGKILL);
   if (::getppid() != launcher) ::_exit(127);  // the launcher died before prctl took effect
@@ -93,7 +93,8 @@ Result<Child> spawn_child(const PlannedNode& node) {
   }
   const pid_t launcher = ::getpid();
   const pid_t pid = ::fork();
-  if (pid == 0) exec_in_child(argv[0], argv.data(), envp.data(), launcher, out.write, err.write, status.write);
+  if (pid == 0)
+    exec_in_child(argv[0], argv.data(), envp.data(), launcher, out.write, err.write, status.write);
   const int fork_errno = errno;
   for (int* fd : {&out.write, &err.write, &status.write}) close_fd(*fd);
   if (pid < 0) {
@@ -106,15 +107,20 @@ Result<Child> spawn_child(const PlannedNode& node) {
   if (exec_errno != 0) {
     ::waitpid(pid, nullptr, 0);
     for (int* fd : {&out.read, &err.read}) close_fd(*fd);
-    return Result<Child>::failure("cannot exec " + node.exec_path.string() + ": " + std::strerror(exec_errno));
+    return Result<Child>::failure("cannot exec " + node.exec_path.string() + ": " +
+                                  std::strerror(exec_errno));
   }
   for (int fd : {out.read, err.read}) ::fcntl(fd, F_SETFL, ::fcntl(fd, F_GETFL) | O_NONBLOCK);
   return Child{pid, out.read, err.read};
 }
 
-bool signal_group(pid_t pgid, int sig) { return pgid > 0 && ::kill(-pgid, sig) == 0; }
+bool signal_group(pid_t pgid, int sig) {
+  return pgid > 0 && ::kill(-pgid, sig) == 0;
+}
 
-bool group_alive(pid_t pgid) { return pgid > 0 && (::kill(-pgid, 0) == 0 || errno == EPERM); }
+bool group_alive(pid_t pgid) {
+  return pgid > 0 && (::kill(-pgid, 0) == 0 || errno == EPERM);
+}
 
 std::string describe_status(int wait_status) {
   if (WIFEXITED(wait_status)) return "exit code " + std::to_string(WEXITSTATUS(wait_status));

@@ -8,14 +8,14 @@
 namespace dtrrt::launch {
 
 struct Child {
-  pid_t pid = -1;  // also the id of the node's process group
+  pid_t pid = -1;   // also the id of the node's process group
   int out_fd = -1;  // read ends, non-blocking, close-on-exec
   int err_fd = -1;
 };
 
-// Starts the node with stdin on /dev/null, the launcher's environment plus node.env, the default disposition for
-// every signal and an empty signal mask. It gets SIGKILL if the launcher dies (PR_SET_PDEATHSIG), as a backstop.
-// Fails, naming the reason, when exec fails (the node never ran).
+// Starts the node with stdin on /dev/null, the launcher's environment plus node.env, the default disposition
+// for every signal and an empty signal mask. It gets SIGKILL if the launcher dies (PR_SET_PDEATHSIG), as a
+// backstop. Fails, naming the reason, when exec fails (the node never ran).
 Result<Child> spawn_child(const PlannedNode& node);
 
 // Sends sig to the node's whole process group (its children too); false when the group is gone.

@@ -51,8 +51,11 @@ Result<NodeSet> apply_overrides(NodeSet set, const Overrides& overrides) {
 }
 
 Variables builtin_variables(const NodeSet& set, const fs::path& bin_dir) {
-  return {{"domain", std::to_string(set.domain)}, {"namespace", set.ns},          {"dds", set.dds},
-          {"yaml_dir", set.yaml_dir.string()},    {"bin_dir", bin_dir.string()}};
+  return {{"domain", std::to_string(set.domain)},
+          {"namespace", set.ns},
+          {"dds", set.dds},
+          {"yaml_dir", set.yaml_dir.string()},
+          {"bin_dir", bin_dir.string()}};
 }
 
 // The variables every string of the file may use: the built-ins, then `vars` (each substituted once).
@@ -60,7 +63,8 @@ Result<Variables> global_variables(const NodeSet& set, const fs::path& bin_dir) 
   const Variables builtins = builtin_variables(set, bin_dir);
   Variables vars = builtins;
   for (const auto& [name, value] : set.vars) {
-    if (builtins.count(name)) return Result<Variables>::failure("'vars' may not redefine built-in ${" + name + "}");
+    if (builtins.count(name))
+      return Result<Variables>::failure("'vars' may not redefine built-in ${" + name + "}");
     auto expanded = substitute(value, builtins);
     if (!expanded.ok()) return Result<Variables>::failure("vars." + name + ": " + expanded.error());
     vars[name] = std::move(expanded).value();
@@ -88,10 +92,11 @@ std::string plan_node(const NodeSpec& spec, const NodeSet& set, Variables vars, 
     node.argv.push_back(value.value());
   }
   if (spec.transport_args) {
-    node.argv.insert(node.argv.end(), {"--dds", node.dds, "--domain", std::to_string(set.domain), "--namespace",
-                                       set.ns});
+    node.argv.insert(node.argv.end(),
+                     {"--dds", node.dds, "--domain", std::to_string(set.domain), "--namespace", set.ns});
   }
-  node.env = {{"DTRRT_DDS", node.dds}, {"DTRRT_DOMAIN", std::to_string(set.domain)}, {"DTRRT_NAMESPACE", set.ns}};
+  node.env = {
+      {"DTRRT_DDS", node.dds}, {"DTRRT_DOMAIN", std::to_string(set.domain)}, {"DTRRT_NAMESPACE", set.ns}};
   for (const auto& [key, raw] : spec.env) {
     auto value = substitute(raw, vars);
     if (!value.ok()) return ctx + "env." + key + ": " + value.error();

@@ -23,8 +23,8 @@ struct Overrides {
 
 struct PlannedNode {
   std::string name;
-  std::filesystem::path exec_path;  // absolute, executable
-  std::vector<std::string> argv;    // argv[0] is exec_path
+  std::filesystem::path exec_path;         // absolute, executable
+  std::vector<std::string> argv;           // argv[0] is exec_path
   std::map<std::string, std::string> env;  // set on top of the launcher's environment
   std::string dds;
   std::string ready_pattern;  // empty: ready as soon as started
@@ -46,7 +46,8 @@ struct LaunchPlan {
 
 inline constexpr int kMaxDomain = 232;  // the largest id both vendors map to ports
 
-Result<LaunchPlan> make_plan(const NodeSet& set, const Overrides& overrides, const std::filesystem::path& bin_dir);
+Result<LaunchPlan> make_plan(const NodeSet& set, const Overrides& overrides,
+                             const std::filesystem::path& bin_dir);
 
 // Looks for `exec`: as is when absolute; else in bin_dir, then on PATH (bare names only), then in yaml_dir.
 Result<std::filesystem::path> find_executable(const std::string& exec, const std::filesystem::path& bin_dir,

@@ -1,7 +1,7 @@
 // dtrrt_launch: starts a node set from a YAML file and supervises it. See tools/launch/README.md.
-#include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
+#include <CLI/CLI.hpp>
 #include <iostream>
 
 #include "launch_plan.hpp"
@@ -42,15 +42,16 @@ std::vector<std::string> node_names(const NodeSet& set) {
 void print_plan(const LaunchPlan& plan) {
   for (const auto& node : plan.nodes) {
     spdlog::info("{} ({}{}{}): {}", node.name, node.dds, node.required ? ", required" : "",
-                 node.exit_with ? ", exit_with" : "", fmt::join(node.argv, " "));
+                 node.exit_with ? ", exit_with" : "", display_command(node.argv));
   }
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"Starts a node set from a YAML file, prefixes each node's output with its name, waits for the nodes "
-               "to be ready, and stops them all on Ctrl-C or when a required node dies."};
+  CLI::App app{
+      "Starts a node set from a YAML file, prefixes each node's output with its name, waits for the nodes "
+      "to be ready, and stops them all on Ctrl-C or when a required node dies."};
   Options options;
   add_options(app, options);
   CLI11_PARSE(app, argc, argv);

@@ -23,7 +23,9 @@ std::string where(const YAML::Node& node) {
   return "line " + std::to_string(mark.line + 1) + ": ";
 }
 
-[[noreturn]] void fail(const YAML::Node& node, const std::string& what) { throw SpecError(where(node) + what); }
+[[noreturn]] void fail(const YAML::Node& node, const std::string& what) {
+  throw SpecError(where(node) + what);
+}
 
 template <class T>
 T as(const YAML::Node& node, const std::string& key, const char* type_name) {
@@ -95,7 +97,8 @@ NodeSpec parse_node(const YAML::Node& node, std::vector<std::string>& warnings) 
   if (node["dds"]) spec.dds = check_vendor(node["dds"], "dds");
   if (node["env"]) spec.env = as_string_map(node["env"], "env");
   if (node["ready"]) spec.ready = as<std::string>(node["ready"], "ready", "a string (a regex)");
-  if (node["ready_timeout_s"]) spec.ready_timeout_s = non_negative(node["ready_timeout_s"], "ready_timeout_s");
+  if (node["ready_timeout_s"])
+    spec.ready_timeout_s = non_negative(node["ready_timeout_s"], "ready_timeout_s");
   if (node["after"]) spec.after = as_string_list(node["after"], "after");
   if (node["required"]) spec.required = as<bool>(node["required"], "required", "true or false");
   if (node["exit_with"]) spec.exit_with = as<bool>(node["exit_with"], "exit_with", "true or false");
@@ -103,9 +106,9 @@ NodeSpec parse_node(const YAML::Node& node, std::vector<std::string>& warnings) 
     spec.transport_args = as<bool>(node["transport_args"], "transport_args", "true or false");
   }
   if (node["stop_signal"]) spec.stop_signal = parse_stop_signal(node["stop_signal"]);
-  static const std::set<std::string> known{"name",  "exec",     "args",      "dds",
-                                           "env",   "ready",    "ready_timeout_s", "after",
-                                           "required", "exit_with", "transport_args", "stop_signal"};
+  static const std::set<std::string> known{
+      "name",     "exec",      "args",           "dds",        "env", "ready", "ready_timeout_s", "after",
+      "required", "exit_with", "transport_args", "stop_signal"};
   warn_unknown_keys(node, known, ctx, warnings);
   return spec;
 }
@@ -148,7 +151,9 @@ NodeSet parse_root(const YAML::Node& root, const std::filesystem::path& yaml_dir
 
 }  // namespace
 
-bool is_known_vendor(const std::string& dds) { return dds == "fastdds" || dds == "cyclonedds"; }
+bool is_known_vendor(const std::string& dds) {
+  return dds == "fastdds" || dds == "cyclonedds";
+}
 
 std::string find_cycle(const std::vector<NodeSpec>& nodes) {
   std::map<std::string, const NodeSpec*> by_name;

@@ -17,11 +17,20 @@ class LevelWord : public spdlog::custom_flag_formatter {
   void format(const spdlog::details::log_msg& msg, const std::tm&, spdlog::memory_buf_t& dest) override {
     std::string_view word;
     switch (msg.level) {
-      case spdlog::level::warn: word = "warning: "; break;
-      case spdlog::level::err: word = "error: "; break;
-      case spdlog::level::critical: word = "fatal: "; break;
-      case spdlog::level::debug: word = "debug: "; break;
-      default: break;
+      case spdlog::level::warn:
+        word = "warning: ";
+        break;
+      case spdlog::level::err:
+        word = "error: ";
+        break;
+      case spdlog::level::critical:
+        word = "fatal: ";
+        break;
+      case spdlog::level::debug:
+        word = "debug: ";
+        break;
+      default:
+        break;
     }
     dest.append(word.data(), word.data() + word.size());
   }
@@ -72,6 +81,31 @@ std::string make_prefix(const std::string& name, std::size_t width) {
   std::string prefix = "[" + name;
   prefix.append(width > name.size() ? width - name.size() : 0, ' ');
   return prefix + "]";
+}
+
+std::string display_command(const std::vector<std::string>& argv) {
+  std::string line;
+  for (const auto& arg : argv) {
+    if (!line.empty()) line += ' ';
+    const bool plain = !arg.empty() && arg.find_first_not_of(
+                                           "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz"
+                                           "0123456789_./=:,@%+-") == std::string::npos;
+    if (plain) {
+      line += arg;
+      continue;
+    }
+    line += '\'';
+    for (char c : arg) {
+      if (c == '\'')
+        line += "'\\''";
+      else if (c == '\n')
+        line += "\\n";
+      else
+        line += c;
+    }
+    line += '\'';
+  }
+  return line;
 }
 
 std::size_t prefix_width(const std::vector<std::string>& names) {

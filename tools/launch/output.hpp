@@ -30,6 +30,9 @@ std::string make_prefix(const std::string& name, std::size_t width);
 // Routes spdlog's default logger to stderr as "[launch  ] text" ("warning: " / "error: " before the text).
 void setup_launcher_log(std::size_t width);
 
+// argv as one line a shell would split back the same way (newlines shown as \n), for the log.
+std::string display_command(const std::vector<std::string>& argv);
+
 std::size_t prefix_width(const std::vector<std::string>& names);
 
 }  // namespace dtrrt::launch

@@ -32,7 +32,9 @@ int open_signal_fd() {
   return ::signalfd(-1, &set, SFD_CLOEXEC | SFD_NONBLOCK);
 }
 
-std::string regex_hint(const PlannedNode& spec) { return "/" + spec.ready_pattern + "/"; }
+std::string regex_hint(const PlannedNode& spec) {
+  return "/" + spec.ready_pattern + "/";
+}
 
 }  // namespace
 
@@ -100,7 +102,7 @@ void Supervisor::start(Node& node) {
   }
   node.child = child.value();
   spdlog::info("started {} (pid {}, {}): {}", node.spec->name, node.child.pid, node.spec->dds,
-               fmt::join(node.spec->argv, " "));
+               display_command(node.spec->argv));
   if (node.spec->ready_pattern.empty()) mark_ready(node, "started");
 }
 
@@ -109,7 +111,8 @@ void Supervisor::mark_ready(Node& node, const char* how) {
   node.ready = true;
   const double secs = std::chrono::duration<double>(Clock::now() - node.started_at).count();
   spdlog::info("{} ready ({}, {:.2f} s)", node.spec->name, how, secs);
-  if (!all_ready_reported_ && std::all_of(nodes_.begin(), nodes_.end(), [](const Node& n) { return n.ready; })) {
+  if (!all_ready_reported_ &&
+      std::all_of(nodes_.begin(), nodes_.end(), [](const Node& n) { return n.ready; })) {
     all_ready_reported_ = true;
     spdlog::info("all {} node(s) ready after {:.2f} s", nodes_.size(), seconds_since_start());
   }
@@ -126,8 +129,10 @@ void Supervisor::poll_once() {
   std::vector<pollfd> fds{{signal_fd_, POLLIN, 0}};
   std::vector<std::pair<Node*, bool>> owners{{nullptr, false}};
   for (auto& node : nodes_) {
-    if (node.child.out_fd >= 0) fds.push_back({node.child.out_fd, POLLIN, 0}), owners.push_back({&node, false});
-    if (node.child.err_fd >= 0) fds.push_back({node.child.err_fd, POLLIN, 0}), owners.push_back({&node, true});
+    if (node.child.out_fd >= 0)
+      fds.push_back({node.child.out_fd, POLLIN, 0}), owners.push_back({&node, false});
+    if (node.child.err_fd >= 0)
+      fds.push_back({node.child.err_fd, POLLIN, 0}), owners.push_back({&node, true});
   }
   const int n = ::poll(fds.data(), fds.size(), poll_timeout_ms());
   if (n <= 0) return;
@@ -267,7 +272,10 @@ void Supervisor::kill_all(bool verbose) {
   killed_ = true;
   for (auto& node : nodes_) {
     if (!node.started || !group_alive(node.child.pid)) continue;
-    if (verbose) spdlog::warn("{} still running: sending SIGKILL", node.spec->name);
+    if (verbose) {
+      spdlog::warn("{} still running after the grace period: sending SIGKILL to its process group",
+                   node.exited ? "processes started by " + node.spec->name : node.spec->name);
+    }
     signal_group(node.child.pid, SIGKILL);
   }
 }
@@ -288,8 +296,8 @@ int Supervisor::poll_timeout_ms() const {
     if (!node.started || node.ready || node.exited) continue;
     next = std::min(next, node.next_reminder);
     if (node.spec->ready_timeout_s > 0.0) {
-      next = std::min(next, node.started_at + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(
-                                                  node.spec->ready_timeout_s)));
+      next = std::min(next, node.started_at + std::chrono::duration_cast<Clock::duration>(
+                                                  std::chrono::duration<double>(node.spec->ready_timeout_s)));
     }
   }
   const auto ms = std::chrono::duration_cast<std::chrono::milliseconds>(next - Clock::now()).count();

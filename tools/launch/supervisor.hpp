@@ -1,6 +1,6 @@
 #pragma once
-// Runs a launch plan: starts nodes in dependency order once their dependencies are ready, relays their output,
-// and stops them all when asked to, when a required node dies, or when an exit_with node exits.
+// Runs a launch plan: starts nodes in dependency order once their dependencies are ready, relays their
+// output, and stops them all when asked to, when a required node dies, or when an exit_with node exits.
 #include <chrono>
 #include <string>
 #include <vector>

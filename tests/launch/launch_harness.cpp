@@ -1,0 +1,169 @@
+#include "launch_harness.hpp"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+namespace dtrrt::launch::testing {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+// Fields of /proc/<pid>/stat after the command name: state, then ppid.
+bool read_stat(pid_t pid, char& state, pid_t& ppid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto close = text.rfind(')');
+  if (close == std::string::npos) return false;
+  std::istringstream rest(text.substr(close + 1));
+  return static_cast<bool>(rest >> state >> ppid);
+}
+
+void reap_all() {
+  while (::waitpid(-1, nullptr, WNOHANG) > 0) {
+  }
+}
+
+}  // namespace
+
+bool process_running(pid_t pid) {
+  char state = 0;
+  pid_t ppid = 0;
+  return read_stat(pid, state, ppid) && state != 'Z' && state != 'X';
+}
+
+bool wait_gone(const std::vector<pid_t>& pids, std::chrono::milliseconds timeout) {
+  const auto deadline = Clock::now() + timeout;
+  while (true) {
+    reap_all();  // orphans are ours to reap
+    bool any = false;
+    for (pid_t pid : pids) any = any || process_running(pid);
+    if (!any) return true;
+    if (Clock::now() >= deadline) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+}
+
+void LaunchTest::SetUp() {
+  ASSERT_EQ(::prctl(PR_SET_CHILD_SUBREAPER, 1), 0);
+  std::string templ = (fs::temp_directory_path() / "dtrrt_launch_test_XXXXXX").string();
+  ASSERT_NE(::mkdtemp(templ.data()), nullptr);
+  dir_ = templ;
+}
+
+void LaunchTest::TearDown() {
+  if (launcher_ > 0) {
+    ::kill(launcher_, SIGKILL);
+    ::waitpid(launcher_, nullptr, 0);
+  }
+  // Whatever the test left behind: the launcher's orphans are our children now.
+  for (int round = 0; round < 20; ++round) {
+    const auto children = live_children();
+    if (children.empty()) break;
+    for (pid_t pid : children) {
+      ::kill(-pid, SIGKILL);
+      ::kill(pid, SIGKILL);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    reap_all();
+  }
+  if (HasFailure()) std::cerr << "---- launcher output ----\n" << output() << "-------------------------\n";
+  std::error_code ec;
+  fs::remove_all(dir_, ec);
+}
+
+fs::path LaunchTest::write_file(const std::string& name, const std::string& text, bool executable) {
+  const fs::path path = dir_ / name;
+  std::ofstream(path) << text;
+  if (executable)
+    fs::permissions(path, fs::perms::owner_all | fs::perms::group_read | fs::perms::others_read);
+  return path;
+}
+
+void LaunchTest::start(const std::vector<std::string>& args) {
+  std::vector<std::string> all{DTRRT_LAUNCH_EXE};
+  all.insert(all.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (auto& a : all) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const std::string out = (dir_ / "launcher.out").string();
+  launcher_ = ::fork();
+  ASSERT_GE(launcher_, 0);
+  if (launcher_ == 0) {
+    ::setpgid(0, 0);
+    const int fd = ::open(out.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+    ::dup2(fd, STDOUT_FILENO);
+    ::dup2(fd, STDERR_FILENO);
+    ::execv(argv[0], argv.data());
+    ::_exit(127);
+  }
+}
+
+int LaunchTest::wait(std::chrono::milliseconds timeout) {
+  const auto deadline = Clock::now() + timeout;
+  int status = 0;
+  while (launcher_ > 0) {
+    const pid_t pid = ::waitpid(launcher_, &status, WNOHANG);
+    if (pid == launcher_) break;
+    if (Clock::now() >= deadline) {
+      ADD_FAILURE() << "launcher did not exit within " << timeout.count() << " ms";
+      return -1;  // TearDown kills it
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  launcher_ = -1;
+  if (WIFEXITED(status)) return WEXITSTATUS(status);
+  return 128 + WTERMSIG(status);
+}
+
+bool LaunchTest::wait_for_output(const std::string& text, std::chrono::milliseconds timeout) {
+  const auto deadline = Clock::now() + timeout;
+  while (Clock::now() < deadline) {
+    if (output().find(text) != std::string::npos) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return false;
+}
+
+std::string LaunchTest::output() const {
+  std::ifstream in(dir_ / "launcher.out");
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+std::vector<std::string> LaunchTest::output_lines() const {
+  std::vector<std::string> lines;
+  std::istringstream in(output());
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+std::vector<pid_t> LaunchTest::read_pids(const std::string& name) const {
+  std::vector<pid_t> pids;
+  std::ifstream in(dir_ / name);
+  for (pid_t pid; in >> pid;) pids.push_back(pid);
+  return pids;
+}
+
+std::vector<pid_t> LaunchTest::live_children() const {
+  std::vector<pid_t> children;
+  for (const auto& entry : fs::directory_iterator("/proc")) {
+    const std::string name = entry.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    char state = 0;
+    pid_t ppid = 0;
+    const auto pid = static_cast<pid_t>(std::stoi(name));
+    if (read_stat(pid, state, ppid) && ppid == ::getpid() && state != 'Z' && pid != launcher_) {
+      children.push_back(pid);
+    }
+  }
+  return children;
+}
+
+}  // namespace dtrrt::launch::testing

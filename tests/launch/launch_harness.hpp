@@ -1,0 +1,51 @@
+#pragma once
+// Runs dtrrt_launch as a real process in a scratch directory and cleans up after it whatever happens:
+// the test process is a child subreaper, so every process the launcher leaves behind becomes its child and
+// is found, killed and reaped in TearDown.
+#include <gtest/gtest.h>
+#include <sys/types.h>
+
+#include <chrono>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace dtrrt::launch::testing {
+
+class LaunchTest : public ::testing::Test {
+ protected:
+  void SetUp() override;
+  void TearDown() override;
+
+  // Writes a file into the scratch directory (mode 0755 when executable) and returns its path.
+  std::filesystem::path write_file(const std::string& name, const std::string& text, bool executable = false);
+
+  // Starts the launcher in its own process group, stdout and stderr both appended to one file.
+  void start(const std::vector<std::string>& args);
+  // Waits for the launcher to exit; on timeout kills it, records a failure and returns -1.
+  int wait(std::chrono::milliseconds timeout = std::chrono::seconds(15));
+  int run(const std::vector<std::string>& args) {
+    start(args);
+    return wait();
+  }
+  // Waits until the output contains `text`; false on timeout or when the launcher exited without it.
+  bool wait_for_output(const std::string& text, std::chrono::milliseconds timeout = std::chrono::seconds(10));
+  std::string output() const;
+  std::vector<std::string> output_lines() const;
+
+  // Pids that nodes wrote into a file in the scratch directory, one a line.
+  std::vector<pid_t> read_pids(const std::string& name) const;
+  // Processes, other than zombies, whose parent is this test process (orphans end up here).
+  std::vector<pid_t> live_children() const;
+
+  std::filesystem::path dir_;
+  pid_t launcher_ = -1;
+};
+
+// True when the process exists and is not a zombie.
+bool process_running(pid_t pid);
+
+// Waits until none of the pids runs; true when they are all gone in time.
+bool wait_gone(const std::vector<pid_t>& pids, std::chrono::milliseconds timeout = std::chrono::seconds(3));
+
+}  // namespace dtrrt::launch::testing
