@@ -1,0 +1,45 @@
+// Registers the transport flags on a CLI11 app, with environment-variable fallbacks:
+//   --dds fastdds|cyclonedds (DTRRT_DDS), --domain N (DTRRT_DOMAIN), --namespace NS (DTRRT_NAMESPACE),
+//   --dds-interface NAME|IPv4 (DTRRT_DDS_INTERFACE, repeatable), --dds-peer IPv4 (DTRRT_DDS_PEER,
+//   repeatable),
+//   --dds-shm (DTRRT_DDS_SHM).
+// Flags win over the environment; the environment wins over the defaults already in `options`.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <map>
+#include <string>
+
+#include "dtrrt/transport/options.hpp"
+
+namespace dtrrt::transport {
+
+inline void addTransportOptions(CLI::App& app, TransportOptions& options) {
+  static const std::map<std::string, Vendor> kVendors{{"fastdds", Vendor::kFastDds},
+                                                      {"cyclonedds", Vendor::kCycloneDds}};
+  app.add_option("--dds", options.vendor, "DDS implementation: fastdds or cyclonedds")
+      ->envname("DTRRT_DDS")
+      ->transform(CLI::CheckedTransformer(kVendors, CLI::ignore_case))
+      ->group("Transport");
+  app.add_option("--domain", options.domain, "DDS domain id")
+      ->envname("DTRRT_DOMAIN")
+      ->check(CLI::Range(0, 232))
+      ->group("Transport");
+  app.add_option("--namespace", options.ns, "Topic namespace: topics are rt/<namespace>/<name>")
+      ->envname("DTRRT_NAMESPACE")
+      ->group("Transport");
+  app.add_option("--dds-interface", options.interfaces,
+                 "Also use this network interface (name or IPv4 address); default is loopback only")
+      ->envname("DTRRT_DDS_INTERFACE")
+      ->delimiter(',')
+      ->group("Transport");
+  app.add_option("--dds-peer", options.peers, "Unicast discovery peer (IPv4 address)")
+      ->envname("DTRRT_DDS_PEER")
+      ->delimiter(',')
+      ->group("Transport");
+  app.add_flag("--dds-shm", options.shared_memory, "Fast DDS: add shared memory between local processes")
+      ->envname("DTRRT_DDS_SHM")
+      ->group("Transport");
+}
+
+}  // namespace dtrrt::transport

@@ -1,0 +1,36 @@
+// Which DDS, which domain, which namespace, which network. Loopback only unless told otherwise.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "dtrrt/transport/result.hpp"
+
+namespace dtrrt::transport {
+
+enum class Vendor { kFastDds, kCycloneDds };
+
+std::string_view toString(Vendor vendor);                  // "fastdds" / "cyclonedds"
+std::optional<Vendor> parseVendor(std::string_view text);  // accepts "fastdds", "cyclonedds"
+
+struct TransportOptions {
+  Vendor vendor = Vendor::kFastDds;
+  int domain = 0;  // DDS domain id, 0..232
+  std::string ns;  // topic namespace: "" gives rt/<name>, "robot1" gives rt/robot1/<name>
+  // Network opt-in. Empty means loopback only. Entries are interface names ("eth0") or IPv4 addresses;
+  // loopback stays enabled as well.
+  std::vector<std::string> interfaces;
+  std::vector<std::string> peers;  // unicast discovery peers (IPv4 addresses), added to multicast discovery
+  bool shared_memory = false;      // Fast DDS only: add the shared-memory transport between local processes
+  std::string participant_name = "dtrrt";
+};
+
+// Checks ranges and names; the message names the bad field.
+Status validate(const TransportOptions& options);
+
+// "rt/<ns>/<name>" with the namespace's leading and trailing slashes trimmed; an error names what is wrong.
+Result<std::string> topicName(std::string_view ns, std::string_view name);
+
+}  // namespace dtrrt::transport

@@ -1,0 +1,144 @@
+// One Participant per process; typed publishers and subscribers on it. The vendor is picked at run time from
+// TransportOptions; application code only sees the types in messages.hpp.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <utility>
+
+#include "dtrrt/transport/events.hpp"
+#include "dtrrt/transport/message_fields.hpp"
+#include "dtrrt/transport/options.hpp"
+#include "dtrrt/transport/qos.hpp"
+#include "dtrrt/transport/result.hpp"
+
+namespace dtrrt::transport {
+
+namespace detail {
+
+struct EndpointSpec {
+  msgs::MessageType type;
+  std::string topic;  // full DDS topic name, rt/...
+  QosSettings qos;
+};
+
+class WriterBase {
+ public:
+  virtual ~WriterBase() = default;
+  virtual Status write(const void* msg) = 0;  // msg points at the app type named in the spec
+  virtual int matchedCount() const = 0;
+};
+
+class ReaderBase {
+ public:
+  virtual ~ReaderBase() = default;
+  virtual int matchedCount() const = 0;
+};
+
+using SampleCallback = std::function<void(const void* msg)>;
+
+// A vendor backend. Endpoints keep a shared_ptr to it, so it outlives them whatever the destruction order.
+class Backend {
+ public:
+  virtual ~Backend() = default;
+  virtual Result<std::unique_ptr<WriterBase>> makeWriter(const EndpointSpec& spec, WriterEvents events) = 0;
+  virtual Result<std::unique_ptr<ReaderBase>> makeReader(const EndpointSpec& spec, SampleCallback on_sample,
+                                                         ReaderEvents events) = 0;
+};
+
+}  // namespace detail
+
+template <msgs::Message T>
+class Publisher {
+ public:
+  Publisher(std::shared_ptr<detail::Backend> backend, std::unique_ptr<detail::WriterBase> writer,
+            std::string topic)
+      : backend_(std::move(backend)), writer_(std::move(writer)), topic_(std::move(topic)) {}
+
+  // Refuses (with a message naming the field and its bound) a message that does not fit the IDL bounds.
+  Status publish(const T& msg) { return writer_->write(&msg); }
+  int matchedCount() const { return writer_->matchedCount(); }
+  const std::string& topic() const { return topic_; }
+
+ private:
+  std::shared_ptr<detail::Backend> backend_;
+  std::unique_ptr<detail::WriterBase> writer_;
+  std::string topic_;
+};
+
+template <msgs::Message T>
+class Subscriber {
+ public:
+  Subscriber(std::shared_ptr<detail::Backend> backend, std::unique_ptr<detail::ReaderBase> reader,
+             std::string topic)
+      : backend_(std::move(backend)), reader_(std::move(reader)), topic_(std::move(topic)) {}
+
+  int matchedCount() const { return reader_->matchedCount(); }
+  const std::string& topic() const { return topic_; }
+
+ private:
+  std::shared_ptr<detail::Backend> backend_;
+  std::unique_ptr<detail::ReaderBase> reader_;
+  std::string topic_;
+};
+
+class Participant {
+ public:
+  // Fails with a readable message (bad options, DDS refused to start), never crashes.
+  static Result<std::unique_ptr<Participant>> create(const TransportOptions& options);
+
+  const TransportOptions& options() const { return options_; }
+  // rt/<namespace>/<name>
+  Result<std::string> topicName(std::string_view name) const {
+    return transport::topicName(options_.ns, name);
+  }
+
+  template <msgs::Message T>
+  Result<std::unique_ptr<Publisher<T>>> createPublisher(std::string_view name, const QosSettings& qos,
+                                                        WriterEvents events = {}) {
+    auto spec = makeSpec(msgs::MessageTraits<T>::kType, name, qos);
+    if (!spec) return Error{spec.message()};
+    auto writer = backend_->makeWriter(spec.value(), std::move(events));
+    if (!writer) return Error{writer.message()};
+    return std::make_unique<Publisher<T>>(backend_, std::move(writer.value()), spec.value().topic);
+  }
+  template <msgs::Message T>
+  Result<std::unique_ptr<Publisher<T>>> createPublisher(std::string_view name, QosProfile profile,
+                                                        WriterEvents events = {}) {
+    return createPublisher<T>(name, qos(profile), std::move(events));
+  }
+
+  // on_sample runs on a DDS thread, once per received sample.
+  template <msgs::Message T>
+  Result<std::unique_ptr<Subscriber<T>>> createSubscriber(std::string_view name, const QosSettings& qos,
+                                                          std::function<void(const T&)> on_sample,
+                                                          ReaderEvents events = {}) {
+    auto spec = makeSpec(msgs::MessageTraits<T>::kType, name, qos);
+    if (!spec) return Error{spec.message()};
+    detail::SampleCallback erased = [cb = std::move(on_sample)](const void* msg) {
+      if (cb) cb(*static_cast<const T*>(msg));
+    };
+    auto reader = backend_->makeReader(spec.value(), std::move(erased), std::move(events));
+    if (!reader) return Error{reader.message()};
+    return std::make_unique<Subscriber<T>>(backend_, std::move(reader.value()), spec.value().topic);
+  }
+  template <msgs::Message T>
+  Result<std::unique_ptr<Subscriber<T>>> createSubscriber(std::string_view name, QosProfile profile,
+                                                          std::function<void(const T&)> on_sample,
+                                                          ReaderEvents events = {}) {
+    return createSubscriber<T>(name, qos(profile), std::move(on_sample), std::move(events));
+  }
+
+ private:
+  Participant(TransportOptions options, std::shared_ptr<detail::Backend> backend)
+      : options_(std::move(options)), backend_(std::move(backend)) {}
+  Result<detail::EndpointSpec> makeSpec(msgs::MessageType type, std::string_view name,
+                                        const QosSettings& qos) const;
+
+  TransportOptions options_;
+  std::shared_ptr<detail::Backend> backend_;
+};
+
+}  // namespace dtrrt::transport

@@ -1,0 +1,13 @@
+// Factories of the two vendor backends; each lives in its own library with its own generated code.
+#pragma once
+
+#include <memory>
+
+#include "dtrrt/transport/participant.hpp"
+
+namespace dtrrt::transport::detail {
+
+Result<std::shared_ptr<Backend>> makeFastDdsBackend(const TransportOptions& options);
+Result<std::shared_ptr<Backend>> makeCycloneDdsBackend(const TransportOptions& options);
+
+}  // namespace dtrrt::transport::detail

@@ -1,0 +1,283 @@
+// Cyclone DDS backend: the C API from C++, a loopback-only domain config unless options say otherwise.
+#include <arpa/inet.h>
+#include <dds/dds.h>
+#include <spdlog/spdlog.h>
+
+#include <mutex>
+
+#include "../backends.hpp"
+#include "../bounds.hpp"
+#include "convert.hpp"
+
+namespace dtrrt::transport::cyclone {
+namespace {
+
+using detail::EndpointSpec;
+
+std::string err(const char* what, dds_return_t rc) {
+  return std::string(what) + ": " + dds_strretcode(rc);
+}
+
+bool isIpv4(const std::string& s) {
+  in_addr a{};
+  return inet_pton(AF_INET, s.c_str(), &a) == 1;
+}
+
+std::string domainConfig(const TransportOptions& o) {
+  std::string x = "<General><Interfaces><NetworkInterface name=\"lo\" multicast=\"true\"/>";
+  for (const auto& i : o.interfaces) {
+    x += isIpv4(i) ? "<NetworkInterface address=\"" + i + "\"/>" : "<NetworkInterface name=\"" + i + "\"/>";
+  }
+  x += "</Interfaces></General>";
+  if (!o.peers.empty()) {
+    x += "<Discovery><ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>20</"
+         "MaxAutoParticipantIndex>"
+         "<Peers>";
+    for (const auto& p : o.peers) x += "<Peer address=\"" + p + "\"/>";
+    x += "</Peers></Discovery>";
+  }
+  // Large samples (maps) arrive in bursts of fragments; a bigger socket buffer avoids loss and repair.
+  x += "<Internal><SocketReceiveBufferSize min=\"default\" max=\"4MB\"/></Internal>";
+  return x;
+}
+
+dds_qos_t* makeQos(const QosSettings& q, bool writer) {
+  dds_qos_t* qos = dds_create_qos();
+  dds_qset_reliability(
+      qos, q.reliability == Reliability::kReliable ? DDS_RELIABILITY_RELIABLE : DDS_RELIABILITY_BEST_EFFORT,
+      DDS_SECS(1));
+  dds_qset_durability(qos, q.durability == Durability::kTransientLocal ? DDS_DURABILITY_TRANSIENT_LOCAL
+                                                                       : DDS_DURABILITY_VOLATILE);
+  dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, q.depth);
+  if (q.deadline) dds_qset_deadline(qos, q.deadline->count());
+  dds_qset_liveliness(qos, DDS_LIVELINESS_AUTOMATIC, q.liveliness_lease.count());
+  (void)writer;
+  return qos;
+}
+
+MatchedStatus matched(int32_t current, int32_t change, uint32_t total) {
+  return {current, change, static_cast<int>(total)};
+}
+
+template <msgs::Message A>
+class Writer final : public detail::WriterBase {
+ public:
+  Writer(std::string topic, WriterEvents events) : topic_(std::move(topic)), events_(std::move(events)) {}
+  ~Writer() override {
+    if (writer_ > 0) dds_delete(writer_);
+  }
+
+  Status open(dds_entity_t participant, dds_entity_t topic, const QosSettings& q) {
+    dds_listener_t* l = dds_create_listener(this);
+    dds_lset_publication_matched(l, [](dds_entity_t, const dds_publication_matched_status_t s, void* arg) {
+      auto* self = static_cast<Writer*>(arg);
+      if (self->events_.on_matched)
+        self->events_.on_matched(matched(s.current_count, s.current_count_change, s.total_count));
+    });
+    dds_lset_offered_deadline_missed(
+        l, [](dds_entity_t, const dds_offered_deadline_missed_status_t s, void* arg) {
+          auto* self = static_cast<Writer*>(arg);
+          if (self->events_.on_deadline_missed)
+            self->events_.on_deadline_missed({static_cast<int>(s.total_count), s.total_count_change});
+        });
+    dds_lset_liveliness_lost(l, [](dds_entity_t, const dds_liveliness_lost_status_t s, void* arg) {
+      auto* self = static_cast<Writer*>(arg);
+      if (self->events_.on_liveliness_lost) self->events_.on_liveliness_lost(static_cast<int>(s.total_count));
+    });
+    dds_lset_offered_incompatible_qos(
+        l, [](dds_entity_t, const dds_offered_incompatible_qos_status_t s, void* arg) {
+          spdlog::warn("transport: writer on {} found a reader with incompatible QoS (policy id {})",
+                       static_cast<Writer*>(arg)->topic_, s.last_policy_id);
+        });
+    dds_qos_t* qos = makeQos(q, true);
+    writer_ = dds_create_writer(participant, topic, qos, l);
+    dds_delete_qos(qos);
+    dds_delete_listener(l);
+    if (writer_ < 0) return Error{err(("creating the writer on " + topic_).c_str(), writer_)};
+    return Status::ok();
+  }
+
+  Status write(const void* msg) override {
+    const auto& app = *static_cast<const A*>(msg);
+    if (auto e = detail::checkBounds(app); !e.empty()) return Error{e + "; not published on " + topic_};
+    typename CType<A>::type sample{};
+    Arena arena;
+    toC(app, sample, arena);
+    const dds_return_t rc = dds_write(writer_, &sample);
+    if (rc != DDS_RETCODE_OK) return Error{err(("write on " + topic_).c_str(), rc)};
+    return Status::ok();
+  }
+
+  int matchedCount() const override {
+    dds_publication_matched_status_t s{};
+    return dds_get_publication_matched_status(writer_, &s) == DDS_RETCODE_OK ? s.current_count : 0;
+  }
+
+ private:
+  std::string topic_;
+  WriterEvents events_;
+  dds_entity_t writer_ = 0;
+};
+
+template <msgs::Message A>
+class Reader final : public detail::ReaderBase {
+ public:
+  Reader(std::string topic, detail::SampleCallback cb, ReaderEvents events)
+      : topic_(std::move(topic)), on_sample_(std::move(cb)), events_(std::move(events)) {}
+  ~Reader() override {
+    if (reader_ > 0) dds_delete(reader_);  // waits for a running listener callback
+  }
+
+  Status open(dds_entity_t participant, dds_entity_t topic, const QosSettings& q) {
+    dds_listener_t* l = dds_create_listener(this);
+    dds_lset_data_available(l, [](dds_entity_t rd, void* arg) { static_cast<Reader*>(arg)->takeAll(rd); });
+    dds_lset_subscription_matched(l, [](dds_entity_t, const dds_subscription_matched_status_t s, void* arg) {
+      auto* self = static_cast<Reader*>(arg);
+      if (self->events_.on_matched)
+        self->events_.on_matched(matched(s.current_count, s.current_count_change, s.total_count));
+    });
+    dds_lset_requested_deadline_missed(
+        l, [](dds_entity_t, const dds_requested_deadline_missed_status_t s, void* arg) {
+          auto* self = static_cast<Reader*>(arg);
+          if (self->events_.on_deadline_missed)
+            self->events_.on_deadline_missed({static_cast<int>(s.total_count), s.total_count_change});
+        });
+    dds_lset_liveliness_changed(l, [](dds_entity_t, const dds_liveliness_changed_status_t s, void* arg) {
+      auto* self = static_cast<Reader*>(arg);
+      if (self->events_.on_liveliness_changed)
+        self->events_.on_liveliness_changed({static_cast<int>(s.alive_count),
+                                             static_cast<int>(s.not_alive_count), s.alive_count_change,
+                                             s.not_alive_count_change});
+    });
+    dds_lset_requested_incompatible_qos(
+        l, [](dds_entity_t, const dds_requested_incompatible_qos_status_t s, void* arg) {
+          spdlog::warn("transport: reader on {} found a writer with incompatible QoS (policy id {})",
+                       static_cast<Reader*>(arg)->topic_, s.last_policy_id);
+        });
+    dds_qos_t* qos = makeQos(q, false);
+    reader_ = dds_create_reader(participant, topic, qos, l);
+    dds_delete_qos(qos);
+    dds_delete_listener(l);
+    if (reader_ < 0) return Error{err(("creating the reader on " + topic_).c_str(), reader_)};
+    return Status::ok();
+  }
+
+  int matchedCount() const override {
+    dds_subscription_matched_status_t s{};
+    return dds_get_subscription_matched_status(reader_, &s) == DDS_RETCODE_OK ? s.current_count : 0;
+  }
+
+ private:
+  void takeAll(dds_entity_t rd) {
+    constexpr int kBatch = 8;
+    void* samples[kBatch] = {};
+    dds_sample_info_t infos[kBatch];
+    for (;;) {
+      const dds_return_t n = dds_take(rd, samples, infos, kBatch, kBatch);  // loaned samples
+      if (n <= 0) return;
+      for (int i = 0; i < n; ++i) {
+        if (!infos[i].valid_data) continue;
+        A app;
+        fromC(*static_cast<const typename CType<A>::type*>(samples[i]), app);
+        try {
+          on_sample_(&app);
+        } catch (const std::exception& e) {
+          spdlog::error("transport: sample callback on {} threw: {}", topic_, e.what());
+        }
+      }
+      dds_return_loan(rd, samples, n);
+    }
+  }
+
+  std::string topic_;
+  detail::SampleCallback on_sample_;
+  ReaderEvents events_;
+  dds_entity_t reader_ = 0;
+};
+
+class CycloneBackend final : public detail::Backend {
+ public:
+  ~CycloneBackend() override {
+    if (participant_ > 0) dds_delete(participant_);
+    if (domain_ > 0) dds_delete(domain_);
+  }
+
+  Status open(const TransportOptions& o) {
+    const std::string config = domainConfig(o);
+    domain_ = dds_create_domain(static_cast<dds_domainid_t>(o.domain), config.c_str());
+    if (domain_ < 0) return Error{err(("creating the domain (config " + config + ")").c_str(), domain_)};
+    participant_ = dds_create_participant(static_cast<dds_domainid_t>(o.domain), nullptr, nullptr);
+    if (participant_ < 0) return Error{err("creating the participant", participant_)};
+    return Status::ok();
+  }
+
+  Result<std::unique_ptr<detail::WriterBase>> makeWriter(const EndpointSpec& spec,
+                                                         WriterEvents events) override {
+    switch (spec.type) {
+#define DTRRT_CASE_(pkg, T)          \
+  case msgs::MessageType::pkg##_##T: \
+    return makeWriterT<msgs::pkg::T>(spec, std::move(events));
+      DTRRT_MESSAGE_TYPES(DTRRT_CASE_)
+#undef DTRRT_CASE_
+    }
+    return Error{"unknown message type"};
+  }
+
+  Result<std::unique_ptr<detail::ReaderBase>> makeReader(const EndpointSpec& spec, detail::SampleCallback cb,
+                                                         ReaderEvents events) override {
+    switch (spec.type) {
+#define DTRRT_CASE_(pkg, T)          \
+  case msgs::MessageType::pkg##_##T: \
+    return makeReaderT<msgs::pkg::T>(spec, std::move(cb), std::move(events));
+      DTRRT_MESSAGE_TYPES(DTRRT_CASE_)
+#undef DTRRT_CASE_
+    }
+    return Error{"unknown message type"};
+  }
+
+ private:
+  template <class A>
+  Result<dds_entity_t> topicFor(const std::string& name) {
+    std::lock_guard lock(mutex_);
+    const dds_entity_t t =
+        dds_create_topic(participant_, CType<A>::descriptor(), name.c_str(), nullptr, nullptr);
+    if (t < 0) return Error{err(("creating topic " + name).c_str(), t)};
+    return t;
+  }
+
+  template <class A>
+  Result<std::unique_ptr<detail::WriterBase>> makeWriterT(const EndpointSpec& spec, WriterEvents events) {
+    auto topic = topicFor<A>(spec.topic);
+    if (!topic) return Error{topic.message()};
+    auto w = std::make_unique<Writer<A>>(spec.topic, std::move(events));
+    if (auto s = w->open(participant_, topic.value(), spec.qos); !s) return Error{s.message()};
+    return std::unique_ptr<detail::WriterBase>(std::move(w));
+  }
+
+  template <class A>
+  Result<std::unique_ptr<detail::ReaderBase>> makeReaderT(const EndpointSpec& spec, detail::SampleCallback cb,
+                                                          ReaderEvents events) {
+    auto topic = topicFor<A>(spec.topic);
+    if (!topic) return Error{topic.message()};
+    auto r = std::make_unique<Reader<A>>(spec.topic, std::move(cb), std::move(events));
+    if (auto s = r->open(participant_, topic.value(), spec.qos); !s) return Error{s.message()};
+    return std::unique_ptr<detail::ReaderBase>(std::move(r));
+  }
+
+  std::mutex mutex_;
+  dds_entity_t domain_ = 0;
+  dds_entity_t participant_ = 0;
+};
+
+}  // namespace
+}  // namespace dtrrt::transport::cyclone
+
+namespace dtrrt::transport::detail {
+
+Result<std::shared_ptr<Backend>> makeCycloneDdsBackend(const TransportOptions& options) {
+  auto backend = std::make_shared<cyclone::CycloneBackend>();
+  if (auto s = backend->open(options); !s) return Error{s.message()};
+  return std::shared_ptr<Backend>(std::move(backend));
+}
+
+}  // namespace dtrrt::transport::detail

@@ -1,0 +1,292 @@
+// Fast DDS backend: UDPv4 on loopback only (plus opted-in interfaces), optional shared memory, short
+// heartbeat.
+#include <spdlog/spdlog.h>
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+#include <map>
+#include <mutex>
+#include <set>
+
+#include "../backends.hpp"
+#include "../bounds.hpp"
+#include "convert.hpp"
+#include "participant_qos.hpp"
+
+namespace dtrrt::transport::fast {
+namespace {
+
+namespace fdds = eprosima::fastdds::dds;
+using detail::EndpointSpec;
+using RC = eprosima::fastrtps::types::ReturnCode_t;
+
+MatchedStatus matched(int32_t current, int32_t change, int32_t total) {
+  return {current, change, total};
+}
+
+template <class Q>
+void applyCommon(Q& q, const QosSettings& s) {
+  q.reliability().kind = s.reliability == Reliability::kReliable ? fdds::RELIABLE_RELIABILITY_QOS
+                                                                 : fdds::BEST_EFFORT_RELIABILITY_QOS;
+  q.durability().kind = s.durability == Durability::kTransientLocal ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS
+                                                                    : fdds::VOLATILE_DURABILITY_QOS;
+  q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+  q.history().depth = s.depth;
+  q.resource_limits().max_samples_per_instance = s.depth;
+  q.resource_limits().max_samples = s.depth;
+  q.resource_limits().allocated_samples = s.depth;
+  if (s.deadline) q.deadline().period = toDuration(*s.deadline);
+  q.liveliness().kind = fdds::AUTOMATIC_LIVELINESS_QOS;
+  q.liveliness().lease_duration = toDuration(s.liveliness_lease);
+  // Payloads are allocated at their real size: a 16 Mi-cell bound must not be preallocated per sample.
+  q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_REUSABLE_MEMORY_MODE;
+  q.data_sharing().off();
+}
+
+template <msgs::Message A>
+class Writer final : public detail::WriterBase, public fdds::DataWriterListener {
+ public:
+  Writer(std::string topic, WriterEvents events) : topic_(std::move(topic)), events_(std::move(events)) {}
+  ~Writer() override {
+    if (writer_ != nullptr) {
+      writer_->set_listener(nullptr);
+      publisher_->delete_datawriter(writer_);
+    }
+  }
+
+  Status open(fdds::Publisher* publisher, fdds::Topic* topic, const QosSettings& s) {
+    publisher_ = publisher;
+    fdds::DataWriterQos q = fdds::DATAWRITER_QOS_DEFAULT;
+    applyCommon(q, s);
+    q.liveliness().announcement_period = toDuration(s.liveliness_lease / 3);
+    // The default 3 s heartbeat makes late joiners and loss repair wait up to 3 s.
+    q.reliable_writer_qos().times.heartbeatPeriod = toDuration(std::chrono::milliseconds(100));
+    q.reliable_writer_qos().times.nackResponseDelay = toDuration(std::chrono::milliseconds(1));
+    writer_ = publisher->create_datawriter(topic, q, this, fdds::StatusMask::all());
+    if (writer_ == nullptr) return Error{"creating the writer on " + topic_ + " failed (see Fast DDS log)"};
+    return Status::ok();
+  }
+
+  Status write(const void* msg) override {
+    const auto& app = *static_cast<const A*>(msg);
+    if (auto e = detail::checkBounds(app); !e.empty()) return Error{e + "; not published on " + topic_};
+    typename FType<A>::type sample;
+    toF(app, sample);
+    try {
+      const RC rc = writer_->write(&sample, fdds::HANDLE_NIL);
+      if (rc != RC::RETCODE_OK)
+        return Error{"write on " + topic_ + " failed, Fast DDS code " + std::to_string(rc())};
+    } catch (const std::exception& e) {
+      return Error{"write on " + topic_ + " failed: " + e.what()};
+    }
+    return Status::ok();
+  }
+
+  int matchedCount() const override {
+    fdds::PublicationMatchedStatus st;
+    return writer_->get_publication_matched_status(st) == RC::RETCODE_OK ? st.current_count : 0;
+  }
+
+  void on_publication_matched(fdds::DataWriter*, const fdds::PublicationMatchedStatus& s) override {
+    if (events_.on_matched)
+      events_.on_matched(matched(s.current_count, s.current_count_change, s.total_count));
+  }
+  void on_offered_deadline_missed(fdds::DataWriter*, const fdds::OfferedDeadlineMissedStatus& s) override {
+    if (events_.on_deadline_missed)
+      events_.on_deadline_missed({static_cast<int>(s.total_count), static_cast<int>(s.total_count_change)});
+  }
+  void on_liveliness_lost(fdds::DataWriter*, const fdds::LivelinessLostStatus& s) override {
+    if (events_.on_liveliness_lost) events_.on_liveliness_lost(s.total_count);
+  }
+  void on_offered_incompatible_qos(fdds::DataWriter*, const fdds::OfferedIncompatibleQosStatus& s) override {
+    spdlog::warn("transport: writer on {} found a reader with incompatible QoS (policy id {})", topic_,
+                 s.last_policy_id);
+  }
+
+ private:
+  std::string topic_;
+  WriterEvents events_;
+  fdds::Publisher* publisher_ = nullptr;
+  fdds::DataWriter* writer_ = nullptr;
+};
+
+template <msgs::Message A>
+class Reader final : public detail::ReaderBase, public fdds::DataReaderListener {
+ public:
+  Reader(std::string topic, detail::SampleCallback cb, ReaderEvents events)
+      : topic_(std::move(topic)), on_sample_(std::move(cb)), events_(std::move(events)) {}
+  ~Reader() override {
+    if (reader_ != nullptr) {
+      reader_->set_listener(nullptr);
+      subscriber_->delete_datareader(reader_);
+    }
+  }
+
+  Status open(fdds::Subscriber* subscriber, fdds::Topic* topic, const QosSettings& s) {
+    subscriber_ = subscriber;
+    fdds::DataReaderQos q = fdds::DATAREADER_QOS_DEFAULT;
+    applyCommon(q, s);
+    q.reliable_reader_qos().times.heartbeatResponseDelay = toDuration(std::chrono::milliseconds(1));
+    reader_ = subscriber->create_datareader(topic, q, this, fdds::StatusMask::all());
+    if (reader_ == nullptr) return Error{"creating the reader on " + topic_ + " failed (see Fast DDS log)"};
+    return Status::ok();
+  }
+
+  int matchedCount() const override {
+    fdds::SubscriptionMatchedStatus st;
+    return reader_->get_subscription_matched_status(st) == RC::RETCODE_OK ? st.current_count : 0;
+  }
+
+  void on_data_available(fdds::DataReader* reader) override {
+    fdds::SampleInfo info;
+    while (reader->take_next_sample(&sample_, &info) == RC::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      A app;
+      fromF(sample_, app);
+      try {
+        on_sample_(&app);
+      } catch (const std::exception& e) {
+        spdlog::error("transport: sample callback on {} threw: {}", topic_, e.what());
+      }
+    }
+  }
+  void on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& s) override {
+    if (events_.on_matched)
+      events_.on_matched(matched(s.current_count, s.current_count_change, s.total_count));
+  }
+  void on_requested_deadline_missed(fdds::DataReader*,
+                                    const fdds::RequestedDeadlineMissedStatus& s) override {
+    if (events_.on_deadline_missed)
+      events_.on_deadline_missed({static_cast<int>(s.total_count), static_cast<int>(s.total_count_change)});
+  }
+  void on_liveliness_changed(fdds::DataReader*, const fdds::LivelinessChangedStatus& s) override {
+    if (events_.on_liveliness_changed)
+      events_.on_liveliness_changed(
+          {s.alive_count, s.not_alive_count, s.alive_count_change, s.not_alive_count_change});
+  }
+  void on_requested_incompatible_qos(fdds::DataReader*,
+                                     const fdds::RequestedIncompatibleQosStatus& s) override {
+    spdlog::warn("transport: reader on {} found a writer with incompatible QoS (policy id {})", topic_,
+                 s.last_policy_id);
+  }
+
+ private:
+  std::string topic_;
+  detail::SampleCallback on_sample_;
+  ReaderEvents events_;
+  typename FType<A>::type sample_;  // reused: only the listener thread of this reader touches it
+  fdds::Subscriber* subscriber_ = nullptr;
+  fdds::DataReader* reader_ = nullptr;
+};
+
+class FastBackend final : public detail::Backend {
+ public:
+  ~FastBackend() override {
+    if (participant_ == nullptr) return;
+    participant_->delete_contained_entities();
+    fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+  }
+
+  Status open(const TransportOptions& o) {
+    auto pq = participantQos(o);
+    if (!pq) return Error{pq.message()};
+    participant_ = fdds::DomainParticipantFactory::get_instance()->create_participant(o.domain, pq.value());
+    if (participant_ == nullptr) return Error{"creating the participant failed (see Fast DDS log)"};
+    publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+    subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+    if (publisher_ == nullptr || subscriber_ == nullptr)
+      return Error{"creating the publisher/subscriber failed"};
+    return Status::ok();
+  }
+
+  Result<std::unique_ptr<detail::WriterBase>> makeWriter(const EndpointSpec& spec,
+                                                         WriterEvents events) override {
+    switch (spec.type) {
+#define DTRRT_CASE_(pkg, T)          \
+  case msgs::MessageType::pkg##_##T: \
+    return makeWriterT<msgs::pkg::T>(spec, std::move(events));
+      DTRRT_MESSAGE_TYPES(DTRRT_CASE_)
+#undef DTRRT_CASE_
+    }
+    return Error{"unknown message type"};
+  }
+
+  Result<std::unique_ptr<detail::ReaderBase>> makeReader(const EndpointSpec& spec, detail::SampleCallback cb,
+                                                         ReaderEvents events) override {
+    switch (spec.type) {
+#define DTRRT_CASE_(pkg, T)          \
+  case msgs::MessageType::pkg##_##T: \
+    return makeReaderT<msgs::pkg::T>(spec, std::move(cb), std::move(events));
+      DTRRT_MESSAGE_TYPES(DTRRT_CASE_)
+#undef DTRRT_CASE_
+    }
+    return Error{"unknown message type"};
+  }
+
+ private:
+  // Registers the type once and creates each topic once (Fast DDS refuses a second topic of the same name).
+  template <class A>
+  Result<fdds::Topic*> topicFor(const std::string& name) {
+    std::lock_guard lock(mutex_);
+    const std::string type_name(msgs::MessageTraits<A>::kDdsTypeName);
+    if (!registered_.count(type_name)) {
+      fdds::TypeSupport ts(new typename FType<A>::pubsub());
+      ts->setName(type_name.c_str());  // before register_type, or the name on the wire is wrong
+      if (ts.register_type(participant_) != RC::RETCODE_OK)
+        return Error{"registering type " + type_name + " failed"};
+      registered_.insert(type_name);
+    }
+    if (auto it = topics_.find(name); it != topics_.end()) return it->second;
+    fdds::Topic* t = participant_->create_topic(name, type_name, fdds::TOPIC_QOS_DEFAULT);
+    if (t == nullptr) return Error{"creating topic " + name + " of type " + type_name + " failed"};
+    topics_[name] = t;
+    return t;
+  }
+
+  template <class A>
+  Result<std::unique_ptr<detail::WriterBase>> makeWriterT(const EndpointSpec& spec, WriterEvents events) {
+    auto topic = topicFor<A>(spec.topic);
+    if (!topic) return Error{topic.message()};
+    auto w = std::make_unique<Writer<A>>(spec.topic, std::move(events));
+    if (auto s = w->open(publisher_, topic.value(), spec.qos); !s) return Error{s.message()};
+    return std::unique_ptr<detail::WriterBase>(std::move(w));
+  }
+
+  template <class A>
+  Result<std::unique_ptr<detail::ReaderBase>> makeReaderT(const EndpointSpec& spec, detail::SampleCallback cb,
+                                                          ReaderEvents events) {
+    auto topic = topicFor<A>(spec.topic);
+    if (!topic) return Error{topic.message()};
+    auto r = std::make_unique<Reader<A>>(spec.topic, std::move(cb), std::move(events));
+    if (auto s = r->open(subscriber_, topic.value(), spec.qos); !s) return Error{s.message()};
+    return std::unique_ptr<detail::ReaderBase>(std::move(r));
+  }
+
+  std::mutex mutex_;
+  std::set<std::string> registered_;
+  std::map<std::string, fdds::Topic*> topics_;
+  fdds::DomainParticipant* participant_ = nullptr;
+  fdds::Publisher* publisher_ = nullptr;
+  fdds::Subscriber* subscriber_ = nullptr;
+};
+
+}  // namespace
+}  // namespace dtrrt::transport::fast
+
+namespace dtrrt::transport::detail {
+
+Result<std::shared_ptr<Backend>> makeFastDdsBackend(const TransportOptions& options) {
+  auto backend = std::make_shared<fast::FastBackend>();
+  if (auto s = backend->open(options); !s) return Error{s.message()};
+  return std::shared_ptr<Backend>(std::move(backend));
+}
+
+}  // namespace dtrrt::transport::detail

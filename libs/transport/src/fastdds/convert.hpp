@@ -1,0 +1,118 @@
+// App types <-> Fast DDS's generated C++ types, written once over the field lists in message_fields.hpp.
+#pragma once
+
+#include <array>
+#include <fastrtps/utils/fixed_size_string.hpp>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include "builtin_interfaces.h"
+#include "builtin_interfacesPubSubTypes.h"
+#include "dtrrt/transport/message_fields.hpp"
+#include "dtrrt_msgs.h"
+#include "dtrrt_msgsPubSubTypes.h"
+#include "geometry_msgs.h"
+#include "geometry_msgsPubSubTypes.h"
+#include "map_msgs.h"
+#include "map_msgsPubSubTypes.h"
+#include "nav_msgs.h"
+#include "nav_msgsPubSubTypes.h"
+#include "sensor_msgs.h"
+#include "sensor_msgsPubSubTypes.h"
+#include "std_msgs.h"
+#include "std_msgsPubSubTypes.h"
+
+namespace dtrrt::transport::fast {
+
+template <class T>
+concept Scalar = std::is_arithmetic_v<T> || std::is_enum_v<T>;
+
+// Struct overloads are declared first so the generic templates below find them.
+#define DTRRT_F_TYPE(pkg, T) ::pkg::msg::dds_::T##_
+#define DTRRT_DECLARE_F_(pkg, T)                                    \
+  inline void toF(const msgs::pkg::T& a, DTRRT_F_TYPE(pkg, T) & f); \
+  inline void fromF(const DTRRT_F_TYPE(pkg, T) & f, msgs::pkg::T & a);
+DTRRT_MESSAGE_TYPES(DTRRT_DECLARE_F_)
+#undef DTRRT_DECLARE_F_
+
+// ---- app -> Fast
+template <Scalar A, Scalar F>
+void toF(const A& a, F& f) {
+  f = static_cast<F>(a);
+}
+inline void toF(const std::string& a, std::string& f) {
+  f = a;
+}
+template <std::size_t N>
+void toF(const std::string& a, eprosima::fastrtps::fixed_string<N>& f) {
+  f.assign(a.data(), a.size());  // bounds were checked before
+}
+template <class A, std::size_t N, class F>
+void toF(const std::array<A, N>& a, std::array<F, N>& f) {
+  for (std::size_t i = 0; i < N; ++i) toF(a[i], f[i]);
+}
+template <class A, class F>
+void toF(const std::vector<A>& a, std::vector<F>& f) {
+  if constexpr (std::is_same_v<A, F> && std::is_arithmetic_v<A>) {
+    f = a;
+  } else {
+    f.resize(a.size());
+    for (std::size_t i = 0; i < a.size(); ++i) toF(a[i], f[i]);
+  }
+}
+
+// ---- Fast -> app
+template <Scalar F, Scalar A>
+void fromF(const F& f, A& a) {
+  a = static_cast<A>(f);
+}
+inline void fromF(const std::string& f, std::string& a) {
+  a = f;
+}
+template <std::size_t N>
+void fromF(const eprosima::fastrtps::fixed_string<N>& f, std::string& a) {
+  a.assign(f.c_str(), f.size());
+}
+template <class F, std::size_t N, class A>
+void fromF(const std::array<F, N>& f, std::array<A, N>& a) {
+  for (std::size_t i = 0; i < N; ++i) fromF(f[i], a[i]);
+}
+template <class F, class A>
+void fromF(const std::vector<F>& f, std::vector<A>& a) {
+  if constexpr (std::is_same_v<A, F> && std::is_arithmetic_v<A>) {
+    a = f;
+  } else {
+    a.resize(f.size());
+    for (std::size_t i = 0; i < f.size(); ++i) fromF(f[i], a[i]);
+  }
+}
+
+// ---- structs, one overload pair per message type
+#define DTRRT_TO_F_FIELD_(name, bound) toF(a.name, f.name());
+#define DTRRT_FROM_F_FIELD_(name, bound) fromF(f.name(), a.name);
+#define DTRRT_DEFINE_F_(pkg, T)                                         \
+  inline void toF(const msgs::pkg::T& a, DTRRT_F_TYPE(pkg, T) & f) {    \
+    DTRRT_FIELDS_##pkg##_##T(DTRRT_TO_F_FIELD_)                         \
+  }                                                                     \
+  inline void fromF(const DTRRT_F_TYPE(pkg, T) & f, msgs::pkg::T & a) { \
+    DTRRT_FIELDS_##pkg##_##T(DTRRT_FROM_F_FIELD_)                       \
+  }
+DTRRT_MESSAGE_TYPES(DTRRT_DEFINE_F_)
+#undef DTRRT_DEFINE_F_
+#undef DTRRT_TO_F_FIELD_
+#undef DTRRT_FROM_F_FIELD_
+
+// The generated type and its type support for each app type.
+template <class A>
+struct FType;
+#define DTRRT_FTYPE_(pkg, T)                         \
+  template <>                                        \
+  struct FType<msgs::pkg::T> {                       \
+    using type = DTRRT_F_TYPE(pkg, T);               \
+    using pubsub = ::pkg::msg::dds_::T##_PubSubType; \
+  };
+DTRRT_MESSAGE_TYPES(DTRRT_FTYPE_)
+#undef DTRRT_FTYPE_
+
+}  // namespace dtrrt::transport::fast

@@ -1,0 +1,45 @@
+#include "dtrrt/transport/qos.hpp"
+
+namespace dtrrt::transport {
+
+QosSettings qos(QosProfile profile) {
+  QosSettings q;
+  switch (profile) {
+    case QosProfile::kMap:
+      q.durability = Durability::kTransientLocal;
+      break;
+    case QosProfile::kTrajectory:
+      q.durability = Durability::kTransientLocal;
+      q.deadline = kDefaultTrajectoryDeadline;
+      break;
+    case QosProfile::kSensor:
+      q.reliability = Reliability::kBestEffort;
+      q.depth = 5;
+      break;
+    case QosProfile::kCommand:
+      q.depth = 10;
+      break;
+    case QosProfile::kGoal:
+      q.durability = Durability::kTransientLocal;
+      break;
+  }
+  return q;
+}
+
+std::string_view toString(QosProfile profile) {
+  switch (profile) {
+    case QosProfile::kMap:
+      return "map";
+    case QosProfile::kTrajectory:
+      return "trajectory";
+    case QosProfile::kSensor:
+      return "sensor";
+    case QosProfile::kCommand:
+      return "command";
+    case QosProfile::kGoal:
+      return "goal";
+  }
+  return "?";
+}
+
+}  // namespace dtrrt::transport
