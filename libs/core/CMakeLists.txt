@@ -11,6 +11,14 @@ add_library(dtrrt_core
   src/distance_field.cpp
   src/params.cpp
   src/scenario.cpp
+  src/dynamics.cpp
+  src/edge.cpp
+  src/workspace_index.cpp
+  src/planner_common.cpp
+  src/dtrrt.cpp
+  src/dtrrt_tree.cpp
+  src/dtrrt_replan.cpp
+  src/rrt.cpp
 )
 add_library(dtrrt::core ALIAS dtrrt_core)
 target_include_directories(dtrrt_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

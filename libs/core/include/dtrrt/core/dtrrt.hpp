@@ -64,45 +64,56 @@ class DtRrtPlanner final : public Planner {
   struct WNode {
     Point2 q;
     int parent = -1;
-    int state = -1;
+    int state = -1;  ///< its state node (within E_r)
     NodeType type = NodeType::Move;
+    bool alive = true;
   };
   struct XNode {
-    State x;
+    State x;  ///< end state of the edge
     int parent = -1;
     int wnode = -1;
-    double cost = 0.0;
+    double cost = 0.0;        ///< time from the root (s)
+    double arrival = 0.0;     ///< time at which its edge first enters the goal region (inf if it does not)
     std::vector<State> edge;  ///< states after the parent's end, ending at x
     std::vector<int> children;
+    bool alive = true;
   };
+  /// Raw node arrays (dead nodes have alive = false) for white-box tests.
+  const std::vector<WNode>& workspaceNodes() const { return wnodes_; }
+  const std::vector<XNode>& stateNodes() const { return xnodes_; }
+  int rootState() const { return root_; }
+  int bestGoalNode() const { return bestGoalNode_; }
 
  private:
   // Algorithm I
   void iterate();
   Point2 randomSample();
   bool extendWorkspace(Point2 qRand, int& qNear, Point2& qNew, NodeType& type);
-  int findParentState(int qNear, Point2 qNew, NodeType type);
-  int addNodes(int qNear, Point2 qNew, NodeType type, int xParent);
+  int findParentState(int qNear, Point2 qNew, NodeType type, double& bestCost);
+  int addNodes(int wParent, Point2 qNew, NodeType type, int xParent, double cost);
   void reconnectTrees(int qNew, int xNew);
-  void tryGoalConnection(int xNew);
-  void noteGoalCandidate(int x);
+  void reconnect(int n, int xNew, double newCost);
+  void tryGoalConnection(int qNew, int xNew);
+  void updateArrival(int x);
+  void recomputeBest();
   // Algorithm II
   int findTrajectory();
   int branchingTree(int target, Trajectory& committed);
   void segmentRootEdges();
-  Trajectory getTrajectory(int target) const;
-  // bookkeeping
-  int newStateNode(int parent, const std::vector<State>& edge, double cost);
-  void attachChild(int parent, int child);
+  Trajectory getTrajectory(int target, int from, double t0) const;
+  // bookkeeping (dtrrt_tree.cpp)
+  int newStateNode(int parent, std::vector<State>&& edge, double cost, int wnode);
+  int newWorkspaceNode(Point2 q, int parent, NodeType type);
   void detachChild(int parent, int child);
-  void replaceStateParentKeepingTrajectories(int oldNode);
-  void deleteStateSubtrees(std::vector<char>& dead);
-  void reconnectOrphans(std::vector<int>& orphanW);
+  void retireStateKeepingChildren(int x);
+  std::size_t deleteMarked(std::vector<char>& dead);
+  void reconnectOrphans(const std::vector<int>& orphans);
   bool isWorkspaceAncestor(int maybeAncestor, int node) const;
+  void compactIfSparse();
   void compact();
-  void rebuildIndex();
   void prepareForPlanning();
   PlanResult makeResult(PlanStatus status) const;
+  bool segmentFree(Point2 a, Point2 b) const;
 
   RobotLimits limits_;
   PlannerParams params_;
@@ -114,12 +125,12 @@ class DtRrtPlanner final : public Planner {
   bool mapDirty_ = false;
   bool hasProblem_ = false;
   Goal goal_;
+  Point2 goalTarget_;  ///< free point of the goal region that goal samples aim at
   std::vector<WNode> wnodes_;
   std::vector<XNode> xnodes_;
-  std::vector<char> xAlive_;
+  std::size_t aliveW_ = 0, aliveX_ = 0;
   int root_ = -1;
   int bestGoalNode_ = -1;
-  double bestGoalCost_ = 0.0;
   double sampleMinX_ = 0, sampleMinY_ = 0, sampleMaxX_ = 0, sampleMaxY_ = 0;
   std::unique_ptr<WorkspaceIndex> index_;
   std::uint64_t totalIterations_ = 0;
@@ -129,7 +140,8 @@ class DtRrtPlanner final : public Planner {
   std::vector<State> scratch_;
   std::vector<State> best_;
   std::vector<std::size_t> neighbours_;
-  std::vector<double> neighbourDist_;
+  std::vector<std::uint32_t> wStamp_;
+  std::uint32_t stamp_ = 0;
 };
 
 }  // namespace dtrrt::core

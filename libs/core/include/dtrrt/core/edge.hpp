@@ -34,9 +34,15 @@ class CollisionChecker {
   /// Braking at the limits from s stays collision-free.
   bool canStopSafely(const State& s) const;
 
-  /// Incremental form of sweptFree for use while simulating: call start() then next() per new state.
-  void start(const State& s);
-  bool next(const State& prev, const State& s);
+  /// Incremental form of sweptFree, used while simulating: begin() on the first state, then advance() per
+  /// new state. A failed advance() means "possibly colliding".
+  struct Sweep {
+    double arc = 0.0;        ///< arc length so far
+    double clearedTo = 0.0;  ///< arc length up to which the path is known to be free
+    double lastArc = 0.0;    ///< arc length of the previous state
+  };
+  bool begin(Sweep& sweep, const State& s) const;
+  bool advance(Sweep& sweep, const State& prev, const State& s) const;
 
   const DistanceField& field() const { return *field_; }
 
@@ -44,8 +50,6 @@ class CollisionChecker {
   const DistanceField* field_;
   RobotLimits limits_;
   double dt_;
-  double arc_ = 0.0;
-  double clearedTo_ = 0.0;
 };
 
 /// Simulates an edge from `from` toward `target`. A stop start first turns on the spot to face the target;
@@ -56,17 +60,24 @@ class EdgeGenerator {
  public:
   EdgeGenerator(const RobotLimits& limits, const PlannerParams& params) : limits_(limits), params_(params) {}
 
-  EdgeOutcome generate(const State& from, Point2 target, NodeType endType, CollisionChecker* checker,
+  EdgeOutcome generate(const State& from, Point2 target, NodeType endType, const CollisionChecker* checker,
                        std::vector<State>& out) const;
+  /// Appends the braking states (limits, v and omega to 0) after s; used by the safe-stop check and tests.
+  void appendBraking(const State& s, std::vector<State>& out) const;
 
   const RobotLimits& limits() const { return limits_; }
   const PlannerParams& params() const { return params_; }
 
  private:
-  bool turnOnSpot(State& s, double heading, CollisionChecker* checker, std::vector<State>& out) const;
-  bool runController(State& s, Point2 target, NodeType endType, double heading, CollisionChecker* checker,
-                     std::vector<State>& out) const;
-  bool brake(State& s, CollisionChecker* checker, std::vector<State>& out) const;
+  // Each appends states to out; false on collision (with a checker) or when the duration cap is hit.
+  bool push(State& s, Velocity desired, const CollisionChecker* checker, CollisionChecker::Sweep& sweep,
+            std::vector<State>& out) const;
+  bool turnOnSpot(State& s, double heading, const CollisionChecker* checker, CollisionChecker::Sweep& sweep,
+                  std::vector<State>& out) const;
+  bool runController(State& s, Point2 target, NodeType endType, double heading, const CollisionChecker* checker,
+                     CollisionChecker::Sweep& sweep, std::vector<State>& out) const;
+  bool brake(State& s, const CollisionChecker* checker, CollisionChecker::Sweep& sweep,
+             std::vector<State>& out) const;
 
   RobotLimits limits_;
   PlannerParams params_;

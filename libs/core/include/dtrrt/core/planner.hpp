@@ -104,5 +104,11 @@ std::unique_ptr<Planner> makePlanner(PlannerKind kind, const RobotLimits& limits
 /// Checks a request against a field; Solved means "fine".
 PlanStatus checkRequest(const PlanRequest& request, const DistanceField& field, const RobotLimits& limits,
                         std::string& message);
+/// A point of the goal disc where the robot disc is free (the centre when possible). False if none.
+bool findGoalTarget(const Goal& goal, const DistanceField& field, const RobotLimits& limits, Point2& target);
+/// Appends edge states to a trajectory, one control cycle apart, continuing its time.
+void appendEdge(Trajectory& out, const std::vector<State>& edge, double dt);
+/// Cuts a trajectory just after its first point inside the goal region (travel time = arrival time).
+void truncateAtGoal(Trajectory& traj, const Goal& goal);
 
 }  // namespace dtrrt::core

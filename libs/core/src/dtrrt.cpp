@@ -1,0 +1,333 @@
+// DT-RRT set-up and Algorithm I (BuildTree): RandomSample, ExtendWorkspace, FindParentState, ReConnectTrees.
+#include "dtrrt/core/dtrrt.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace dtrrt::core {
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+double dist(Point2 a, Point2 b) { return std::hypot(a.x - b.x, a.y - b.y); }
+Point2 pos(const State& s) { return {s.x, s.y}; }
+}  // namespace
+
+DtRrtPlanner::DtRrtPlanner(const RobotLimits& limits, const PlannerParams& params, std::uint64_t seed)
+    : limits_(limits),
+      params_(params),
+      seed_(seed),
+      rng_(seed),
+      edges_(limits, params),
+      index_(std::make_unique<WorkspaceIndex>()) {}
+
+DtRrtPlanner::~DtRrtPlanner() = default;
+
+std::string DtRrtPlanner::setMap(const OccupancyGrid& grid, DistanceFieldOptions options) {
+  if (!grid.valid()) return "map is invalid (size, resolution or cell count)";
+  if (grid.origin.theta != 0.0) return "maps with a rotated origin are not supported";
+  setMap(std::make_shared<const DistanceField>(grid, options));
+  return {};
+}
+
+void DtRrtPlanner::setMap(std::shared_ptr<const DistanceField> field) {
+  field_ = std::move(field);
+  checker_ = std::make_unique<CollisionChecker>(field_.get(), limits_, params_.controlCycle);
+  const OccupancyGrid& g = field_->grid();
+  sampleMinX_ = g.origin.x;
+  sampleMinY_ = g.origin.y;
+  sampleMaxX_ = g.origin.x + g.width * g.resolution;
+  sampleMaxY_ = g.origin.y + g.height * g.resolution;
+  if (hasProblem_) findGoalTarget(goal_, *field_, limits_, goalTarget_);
+  mapDirty_ = true;
+}
+
+std::string DtRrtPlanner::applyMapPatch(int x0, int y0, int w, int h, const std::vector<std::int8_t>& data) {
+  if (!field_) return "no map to patch";
+  auto patched = std::make_shared<DistanceField>(*field_);
+  std::string err = patched->applyPatch(x0, y0, w, h, data);
+  if (!err.empty()) return err;
+  setMap(std::move(patched));
+  return {};
+}
+
+PlanStatus DtRrtPlanner::setProblem(const PlanRequest& request) {
+  hasProblem_ = false;
+  if (!field_) return PlanStatus::NoMap;
+  std::string message;
+  const PlanStatus status = checkRequest(request, *field_, limits_, message);
+  if (status != PlanStatus::Solved) return status;
+  wnodes_.clear();
+  xnodes_.clear();
+  aliveW_ = aliveX_ = 0;
+  index_->clear();
+  goal_ = request.goal;
+  findGoalTarget(goal_, *field_, limits_, goalTarget_);
+  const State& s = request.start;
+  const int w = newWorkspaceNode({s.x, s.y}, -1, isStopped(s) ? NodeType::Stop : NodeType::Move);
+  root_ = newStateNode(-1, {}, 0.0, w);
+  xnodes_[root_].x = s;
+  wnodes_[w].state = root_;
+  bestGoalNode_ = -1;
+  updateArrival(root_);
+  totalIterations_ = reconnections_ = edgesSimulated_ = 0;
+  hasProblem_ = true;
+  mapDirty_ = false;
+  return PlanStatus::Solved;
+}
+
+PlanResult DtRrtPlanner::solve(const StopPredicate& stop, const SolveLimits& limits) {
+  if (!field_) return makeResult(PlanStatus::NoMap);
+  if (!hasProblem_) return makeResult(PlanStatus::NoProblem);
+  prepareForPlanning();
+  std::uint64_t it = 0;
+  while (it < limits.maxIterations && !(limits.stopAtFirstSolution && bestGoalNode_ >= 0) && !(stop && stop())) {
+    iterate();
+    ++it;
+  }
+  PlanResult r = makeResult(PlanStatus::Solved);
+  r.iterations = it;
+  return r;
+}
+
+void DtRrtPlanner::iterate() {
+  ++totalIterations_;
+  const Point2 qRand = randomSample();
+  int qNear = -1;
+  Point2 qNew;
+  NodeType type = NodeType::Move;
+  if (!extendWorkspace(qRand, qNear, qNew, type)) return;
+  double cost = kInf;
+  int xParent = findParentState(qNear, qNew, type, cost);
+  if (xParent < 0 && type == NodeType::Move && params_.stopFallback) {
+    type = NodeType::Stop;
+    xParent = findParentState(qNear, qNew, type, cost);
+  }
+  if (xParent < 0) return;
+  const int w = addNodes(qNear, qNew, type, xParent, cost);
+  const int xNew = wnodes_[w].state;
+  reconnectTrees(w, xNew);
+  tryGoalConnection(w, xNew);
+}
+
+Point2 DtRrtPlanner::randomSample() {
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  const double u = u01(rng_);
+  const bool solved = bestGoalNode_ >= 0;
+  if (!solved && u < params_.goalBias) return goalTarget_;
+  if (solved && u < params_.goalBias + params_.goalFocusBias) {
+    // Informed sample: the ellipse of points whose detour could still beat the best arrival time.
+    const Point2 a = pos(xnodes_[root_].x);
+    const double cMin = dist(a, goalTarget_);
+    const double cBest = xnodes_[bestGoalNode_].arrival * limits_.maxV + goal_.radius;
+    if (cBest > cMin + 1e-6) {
+      const double r = std::sqrt(u01(rng_));
+      const double phi = 2.0 * kPi * u01(rng_);
+      const double ex = 0.5 * cBest * r * std::cos(phi);
+      const double ey = 0.5 * std::sqrt(cBest * cBest - cMin * cMin) * r * std::sin(phi);
+      const double th = std::atan2(goalTarget_.y - a.y, goalTarget_.x - a.x);
+      return {0.5 * (a.x + goalTarget_.x) + std::cos(th) * ex - std::sin(th) * ey,
+              0.5 * (a.y + goalTarget_.y) + std::sin(th) * ex + std::cos(th) * ey};
+    }
+  }
+  Point2 p;
+  for (int tries = 0; tries < 20; ++tries) {
+    p = {sampleMinX_ + u01(rng_) * (sampleMaxX_ - sampleMinX_), sampleMinY_ + u01(rng_) * (sampleMaxY_ - sampleMinY_)};
+    if (field_->discFree(p.x, p.y, limits_.radius)) break;
+  }
+  return p;
+}
+
+bool DtRrtPlanner::extendWorkspace(Point2 qRand, int& qNear, Point2& qNew, NodeType& type) {
+  std::size_t id = 0;
+  if (!index_->nearest(qRand, id)) return false;
+  qNear = static_cast<int>(id);
+  const Point2 a = wnodes_[qNear].q;
+  const double d = dist(a, qRand);
+  if (d < 1e-3) return false;
+  const double ux = (qRand.x - a.x) / d, uy = (qRand.y - a.y) / d;
+  const double len = std::min(params_.stepLength, d);
+  // Walk the segment with distance-field strides; keep the free part (minus a margin) if long enough.
+  double t = 0.0;
+  double freeLen = len;
+  while (t < len) {
+    const double c = field_->clearance(a.x + ux * t, a.y + uy * t) - limits_.radius;
+    if (c < 0.01) {
+      freeLen = t - 0.05;
+      break;
+    }
+    t += c;
+  }
+  if (freeLen < std::min(len, 0.5 * params_.extendRadius)) return false;
+  qNew = {a.x + ux * freeLen, a.y + uy * freeLen};
+  const bool tight = field_->clearance(qNew.x, qNew.y) - limits_.radius < params_.tightClearance;
+  const double pStop = std::min(1.0, params_.stopNodeProbability * (tight ? 2.5 : 1.0));
+  type = std::uniform_real_distribution<double>(0.0, 1.0)(rng_) < pStop ? NodeType::Stop : NodeType::Move;
+  return true;
+}
+
+int DtRrtPlanner::findParentState(int qNear, Point2 qNew, NodeType type, double& bestCost) {
+  int best = -1;
+  bestCost = kInf;
+  const double dt = params_.controlCycle;
+  int tried = 0;
+  // Bottom-up from Q_near through its workspace ancestors to the root; each offers its state node.
+  for (int n = qNear; n >= 0 && tried < params_.maxParentCandidates; n = wnodes_[n].parent, ++tried) {
+    const int x = wnodes_[n].state;
+    const XNode& xn = xnodes_[x];
+    const double lowerBound = xn.cost + std::max(0.0, dist(pos(xn.x), qNew) - params_.extendRadius) / limits_.maxV;
+    if (lowerBound >= bestCost) continue;
+    ++edgesSimulated_;
+    if (edges_.generate(xn.x, qNew, type, checker_.get(), scratch_) != EdgeOutcome::Reached) continue;
+    const double c = xn.cost + static_cast<double>(scratch_.size()) * dt;
+    if (c < bestCost) {
+      bestCost = c;
+      best = x;
+      best_.swap(scratch_);
+    }
+  }
+  return best;
+}
+
+int DtRrtPlanner::addNodes(int wParent, Point2 qNew, NodeType type, int xParent, double cost) {
+  const int w = newWorkspaceNode(qNew, wParent, type);
+  const int x = newStateNode(xParent, std::vector<State>(best_), cost, w);
+  wnodes_[w].state = x;
+  updateArrival(x);
+  return w;
+}
+
+void DtRrtPlanner::reconnectTrees(int qNew, int xNew) {
+  if (params_.reconnectRadius <= 0.0) return;
+  index_->within(wnodes_[qNew].q, params_.reconnectRadius, neighbours_);
+  // Q_new's workspace ancestors (its parent included) are never reconnected to it: that would make a cycle.
+  ++stamp_;
+  wStamp_.resize(wnodes_.size(), 0);
+  for (int n = qNew; n >= 0; n = wnodes_[n].parent) wStamp_[n] = stamp_;
+  const double dt = params_.controlCycle;
+  for (const std::size_t id : neighbours_) {
+    const int n = static_cast<int>(id);
+    if (wStamp_[n] == stamp_ || !wnodes_[n].alive) continue;
+    const int s = wnodes_[n].state;
+    if (s == root_) continue;
+    const XNode& xn = xnodes_[xNew];
+    const double current = xnodes_[s].cost;
+    const double lowerBound =
+        xn.cost + std::max(0.0, dist(pos(xn.x), wnodes_[n].q) - params_.extendRadius) / limits_.maxV;
+    if (lowerBound >= current) continue;
+    ++edgesSimulated_;
+    if (edges_.generate(xn.x, wnodes_[n].q, wnodes_[n].type, checker_.get(), scratch_) != EdgeOutcome::Reached) {
+      continue;
+    }
+    const double newCost = xn.cost + static_cast<double>(scratch_.size()) * dt;
+    if (newCost < current - 1e-9) reconnect(n, xNew, newCost);
+  }
+}
+
+// Paper Fig. 4: the workspace node and its state node move under Q_new/X_new. The old state node's children keep
+// their trajectories: each child's edge becomes old edge + child edge, hung from the old node's parent, so every
+// edge still starts exactly at its parent's end state and no child changes cost or end state.
+void DtRrtPlanner::reconnect(int n, int xNew, double newCost) {
+  const int old = wnodes_[n].state;
+  const int s2 = newStateNode(xNew, std::vector<State>(scratch_), newCost, n);
+  wnodes_[n].state = s2;
+  wnodes_[n].parent = xnodes_[xNew].wnode;
+  retireStateKeepingChildren(old);
+  updateArrival(s2);
+  ++reconnections_;
+  if (bestGoalNode_ == old) recomputeBest();
+}
+
+void DtRrtPlanner::tryGoalConnection(int qNew, int xNew) {
+  const XNode& xn = xnodes_[xNew];
+  if (xn.arrival < kInf) return;
+  const double d = dist(pos(xn.x), goalTarget_);
+  if (d > params_.goalConnectRadius) return;
+  const double lowerBound = xn.cost + std::max(0.0, d - goal_.radius) / limits_.maxV;
+  if (bestGoalNode_ >= 0 && lowerBound >= xnodes_[bestGoalNode_].arrival) return;
+  for (const NodeType type : {NodeType::Move, NodeType::Stop}) {
+    ++edgesSimulated_;
+    if (edges_.generate(xnodes_[xNew].x, goalTarget_, type, checker_.get(), scratch_) != EdgeOutcome::Reached) {
+      continue;
+    }
+    const double cost = xnodes_[xNew].cost + static_cast<double>(scratch_.size()) * params_.controlCycle;
+    best_.swap(scratch_);
+    addNodes(qNew, goalTarget_, type, xNew, cost);
+    return;
+  }
+}
+
+void DtRrtPlanner::updateArrival(int x) {
+  XNode& n = xnodes_[x];
+  n.arrival = kInf;
+  if (x == root_) {
+    if (goal_.contains(n.x.x, n.x.y)) n.arrival = n.cost;
+  } else {
+    const double dt = params_.controlCycle;
+    const double reach = static_cast<double>(n.edge.size()) * dt * limits_.maxV;
+    if (dist(pos(n.x), {goal_.x, goal_.y}) - goal_.radius <= reach + 1e-9) {
+      const double base = n.cost - static_cast<double>(n.edge.size()) * dt;
+      for (std::size_t k = 0; k < n.edge.size(); ++k) {
+        if (goal_.contains(n.edge[k].x, n.edge[k].y)) {
+          n.arrival = base + static_cast<double>(k + 1) * dt;
+          break;
+        }
+      }
+    }
+  }
+  if (n.arrival < kInf && (bestGoalNode_ < 0 || n.arrival < xnodes_[bestGoalNode_].arrival)) bestGoalNode_ = x;
+}
+
+void DtRrtPlanner::recomputeBest() {
+  bestGoalNode_ = -1;
+  for (std::size_t k = 0; k < xnodes_.size(); ++k) {
+    const XNode& n = xnodes_[k];
+    if (n.alive && n.arrival < kInf && (bestGoalNode_ < 0 || n.arrival < xnodes_[bestGoalNode_].arrival)) {
+      bestGoalNode_ = static_cast<int>(k);
+    }
+  }
+}
+
+void DtRrtPlanner::prepareForPlanning() {
+  if (mapDirty_ && hasProblem_) deleteCollidingNodes();
+  mapDirty_ = false;
+}
+
+PlanResult DtRrtPlanner::makeResult(PlanStatus status) const {
+  PlanResult r;
+  r.seed = seed_;
+  r.totalIterations = totalIterations_;
+  r.workspaceNodes = aliveW_;
+  r.stateNodes = aliveX_;
+  if (status != PlanStatus::Solved || !hasProblem_) {
+    r.status = hasProblem_ ? status : (field_ ? PlanStatus::NoProblem : PlanStatus::NoMap);
+    r.message = toString(r.status);
+    return r;
+  }
+  int target = bestGoalNode_;
+  if (target >= 0) {
+    r.status = PlanStatus::Solved;
+    r.distanceToGoal = 0.0;
+  } else {
+    double bestD = kInf;
+    for (std::size_t k = 0; k < xnodes_.size(); ++k) {
+      if (!xnodes_[k].alive) continue;
+      const double d = dist(pos(xnodes_[k].x), {goal_.x, goal_.y});
+      if (d < bestD) {
+        bestD = d;
+        target = static_cast<int>(k);
+      }
+    }
+    r.distanceToGoal = bestD;
+    r.status = target == root_ ? PlanStatus::NoSolution : PlanStatus::Approximate;
+  }
+  r.trajectory = getTrajectory(target, root_, 0.0);
+  if (r.status == PlanStatus::Solved) {
+    truncateAtGoal(r.trajectory, goal_);
+    r.travelTime = r.trajectory.duration();
+  }
+  return r;
+}
+
+PlanResult DtRrtPlanner::bestSolution() const { return makeResult(PlanStatus::Solved); }
+
+}  // namespace dtrrt::core

@@ -1,0 +1,83 @@
+#include "dtrrt/core/dynamics.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace dtrrt::core {
+
+Velocity limitVelocity(const State& current, Velocity desired, const RobotLimits& limits, double dt) {
+  const double dvMax = limits.maxAccel * dt;
+  const double dwMax = limits.maxAlpha * dt;
+  const double v = current.v + std::clamp(desired.v - current.v, -dvMax, dvMax);
+  const double w = current.omega + std::clamp(desired.omega - current.omega, -dwMax, dwMax);
+  return {std::clamp(v, 0.0, limits.maxV), std::clamp(w, -limits.maxOmega, limits.maxOmega)};
+}
+
+State integrate(const State& s, Velocity next, double dt) {
+  const double v = 0.5 * (s.v + next.v);
+  const double w = 0.5 * (s.omega + next.omega);
+  const double dth = w * dt;
+  State out = s;
+  if (std::abs(dth) < 1e-9) {
+    const double th = s.theta + 0.5 * dth;
+    out.x += v * dt * std::cos(th);
+    out.y += v * dt * std::sin(th);
+  } else {
+    const double r = v / w;
+    out.x += r * (std::sin(s.theta + dth) - std::sin(s.theta));
+    out.y -= r * (std::cos(s.theta + dth) - std::cos(s.theta));
+  }
+  out.theta = wrapAngle(s.theta + dth);
+  out.v = next.v;
+  out.omega = next.omega;
+  return out;
+}
+
+State stepDynamics(const State& s, Velocity desired, const RobotLimits& limits, double dt) {
+  return integrate(s, limitVelocity(s, desired, limits, dt), dt);
+}
+
+Velocity aicardi(const State& s, Point2 target, double approachHeading, const ControllerGains& g) {
+  // Robot pose in the target frame (origin at the target, x axis along the approach heading).
+  const double c = std::cos(approachHeading), sn = std::sin(approachHeading);
+  const double dx = s.x - target.x, dy = s.y - target.y;
+  const double px = c * dx + sn * dy;
+  const double py = -sn * dx + c * dy;
+  const double th = wrapAngle(s.theta - approachHeading);
+  const double rho = std::hypot(px, py);
+  if (rho < 1e-6) return {0.0, 0.0};
+  const double gamma = wrapAngle(std::atan2(py, px) - th + kPi);
+  const double delta = wrapAngle(gamma + th);
+  const double v = g.k1 * rho * std::cos(gamma);
+  if (std::abs(gamma) < 1e-3) return {v, 0.0};  // the paper's fix of the rho = 0 singularity
+  const double factor = g.aicardiFactor == AicardiFactor::SinCosOverGamma
+                            ? std::sin(gamma) * std::cos(gamma) / gamma
+                            : std::sin(gamma) / gamma;
+  return {v, g.k2 * gamma + g.k1 * factor * (gamma + g.k3 * delta)};
+}
+
+Velocity kanayama(const State& s, const Pose2& ref, double vMax, const ControllerGains& g) {
+  const double c = std::cos(s.theta), sn = std::sin(s.theta);
+  const double dx = ref.x - s.x, dy = ref.y - s.y;
+  const double xe = c * dx + sn * dy;
+  const double ye = -sn * dx + c * dy;
+  const double te = wrapAngle(ref.theta - s.theta);
+  return {vMax * std::cos(te) + g.kx * xe, te + vMax * (g.ky * ye + g.ktheta * std::sin(te))};
+}
+
+Velocity trackReference(const State& s, const TrajectoryPoint& ref, const ControllerGains& g) {
+  const double c = std::cos(s.theta), sn = std::sin(s.theta);
+  const double dx = ref.x - s.x, dy = ref.y - s.y;
+  const double xe = c * dx + sn * dy;
+  const double ye = -sn * dx + c * dy;
+  const double te = wrapAngle(ref.theta - s.theta);
+  return {ref.v * std::cos(te) + g.kx * xe, ref.omega + ref.v * (g.ky * ye + g.ktheta * std::sin(te))};
+}
+
+int brakingCycles(const State& s, const RobotLimits& limits, double dt) {
+  const double nv = std::ceil(s.v / (limits.maxAccel * dt) - 1e-9);
+  const double nw = std::ceil(std::abs(s.omega) / (limits.maxAlpha * dt) - 1e-9);
+  return static_cast<int>(std::max({0.0, nv, nw}));
+}
+
+}  // namespace dtrrt::core
