@@ -34,7 +34,8 @@
   X(dtrrt_msgs, WorkspaceNode)                \
   X(dtrrt_msgs, StateNode)                    \
   X(dtrrt_msgs, PlannerTrees)                 \
-  X(dtrrt_msgs, PlannerStatus)
+  X(dtrrt_msgs, PlannerStatus)                                                                              \
+  X(dtrrt_msgs, SimStatus)
 
 #define DTRRT_FIELDS_builtin_interfaces_Time(F) F(sec, 0) F(nanosec, 0)
 #define DTRRT_FIELDS_std_msgs_Header(F) F(stamp, 0) F(frame_id, 255)
@@ -69,7 +70,10 @@
 #define DTRRT_FIELDS_dtrrt_msgs_PlannerStatus(F)                                                  \
   F(header, 0)                                                                                    \
   F(plan_id, 0) F(status, 0) F(reason, 1023) F(goal_reached, 0) F(plan_time_s, 0) F(elapsed_s, 0) \
-      F(iterations, 0) F(workspace_nodes, 0) F(state_nodes, 0) F(best_cost_s, 0)
+      F(iterations, 0) F(workspace_nodes, 0) F(state_nodes, 0) F(best_cost_s, 0) F(replans, 0)
+#define DTRRT_FIELDS_dtrrt_msgs_SimStatus(F)                                                                   \
+  F(header, 0) F(mode, 0) F(reason, 255) F(trajectory_id, 0) F(collisions, 0) F(in_collision, 0)              \
+      F(min_clearance, 0) F(distance_travelled, 0) F(x, 0) F(y, 0) F(theta, 0) F(v, 0) F(omega, 0)
 
 namespace dtrrt::msgs {
 

@@ -191,7 +191,22 @@ struct PlannerStatus {
   uint32_t workspace_nodes = 0;
   uint32_t state_nodes = 0;
   double best_cost_s = -1;  // travel time of the best trajectory; -1 if none
+  uint64_t replans = 0;     // UpdateTargetTrajectory calls on this plan
   bool operator==(const PlannerStatus&) const = default;
+};
+
+// The simulator's view of the robot. mode: 0 idle, 1 tracking, 2 braking, 3 stopped.
+struct SimStatus {
+  std_msgs::Header header;
+  uint8_t mode = 0;
+  std::string reason;  // at most 255 characters
+  uint64_t trajectory_id = 0;
+  uint32_t collisions = 0;
+  bool in_collision = false;
+  double min_clearance = 0;
+  double distance_travelled = 0;
+  double x = 0, y = 0, theta = 0, v = 0, omega = 0;
+  bool operator==(const SimStatus&) const = default;
 };
 }  // namespace dtrrt_msgs
 
