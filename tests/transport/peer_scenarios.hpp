@@ -1,0 +1,20 @@
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "dtrrt/transport/options.hpp"
+
+namespace dtrrt::testing {
+
+struct PeerArgs {
+  transport::TransportOptions transport;
+  std::string scenario;
+  std::string role;
+  uint64_t seed = 1;
+  double timeout_s = 20;
+};
+
+int runScenario(const PeerArgs& args);
+
+}  // namespace dtrrt::testing

@@ -1,0 +1,105 @@
+// DDS behaviour across real processes, on loopback, each test on its own domain (transport range 10-49).
+// Every process is started here and killed by ChildProcess's destructor, pass or fail.
+#include <gtest/gtest.h>
+
+#include <csignal>
+#include <thread>
+
+#include "child_process.hpp"
+#include "dtrrt/transport/options.hpp"
+
+namespace dtrrt::testing {
+namespace {
+
+using namespace std::chrono_literals;
+using transport::Vendor;
+
+struct Pair {
+  Vendor pub;
+  Vendor sub;
+};
+std::string pairName(const Pair& p) {
+  return std::string(transport::toString(p.pub)) + "_to_" + std::string(transport::toString(p.sub));
+}
+const Pair kAllPairs[] = {{Vendor::kFastDds, Vendor::kFastDds},
+                          {Vendor::kFastDds, Vendor::kCycloneDds},
+                          {Vendor::kCycloneDds, Vendor::kFastDds},
+                          {Vendor::kCycloneDds, Vendor::kCycloneDds}};
+const Pair kCrossPairs[] = {{Vendor::kFastDds, Vendor::kCycloneDds}, {Vendor::kCycloneDds, Vendor::kFastDds}};
+
+int pairIndex(const Pair& p) {
+  return (p.pub == Vendor::kCycloneDds ? 2 : 0) + (p.sub == Vendor::kCycloneDds ? 1 : 0);
+}
+
+std::unique_ptr<ChildProcess> peer(Vendor v, int domain, const std::string& scenario, const std::string& role,
+                                   double timeout_s = 20) {
+  auto c =
+      ChildProcess::spawn({DTRRT_TRANSPORT_PEER, "--dds", std::string(transport::toString(v)), "--domain",
+                           std::to_string(domain), "--scenario", scenario, "--role", role, "--timeout-s",
+                           std::to_string(timeout_s), "--seed", std::to_string(1000 + domain)});
+  EXPECT_NE(c, nullptr) << "cannot start " << DTRRT_TRANSPORT_PEER;
+  return c;
+}
+
+std::string outputs(const ChildProcess& pub, const ChildProcess& sub) {
+  return "\n--- publisher:\n" + pub.output() + "--- subscriber:\n" + sub.output();
+}
+
+class AllPairs : public ::testing::TestWithParam<Pair> {};
+class CrossPairs : public ::testing::TestWithParam<Pair> {};
+
+TEST_P(AllPairs, EveryMessageTypeRoundTripsFieldForField) {
+  const int domain = 10 + pairIndex(GetParam());
+  auto pub = peer(GetParam().pub, domain, "roundtrip", "pub");
+  ASSERT_TRUE(pub->waitForLine("PUBLISHED", 10s)) << pub->output();
+  auto sub = peer(GetParam().sub, domain, "roundtrip", "sub");
+  EXPECT_EQ(sub->waitExit(18s), 0) << outputs(*pub, *sub);
+}
+
+TEST_P(AllPairs, LivelinessIsLostWhenThePublisherIsKilled) {
+  const int domain = 18 + pairIndex(GetParam());
+  auto sub = peer(GetParam().sub, domain, "liveliness", "sub");
+  ASSERT_TRUE(sub->waitForLine("READY", 10s)) << sub->output();
+  auto pub = peer(GetParam().pub, domain, "liveliness", "pub");
+  ASSERT_TRUE(sub->waitForLine("ALIVE", 10s)) << outputs(*pub, *sub);
+  pub->kill(SIGKILL);
+  ASSERT_TRUE(pub->waitExit(2s).has_value());
+  // The writer's lease is 500 ms; the participant leases (10 s) are longer than this wait, so only the
+  // liveliness lease can make it pass.
+  EXPECT_EQ(sub->waitExit(8s), 0) << outputs(*pub, *sub);
+}
+
+TEST_P(CrossPairs, LateJoiningSubscriberGetsTheLastMap) {
+  const int domain = 14 + (GetParam().pub == Vendor::kFastDds ? 0 : 1);
+  auto pub = peer(GetParam().pub, domain, "latemap", "pub");
+  ASSERT_TRUE(pub->waitForLine("PUBLISHED", 10s)) << pub->output();
+  std::this_thread::sleep_for(300ms);
+  auto sub = peer(GetParam().sub, domain, "latemap", "sub");
+  EXPECT_EQ(sub->waitExit(18s), 0) << outputs(*pub, *sub);
+}
+
+TEST_P(CrossPairs, DeadlineMissedWhenThePublisherStops) {
+  const int domain = 16 + (GetParam().pub == Vendor::kFastDds ? 0 : 1);
+  auto sub = peer(GetParam().sub, domain, "deadline", "sub");
+  ASSERT_TRUE(sub->waitForLine("READY", 10s)) << sub->output();
+  auto pub = peer(GetParam().pub, domain, "deadline", "pub");
+  EXPECT_EQ(sub->waitExit(18s), 0) << outputs(*pub, *sub);
+}
+
+INSTANTIATE_TEST_SUITE_P(Vendors, AllPairs, ::testing::ValuesIn(kAllPairs),
+                         [](const auto& tp) { return pairName(tp.param); });
+INSTANTIATE_TEST_SUITE_P(Vendors, CrossPairs, ::testing::ValuesIn(kCrossPairs),
+                         [](const auto& tp) { return pairName(tp.param); });
+
+// Domain 30 has a Fast DDS writer and a Cyclone reader, domain 31 the reverse, same topic, all at once.
+TEST(Domains, TwoDomainsDoNotHearEachOther) {
+  auto pub30 = peer(Vendor::kFastDds, 30, "domain", "pub");
+  auto pub31 = peer(Vendor::kCycloneDds, 31, "domain", "pub");
+  auto sub30 = peer(Vendor::kCycloneDds, 30, "domain", "sub", 8);
+  auto sub31 = peer(Vendor::kFastDds, 31, "domain", "sub", 8);
+  EXPECT_EQ(sub30->waitExit(12s), 0) << outputs(*pub30, *sub30);
+  EXPECT_EQ(sub31->waitExit(12s), 0) << outputs(*pub31, *sub31);
+}
+
+}  // namespace
+}  // namespace dtrrt::testing
