@@ -1,0 +1,79 @@
+#include "bench_scenario.hpp"
+
+#include <filesystem>
+#include <memory>
+
+#include "dtrrt/core/params.hpp"
+
+namespace dtrrt::bench {
+namespace {
+
+using Result = core::Expected<PreparedScenario>;
+
+/// --robot, else robot.yaml next to the scenario, else the defaults. Empty string = defaults.
+std::string robotFileFor(const std::string& scenarioPath, const BenchOptions& o) {
+  if (!o.robotFile.empty()) return o.robotFile;
+  const auto beside = std::filesystem::path(scenarioPath).parent_path() / "robot.yaml";
+  return std::filesystem::exists(beside) ? beside.string() : std::string();
+}
+
+std::string loadRobotAndParams(const std::string& robotFile, const BenchOptions& o, eval::BenchProblem& p) {
+  if (!robotFile.empty()) {
+    auto limits = core::loadRobotLimits(robotFile);
+    if (!limits) return "robot: " + limits.error();
+    p.limits = *limits;
+  }
+  const std::string paramsFile = !o.paramsFile.empty() ? o.paramsFile : robotFile;
+  if (!paramsFile.empty()) {
+    auto params = core::loadPlannerParams(paramsFile);
+    if (!params) return "planner parameters: " + params.error();
+    p.params = *params;
+  }
+  return {};
+}
+
+std::string checkProblem(const PreparedScenario& s) {
+  const auto& sc = s.loaded.scenario;
+  std::string message;
+  const core::PlanStatus st =
+      core::checkRequest(s.problem.request, *s.problem.field, s.problem.limits, message);
+  if (st == core::PlanStatus::Solved) return {};
+  std::string what = core::toString(st);
+  if (st == core::PlanStatus::GoalInCollision || st == core::PlanStatus::GoalOutsideMap) {
+    what += " (field 'goal': x " + std::to_string(sc.goal.x) + ", y " + std::to_string(sc.goal.y) + ")";
+  } else if (st == core::PlanStatus::StartInCollision || st == core::PlanStatus::StartOutsideMap) {
+    what += " (field 'start': x " + std::to_string(sc.start.x) + ", y " + std::to_string(sc.start.y) + ")";
+  }
+  return sc.path + ": " + what + (message.empty() ? "" : ": " + message);
+}
+
+}  // namespace
+
+core::Expected<PreparedScenario> prepareScenario(const std::string& path, const BenchOptions& o) {
+  auto loaded = core::loadScenarioWithMap(path);
+  if (!loaded) return Result::failure(loaded.error());
+  PreparedScenario s;
+  s.loaded = std::move(loaded).value();
+  const core::Scenario& sc = s.loaded.scenario;
+  eval::BenchProblem& p = s.problem;
+  const std::string robotFile = robotFileFor(path, o);
+  s.robotSource = robotFile.empty() ? "core defaults" : robotFile;
+  if (std::string err = loadRobotAndParams(robotFile, o, p); !err.empty())
+    return Result::failure(path + ": " + err);
+  p.name = sc.name;
+  p.timeLimitS = sc.timeLimitS;
+  p.request.start = {sc.start.x, sc.start.y, sc.start.theta, 0.0, 0.0};
+  p.request.goal = sc.goal;
+  if (s.loaded.grid.origin.theta != 0.0)
+    return Result::failure(sc.mapPath + ": rotated map origins are not supported");
+  p.field = std::make_shared<const core::DistanceField>(s.loaded.grid);
+  if (std::string err = checkProblem(s); !err.empty()) return Result::failure(err);
+  s.lowerBound = eval::lowerBound(*p.field, {sc.start.x, sc.start.y}, sc.goal, p.limits.radius, p.limits.maxV,
+                                  p.limits.maxAccel);
+  if (s.lowerBound.status != eval::LowerBoundStatus::Ok) {
+    return Result::failure(path + ": " + eval::toString(s.lowerBound.status) + ": " + s.lowerBound.message);
+  }
+  return s;
+}
+
+}  // namespace dtrrt::bench

@@ -1,0 +1,134 @@
+// dtrrt_bench: the paper's tables (Tables I-III) and pictures (Figs. 8, 10, 12) for any set of scenarios,
+// DT-RRT and the RRT baseline in the same process. See bench/dtrrt/README.md.
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include "bench_options.hpp"
+#include "bench_scenario.hpp"
+#include "dtrrt/eval/report.hpp"
+#include "dtrrt/eval/svg.hpp"
+#include "progress.hpp"
+
+namespace dtrrt::bench {
+namespace {
+
+std::string setupLine(const PreparedScenario& s, const BenchOptions& o) {
+  const auto& l = s.problem.limits;
+  char buf[512];
+  const std::string mode = o.mode == eval::RunMode::FirstSolution
+                               ? "--first (cap " + std::to_string(s.problem.timeLimitS).substr(0, 5) + " s)"
+                               : "--budget-s " + std::to_string(o.budgetS).substr(0, 6);
+  std::snprintf(buf, sizeof buf, "%d seeds, %s, robot %s (r %.2f m, v %.2f m/s, a %.2f m/s^2) from %s",
+                o.seeds, mode.c_str(), l.name.c_str(), l.radius, l.maxV, l.maxAccel, s.robotSource.c_str());
+  return buf;
+}
+
+void writePicture(const PreparedScenario& s, const eval::RunRecord& run, const BenchOptions& o) {
+  eval::SvgScene scene;
+  scene.grid = &s.loaded.grid;
+  if (run.trees) scene.trees = &*run.trees;
+  scene.trajectory = &run.trajectory;
+  scene.lowerBoundPath = s.lowerBound.path;
+  scene.start = s.loaded.scenario.start;
+  scene.goal = s.loaded.scenario.goal;
+  scene.robotRadius = s.problem.limits.radius;
+  char title[256];
+  std::snprintf(title, sizeof title, "%s / %s / seed %llu: %s, travel %.2f s, plan %.3f s",
+                s.loaded.scenario.name.c_str(), run.planner.c_str(),
+                static_cast<unsigned long long>(run.seed), run.solved ? "solved" : "NOT solved",
+                run.travelTimeS, run.planTimeS);
+  scene.title = title;
+  const auto file = std::filesystem::path(o.svgDir) / (s.loaded.scenario.name + "_" + run.planner + ".svg");
+  if (std::string err = eval::writeSvg(file.string(), scene); !err.empty())
+    std::cerr << "warning: " << err << "\n";
+}
+
+std::vector<eval::RunRecord> runPlanner(const PreparedScenario& s, core::PlannerKind kind,
+                                        const BenchOptions& o, std::ofstream* csv) {
+  std::vector<eval::RunRecord> runs;
+  ProgressBar bar(s.loaded.scenario.name + " " + eval::plannerName(kind), o.seeds, o.progress);
+  int solved = 0;
+  for (int seed = 0; seed < o.seeds; ++seed) {
+    eval::RunConfig cfg{kind, static_cast<std::uint64_t>(seed), o.mode, o.budgetS,
+                        seed == 0 && !o.svgDir.empty()};
+    eval::RunRecord run = eval::runOnce(s.problem, cfg);
+    if (!run.error.empty())
+      std::cerr << "\n" << s.loaded.scenario.path << " seed " << seed << ": " << run.error << "\n";
+    if (cfg.keepTrees) writePicture(s, run, o);
+    run.trees.reset();
+    run.trajectory = {};
+    solved += run.solved ? 1 : 0;
+    if (csv != nullptr) *csv << eval::csvRow(s.loaded.scenario.name, run) << "\n" << std::flush;
+    runs.push_back(std::move(run));
+    bar.update(seed + 1, solved);
+  }
+  return runs;
+}
+
+bool benchScenario(const std::string& path, const BenchOptions& o, std::ofstream* csv) {
+  auto prepared = prepareScenario(path, o);
+  if (!prepared) {
+    std::cerr << "error: " << prepared.error() << " (scenario skipped)\n";
+    std::cout << "=== " << path << ": SKIPPED: " << prepared.error() << "\n\n" << std::flush;
+    return false;
+  }
+  const PreparedScenario& s = *prepared;
+  eval::ScenarioReport report{s.loaded.scenario.name, setupLine(s, o), s.lowerBound, {}};
+  bool ok = true;
+  for (core::PlannerKind kind : o.planners) {
+    const auto runs = runPlanner(s, kind, o, csv);
+    for (const auto& r : runs) ok = ok && r.error.empty();
+    report.planners.push_back(eval::summarizeRuns(runs, s.problem.timeLimitS));
+  }
+  std::cout << eval::formatReport(report) << "\n" << std::flush;
+  return ok;
+}
+
+int run(const BenchOptions& o) {
+  std::ofstream csvFile;
+  if (!o.csvFile.empty()) {
+    csvFile.open(o.csvFile, std::ios::trunc);
+    if (!csvFile) {
+      std::cerr << "error: cannot write CSV file " << o.csvFile << "\n";
+      return 2;
+    }
+    csvFile << eval::csvHeader() << "\n" << std::flush;
+  }
+  if (!o.svgDir.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(o.svgDir, ec);
+    if (ec) {
+      std::cerr << "error: cannot create SVG directory " << o.svgDir << ": " << ec.message() << "\n";
+      return 2;
+    }
+  }
+  int failed = 0;
+  for (const std::string& path : o.scenarios) {
+    try {
+      failed += benchScenario(path, o, csvFile.is_open() ? &csvFile : nullptr) ? 0 : 1;
+    } catch (const std::exception& e) {
+      std::cerr << "error: " << path << ": " << e.what() << " (scenario skipped)\n";
+      ++failed;
+    }
+  }
+  if (failed > 0) std::cerr << failed << " of " << o.scenarios.size() << " scenarios failed\n";
+  return failed > 0 ? 1 : 0;
+}
+
+}  // namespace
+}  // namespace dtrrt::bench
+
+int main(int argc, char** argv) {
+  int exitCode = 0;
+  const auto options = dtrrt::bench::parseOptions(argc, argv, exitCode);
+  if (!options) return exitCode;
+  try {
+    return dtrrt::bench::run(*options);
+  } catch (const std::exception& e) {
+    std::cerr << "dtrrt_bench: fatal: " << e.what() << "\n";
+    return 1;
+  }
+}
