@@ -6,3 +6,15 @@ add_library(dtrrt_mapping_logic
 add_library(dtrrt::mapping_logic ALIAS dtrrt_mapping_logic)
 target_include_directories(dtrrt_mapping_logic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(dtrrt_mapping_logic PRIVATE dtrrt::warnings)
+
+# The process needs the transport layer and the core's map loader; it joins once both are in the build.
+if(TARGET dtrrt::transport AND TARGET dtrrt::core)
+  find_package(CLI11 REQUIRED)
+  add_executable(mapping
+    src/main.cpp
+    src/mapping_adapter.cpp
+    src/mapping_node.cpp
+    src/mapping_params.cpp)
+  target_link_libraries(mapping PRIVATE dtrrt::mapping_logic dtrrt::services_common dtrrt::core dtrrt::transport
+    CLI11::CLI11 dtrrt::warnings)
+endif()

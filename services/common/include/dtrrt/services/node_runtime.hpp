@@ -1,0 +1,36 @@
+// What every service process needs around its logic: stop on SIGINT/SIGTERM, logging, time and angle
+// conversions between the wire types and plain numbers.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <string>
+
+#include "dtrrt/transport/messages.hpp"
+
+namespace dtrrt::services {
+
+// Blocks SIGINT and SIGTERM in the calling thread (and so in every thread created after it, DDS's included)
+// and starts a thread that waits for them. Call first thing in main().
+void installStopSignals();
+bool stopRequested();
+void requestStop();
+// Sleeps until `deadline`, a stop request or a wakeSleepers() call, whichever comes first; returns false when
+// stopping.
+bool sleepUntil(std::chrono::steady_clock::time_point deadline);
+// Wakes sleepUntil() early, e.g. when new data arrived (the caller re-computes its deadline).
+void wakeSleepers();
+
+// spdlog to stdout, flushed on every line so that a launcher reading the pipe sees "ready" at once.
+// level: trace, debug, info, warn, error; returns false (and keeps info) when the level is unknown.
+bool setupLogging(const std::string& node_name, const std::string& level);
+
+std::int64_t steadyNowNs();
+std::int64_t toNs(const msgs::builtin_interfaces::Time& t);
+msgs::builtin_interfaces::Time fromNs(std::int64_t ns);  // negative times clamp to 0
+msgs::builtin_interfaces::Time wallNow();
+
+double yawOf(const msgs::geometry_msgs::Quaternion& q);  // NaN when q is not finite or has zero norm
+msgs::geometry_msgs::Quaternion quaternionFromYaw(double yaw);
+
+}  // namespace dtrrt::services

@@ -1,0 +1,71 @@
+// One list of parameters per node, written once: each entry names its YAML key, its flag and its help, and
+// points at the field of the node's parameters struct, whose in-class initialisers are the defaults.
+//
+// Order of precedence: defaults < YAML file (--config) < flags. Unknown YAML keys and values of the wrong
+// type are errors that name the key, so a typo in a config never silently falls back to a default.
+#pragma once
+
+#include <yaml-cpp/yaml.h>
+
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <memory>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace dtrrt::services {
+
+class ParamBinder {
+ public:
+  explicit ParamBinder(CLI::App& app) : app_(app) {}
+
+  // key: YAML path with dots ("layer.hits_to_mark"); flag: "--x" or empty to derive "--layer-hits-to-mark".
+  template <typename T>
+  void add(const std::string& key, T& field, const std::string& help, const std::string& flag = {}) {
+    auto staged = std::make_shared<T>(field);
+    CLI::Option* opt = app_.add_option(flag.empty() ? derivedFlag(key) : flag, *staged,
+                                       help + " [" + key + ", default " + show(field) + "]");
+    keys_.insert(key);
+    bindings_.push_back({key,
+                         [&field, key](const YAML::Node& node, std::string& error) {
+                           try {
+                             field = node.as<T>();
+                           } catch (const YAML::Exception&) {
+                             error = "config key '" + key + "' has a value of the wrong type";
+                           }
+                         },
+                         [&field, staged, opt] {
+                           if (opt->count() > 0) field = *staged;
+                         }});
+  }
+
+  // Reads the YAML file (if path is not empty) into the fields. Returns an error message, empty on success.
+  std::string applyYaml(const std::string& path);
+  // Copies the values of the flags that were given over whatever the YAML set.
+  void applyFlags();
+
+ private:
+  struct Binding {
+    std::string key;
+    std::function<void(const YAML::Node&, std::string&)> from_yaml;
+    std::function<void()> from_flag;
+  };
+
+  static std::string derivedFlag(const std::string& key);
+  template <typename T>
+  static std::string show(const T& value) {
+    std::ostringstream os;
+    os << std::boolalpha << value;
+    const std::string s = os.str();
+    return s.empty() ? "\"\"" : s;
+  }
+  void collectLeaves(const YAML::Node& node, const std::string& prefix, std::vector<std::string>& out) const;
+
+  CLI::App& app_;
+  std::set<std::string> keys_;
+  std::vector<Binding> bindings_;
+};
+
+}  // namespace dtrrt::services

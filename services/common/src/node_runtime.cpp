@@ -1,0 +1,127 @@
+#include "dtrrt/services/node_runtime.hpp"
+
+#include <pthread.h>
+#include <spdlog/sinks/stdout_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <atomic>
+#include <cmath>
+#include <condition_variable>
+#include <csignal>
+#include <limits>
+#include <mutex>
+#include <thread>
+
+namespace dtrrt::services {
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+std::mutex g_mutex;
+std::uint64_t g_wake_generation = 0;  // guarded by g_mutex; bumped by wakeSleepers()
+std::condition_variable g_wake;
+
+sigset_t stopSignals() {
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGTERM);
+  return set;
+}
+
+}  // namespace
+
+void installStopSignals() {
+  // sigwait in a thread of our own instead of a handler: a handler may not lock or notify, a thread may.
+  const sigset_t set = stopSignals();
+  pthread_sigmask(SIG_BLOCK, &set, nullptr);
+  std::thread([set] {
+    int signal = 0;
+    sigwait(&set, &signal);
+    spdlog::info("signal {} received, stopping", signal);
+    requestStop();
+  }).detach();
+}
+
+bool stopRequested() {
+  return g_stop.load();
+}
+
+void requestStop() {
+  {
+    std::lock_guard<std::mutex> lock(g_mutex);
+    g_stop = true;
+  }
+  g_wake.notify_all();
+}
+
+bool sleepUntil(std::chrono::steady_clock::time_point deadline) {
+  std::unique_lock<std::mutex> lock(g_mutex);
+  const std::uint64_t generation = g_wake_generation;
+  g_wake.wait_until(lock, deadline,
+                    [generation] { return g_stop.load() || g_wake_generation != generation; });
+  return !g_stop.load();
+}
+
+void wakeSleepers() {
+  {
+    std::lock_guard<std::mutex> lock(g_mutex);
+    ++g_wake_generation;
+  }
+  g_wake.notify_all();
+}
+
+bool setupLogging(const std::string& node_name, const std::string& level) {
+  // Called again once the configured level is known; the logger is made only once.
+  if (!spdlog::get(node_name)) spdlog::set_default_logger(spdlog::stdout_logger_mt(node_name));
+  spdlog::set_pattern("[%H:%M:%S.%e] [%n] [%l] %v");
+  spdlog::flush_on(spdlog::level::trace);
+  const auto parsed = spdlog::level::from_str(level);
+  // from_str answers "off" for anything it does not know; only accept "off" when it was asked for.
+  if (parsed == spdlog::level::off && level != "off") {
+    spdlog::set_level(spdlog::level::info);
+    return false;
+  }
+  spdlog::set_level(parsed);
+  return true;
+}
+
+std::int64_t steadyNowNs() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+std::int64_t toNs(const msgs::builtin_interfaces::Time& t) {
+  return static_cast<std::int64_t>(t.sec) * 1'000'000'000LL + t.nanosec;
+}
+
+msgs::builtin_interfaces::Time fromNs(std::int64_t ns) {
+  if (ns < 0) return {};
+  msgs::builtin_interfaces::Time t;
+  t.sec = static_cast<std::int32_t>(ns / 1'000'000'000LL);
+  t.nanosec = static_cast<std::uint32_t>(ns % 1'000'000'000LL);
+  return t;
+}
+
+msgs::builtin_interfaces::Time wallNow() {
+  return fromNs(std::chrono::duration_cast<std::chrono::nanoseconds>(
+                    std::chrono::system_clock::now().time_since_epoch())
+                    .count());
+}
+
+double yawOf(const msgs::geometry_msgs::Quaternion& q) {
+  const double norm2 = q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w;
+  if (!std::isfinite(norm2) || norm2 < 1e-12) return std::numeric_limits<double>::quiet_NaN();
+  // This form needs no normalisation: both arguments scale with the squared norm.
+  return std::atan2(2.0 * (q.w * q.z + q.x * q.y), q.w * q.w + q.x * q.x - q.y * q.y - q.z * q.z);
+}
+
+msgs::geometry_msgs::Quaternion quaternionFromYaw(double yaw) {
+  msgs::geometry_msgs::Quaternion q;
+  q.z = std::sin(yaw / 2.0);
+  q.w = std::cos(yaw / 2.0);
+  return q;
+}
+
+}  // namespace dtrrt::services

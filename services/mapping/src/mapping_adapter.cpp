@@ -1,0 +1,69 @@
+#include "mapping_adapter.hpp"
+
+#include <cmath>
+
+#include "dtrrt/services/node_runtime.hpp"
+
+namespace dtrrt::mapping {
+
+GridGeometry geometryOf(const core::OccupancyGrid& grid) {
+  return GridGeometry{grid.width,    grid.height,   grid.resolution,
+                      grid.origin.x, grid.origin.y, grid.origin.theta};
+}
+
+Scan toScan(const msgs::sensor_msgs::LaserScan& msg) {
+  Scan s;
+  s.angle_min = msg.angle_min;
+  s.angle_max = msg.angle_max;
+  s.angle_increment = msg.angle_increment;
+  s.range_min = msg.range_min;
+  s.range_max = msg.range_max;
+  s.ranges = msg.ranges;
+  return s;
+}
+
+std::optional<Pose2D> poseOf(const msgs::geometry_msgs::Pose& pose) {
+  const double yaw = services::yawOf(pose.orientation);
+  if (!std::isfinite(pose.position.x) || !std::isfinite(pose.position.y) || !std::isfinite(yaw)) {
+    return std::nullopt;
+  }
+  return Pose2D{pose.position.x, pose.position.y, yaw};
+}
+
+Pose2D sensorPose(const Pose2D& robot, const Pose2D& mount) {
+  const double c = std::cos(robot.theta);
+  const double s = std::sin(robot.theta);
+  return {robot.x + c * mount.x - s * mount.y, robot.y + s * mount.x + c * mount.y,
+          robot.theta + mount.theta};
+}
+
+msgs::nav_msgs::OccupancyGrid toMapMessage(const ObstacleLayer& layer, const std::string& frame_id,
+                                           const msgs::builtin_interfaces::Time& load_time) {
+  const GridGeometry& g = layer.geometry();
+  msgs::nav_msgs::OccupancyGrid msg;
+  msg.header.stamp = services::wallNow();
+  msg.header.frame_id = frame_id;
+  msg.info.map_load_time = load_time;
+  msg.info.resolution = static_cast<float>(g.resolution);
+  msg.info.width = static_cast<std::uint32_t>(g.width);
+  msg.info.height = static_cast<std::uint32_t>(g.height);
+  msg.info.origin.position.x = g.origin_x;
+  msg.info.origin.position.y = g.origin_y;
+  msg.info.origin.orientation = services::quaternionFromYaw(g.origin_theta);
+  msg.data = layer.merged();
+  return msg;
+}
+
+msgs::map_msgs::OccupancyGridUpdate toUpdateMessage(const GridPatch& patch, const std::string& frame_id) {
+  msgs::map_msgs::OccupancyGridUpdate msg;
+  msg.header.stamp = services::wallNow();
+  msg.header.frame_id = frame_id;
+  msg.x = patch.box.x;
+  msg.y = patch.box.y;
+  msg.width = static_cast<std::uint32_t>(patch.box.width);
+  msg.height = static_cast<std::uint32_t>(patch.box.height);
+  msg.data = patch.data;
+  return msg;
+}
+
+}  // namespace dtrrt::mapping

@@ -1,0 +1,156 @@
+#include "mapping_node.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include "dtrrt/services/node_runtime.hpp"
+#include "mapping_adapter.hpp"
+
+namespace dtrrt::mapping {
+
+namespace {
+
+std::chrono::nanoseconds seconds(double s) {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>(s));
+}
+
+}  // namespace
+
+MappingNode::MappingNode(MappingParams params, ObstacleLayer layer,
+                         std::unique_ptr<transport::Participant> participant)
+    : params_(std::move(params)),
+      participant_(std::move(participant)),
+      load_time_(services::wallNow()),
+      layer_(std::move(layer)) {}
+
+std::string MappingNode::createEndpoints() {
+  auto map_pub = participant_->createPublisher<msgs::nav_msgs::OccupancyGrid>(params_.map_topic,
+                                                                              transport::QosProfile::kMap);
+  if (!map_pub) return "cannot create map publisher: " + map_pub.message();
+  map_pub_ = std::move(map_pub.value());
+  // Updates are reliable and transient-local with some history, so that a subscriber that (re)starts after
+  // obstacles were found replays them over the static map instead of missing them for good.
+  transport::QosSettings update_qos = transport::qos(transport::QosProfile::kMap);
+  update_qos.depth = params_.update_history;
+  auto updates_pub =
+      participant_->createPublisher<msgs::map_msgs::OccupancyGridUpdate>(params_.updates_topic, update_qos);
+  if (!updates_pub) return "cannot create map_updates publisher: " + updates_pub.message();
+  updates_pub_ = std::move(updates_pub.value());
+
+  auto scan_sub = participant_->createSubscriber<msgs::sensor_msgs::LaserScan>(
+      params_.scan_topic, transport::QosProfile::kSensor, [this](const auto& msg) { onScan(msg); });
+  if (!scan_sub) return "cannot create scan subscriber: " + scan_sub.message();
+  scan_sub_ = std::move(scan_sub.value());
+  if (params_.pose_source == "odom") {
+    auto sub = participant_->createSubscriber<msgs::nav_msgs::Odometry>(
+        params_.odom_topic, transport::QosProfile::kSensor,
+        [this](const auto& msg) { onRobotPose(msg.pose.pose); });
+    if (!sub) return "cannot create odom subscriber: " + sub.message();
+    odom_sub_ = std::move(sub.value());
+  } else {
+    auto sub = participant_->createSubscriber<msgs::geometry_msgs::PoseWithCovarianceStamped>(
+        params_.pose_topic, transport::QosProfile::kSensor,
+        [this](const auto& msg) { onRobotPose(msg.pose.pose); });
+    if (!sub) return "cannot create pose subscriber: " + sub.message();
+    pose_sub_ = std::move(sub.value());
+  }
+  return {};
+}
+
+std::string MappingNode::start() {
+  std::string error = createEndpoints();
+  if (!error.empty()) return error;
+  publishMap();
+  const GridGeometry& g = layer_.geometry();
+  spdlog::info("ready: map {}x{} cells at {} m published on {} (pose from {}, scans on {}, updates on {})",
+               g.width, g.height, g.resolution, map_pub_->topic(), params_.pose_source, scan_sub_->topic(),
+               updates_pub_->topic());
+  return {};
+}
+
+void MappingNode::onRobotPose(const msgs::geometry_msgs::Pose& pose) {
+  const auto p = poseOf(pose);
+  if (!p) {
+    warnings_.warn("pose", "ignoring a robot pose that is not finite (or has a zero quaternion)");
+    return;
+  }
+  std::lock_guard<std::mutex> lock(mutex_);
+  robot_pose_ = p;
+  robot_pose_time_ = Clock::now();
+}
+
+void MappingNode::onScan(const msgs::sensor_msgs::LaserScan& msg) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!robot_pose_ || Clock::now() - robot_pose_time_ > seconds(params_.max_pose_age_s)) {
+    ++scans_rejected_;
+    warnings_.warn("no pose", "ignoring scan: no robot pose received in the last " +
+                                  std::to_string(params_.max_pose_age_s) + " s on " + params_.pose_source);
+    return;
+  }
+  const Pose2D mount{params_.sensor_x, params_.sensor_y, params_.sensor_yaw};
+  const ScanResult result = layer_.addScan(toScan(msg), sensorPose(*robot_pose_, mount));
+  if (result.status != ScanStatus::kOk) {
+    ++scans_rejected_;
+    warnings_.warn(toString(result.status), std::string("ignoring scan: ") + toString(result.status));
+    return;
+  }
+  ++scans_used_;
+  if (result.cells_changed > 0) map_dirty_ = true;
+}
+
+void MappingNode::publishMap() {
+  msgs::nav_msgs::OccupancyGrid msg;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    msg = toMapMessage(layer_, params_.frame_id, load_time_);
+    map_dirty_ = false;
+  }
+  if (auto status = map_pub_->publish(msg); !status)
+    spdlog::error("publishing the map failed: {}", status.message());
+}
+
+void MappingNode::publishChanges() {
+  std::vector<GridPatch> patches;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!layer_.hasChanges()) return;
+    patches = layer_.takeChangedRegions(params_.regions);
+  }
+  for (const auto& patch : patches) {
+    const auto status = updates_pub_->publish(toUpdateMessage(patch, params_.frame_id));
+    if (!status) {
+      spdlog::error("publishing a map update failed: {}", status.message());
+      continue;
+    }
+    ++updates_sent_;
+    spdlog::debug("map update x={} y={} {}x{}", patch.box.x, patch.box.y, patch.box.width, patch.box.height);
+  }
+}
+
+void MappingNode::run() {
+  auto next_update = Clock::now();
+  auto next_map = Clock::now() + seconds(params_.map_republish_period_s);
+  auto next_stats = Clock::now() + std::chrono::seconds(10);
+  while (services::sleepUntil(next_update += seconds(params_.update_period_s))) {
+    publishChanges();
+    const auto now = Clock::now();
+    if (params_.map_republish_period_s > 0.0 && now >= next_map) {
+      next_map = now + seconds(params_.map_republish_period_s);
+      bool dirty = false;
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        dirty = map_dirty_;
+      }
+      if (dirty) publishMap();
+    }
+    if (now >= next_stats) {
+      next_stats = now + std::chrono::seconds(10);
+      std::lock_guard<std::mutex> lock(mutex_);
+      spdlog::info("scans used {}, rejected {}; map updates sent {}", scans_used_, scans_rejected_,
+                   updates_sent_);
+    }
+    // After a long stall (suspended process), do not try to catch up with a burst of batches.
+    if (next_update < now) next_update = now;
+  }
+}
+
+}  // namespace dtrrt::mapping
