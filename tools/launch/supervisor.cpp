@@ -78,12 +78,19 @@ int Supervisor::run() {
   return exit_code_;
 }
 
+// Starting a node without a `ready` pattern makes it ready at once, which may free its dependents: go round
+// until nothing more can start.
 void Supervisor::start_eligible() {
-  for (auto& node : nodes_) {
-    if (node.started || stopping_) continue;
-    const bool deps_ready = std::all_of(node.spec->after.begin(), node.spec->after.end(),
-                                        [&](std::size_t dep) { return nodes_[dep].ready; });
-    if (deps_ready) start(node);
+  for (bool started_one = true; started_one && !stopping_;) {
+    started_one = false;
+    for (auto& node : nodes_) {
+      if (node.started || stopping_) continue;
+      const bool deps_ready = std::all_of(node.spec->after.begin(), node.spec->after.end(),
+                                          [&](std::size_t dep) { return nodes_[dep].ready; });
+      if (!deps_ready) continue;
+      start(node);
+      started_one = true;
+    }
   }
 }
 
