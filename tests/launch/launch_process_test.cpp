@@ -198,6 +198,8 @@ struct BadSet {
   std::string error;
 };
 
+void PrintTo(const BadSet& bad, std::ostream* os) { *os << bad.label; }
+
 class BadNodeSetTest : public LaunchTest, public ::testing::WithParamInterface<BadSet> {};
 
 TEST_P(BadNodeSetTest, FailsWithAClearMessageAndStartsNothing) {
