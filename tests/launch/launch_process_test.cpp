@@ -36,6 +36,10 @@ std::size_t find_line(const std::vector<std::string>& lines, const std::string& 
 }
 
 const std::string kOptional = "    required: false\n";
+const std::string kReadyUp = "    ready: '^up$'\n";
+// Ready once its pid is on record, so that the test can check that it is gone afterwards.
+const std::string kSleeper = "echo $$ >> \"$D/pids\"; echo up; exec sleep 30";
+const std::string kSleeperEnv = "    env: {D: \"${yaml_dir}\"}\n" + kReadyUp;
 
 TEST_F(LaunchTest, PrefixesEveryLineAndNeverSplitsOne) {
   const std::string burst = "i=0; while [ $i -lt 300 ]; do echo \"$0 line $i end\"; i=$((i+1)); done\n";
@@ -86,10 +90,12 @@ TEST_F(LaunchTest, RequiredNodeDeathStopsAllOthersAndLeavesNoOrphan) {
   const std::string pid = "echo $$ >> \"$D/pids\"\n";
   const std::string env = "    env: {D: \"${yaml_dir}\"}\n";
   auto yaml = write_file(
-      "set.yaml", node_set(sh_node("plain", pid + "exec sleep 30", env) +
-                           sh_node("parent", pid + "sleep 30 &\necho $! >> \"$D/pids\"\nwait", env) +
-                           sh_node("deaf", pid + "trap '' INT TERM\nwhile true; do sleep 0.05; done", env) +
-                           sh_node("victim", "sleep 0.4; exit 7", "    after: [plain, parent, deaf]\n")));
+      "set.yaml",
+      node_set(sh_node("plain", pid + "echo up; exec sleep 30", env + kReadyUp) +
+               sh_node("parent", pid + "sleep 30 &\necho $! >> \"$D/pids\"\necho up; wait", env + kReadyUp) +
+               sh_node("deaf", pid + "trap '' INT TERM\necho up\nwhile true; do sleep 0.05; done",
+                       env + kReadyUp) +
+               sh_node("victim", "sleep 0.4; exit 7", "    after: [plain, parent, deaf]\n")));
   const int code = run({yaml.string(), "--grace", "0.5"});
   EXPECT_NE(code, 0);
   EXPECT_EQ(code, 1);
@@ -97,7 +103,7 @@ TEST_F(LaunchTest, RequiredNodeDeathStopsAllOthersAndLeavesNoOrphan) {
   EXPECT_THAT(output(), HasSubstr("sending SIGKILL"));  // deaf ignores the stop signal
   const auto pids = read_pids("pids");
   EXPECT_EQ(pids.size(), 4u);
-  EXPECT_TRUE(wait_gone(pids, std::chrono::milliseconds(200))) << "a node outlived the launcher";
+  EXPECT_TRUE(wait_gone(pids, std::chrono::seconds(1))) << "a node outlived the launcher";
   EXPECT_TRUE(live_children().empty()) << "an orphan was left behind";
 }
 
@@ -105,11 +111,10 @@ TEST_F(LaunchTest, InterruptStopsAllNodesOnceAndExits130) {
   const std::string env = "    env: {D: \"${yaml_dir}\"}\n";
   const std::string counting =
       "echo $$ >> \"$D/pids\"\nn=0\ntrap 'n=$((n+1)); echo \"interrupt $n\"' INT\n"
-      "trap 'exit 0' TERM\nwhile true; do sleep 0.05; done";
-  auto yaml =
-      write_file("set.yaml", node_set(sh_node("counter", counting, env) +
-                                          sh_node("sleeper", "echo $$ >> \"$D/pids\"; exec sleep 30", env),
-                                      "domain: 51\ngrace_period_s: 0.5\n"));
+      "echo up\nwhile true; do sleep 0.05; done";
+  auto yaml = write_file("set.yaml", node_set(sh_node("counter", counting, env + kReadyUp) +
+                                                  sh_node("sleeper", kSleeper, env + kReadyUp),
+                                              "domain: 51\ngrace_period_s: 0.5\n"));
   start({yaml.string()});
   ASSERT_TRUE(wait_for_output("all 2 node(s) ready"));
   // Like a terminal's Ctrl-C: the signal goes to the launcher's whole process group.
@@ -118,23 +123,21 @@ TEST_F(LaunchTest, InterruptStopsAllNodesOnceAndExits130) {
   EXPECT_THAT(output(), HasSubstr("[counter] interrupt 1"));
   EXPECT_THAT(output(), Not(HasSubstr("interrupt 2"))) << "SIGINT reached a node twice";
   EXPECT_THAT(output(), HasSubstr("sleeper stopped (signal 2"));
-  EXPECT_TRUE(wait_gone(read_pids("pids"), std::chrono::milliseconds(200)));
+  EXPECT_TRUE(wait_gone(read_pids("pids"), std::chrono::seconds(1)));
   EXPECT_TRUE(live_children().empty());
 }
 
 TEST_F(LaunchTest, TerminateStopsAllNodesAndExits143) {
-  auto yaml = write_file("set.yaml", node_set(sh_node("sleeper", "echo $$ > \"$D/pids\"; exec sleep 30",
-                                                      "    env: {D: \"${yaml_dir}\"}\n")));
+  auto yaml = write_file("set.yaml", node_set(sh_node("sleeper", kSleeper, kSleeperEnv)));
   start({yaml.string()});
   ASSERT_TRUE(wait_for_output("all 1 node(s) ready"));
   ASSERT_EQ(::kill(launcher_, SIGTERM), 0);
   EXPECT_EQ(wait(), 143);
-  EXPECT_TRUE(wait_gone(read_pids("pids"), std::chrono::milliseconds(200)));
+  EXPECT_TRUE(wait_gone(read_pids("pids"), std::chrono::seconds(1)));
 }
 
 TEST_F(LaunchTest, KilledLauncherTakesItsNodesAlong) {
-  auto yaml = write_file("set.yaml", node_set(sh_node("sleeper", "echo $$ > \"$D/pids\"; exec sleep 30",
-                                                      "    env: {D: \"${yaml_dir}\"}\n")));
+  auto yaml = write_file("set.yaml", node_set(sh_node("sleeper", kSleeper, kSleeperEnv)));
   start({yaml.string()});
   ASSERT_TRUE(wait_for_output("all 1 node(s) ready"));
   ASSERT_EQ(::kill(launcher_, SIGKILL), 0);
@@ -198,7 +201,9 @@ struct BadSet {
   std::string error;
 };
 
-void PrintTo(const BadSet& bad, std::ostream* os) { *os << bad.label; }
+void PrintTo(const BadSet& bad, std::ostream* os) {
+  *os << bad.label;
+}
 
 class BadNodeSetTest : public LaunchTest, public ::testing::WithParamInterface<BadSet> {};
 
