@@ -252,5 +252,14 @@ TEST_F(LaunchTest, UnknownKeysAreWarnedAboutButDoNotStopTheLaunch) {
   EXPECT_THAT(output(), HasSubstr("started a"));
 }
 
+// The example in tools/launch/examples (the README points at it) keeps working.
+TEST_F(LaunchTest, ShippedExampleRunsToItsEnd) {
+  EXPECT_EQ(run({DTRRT_LAUNCH_EXAMPLES "/hello.yaml", "--set", "greeting=hi", "--domain", "59"}), 0);
+  EXPECT_THAT(output(), HasSubstr("[server ] listening on domain 59"));
+  EXPECT_THAT(output(), HasSubstr("[client ] hi from client on cyclonedds"));
+  EXPECT_THAT(output(), HasSubstr("[monitor] goal reached"));
+  EXPECT_TRUE(live_children().empty());
+}
+
 }  // namespace
 }  // namespace dtrrt::launch::testing
