@@ -8,9 +8,25 @@
 namespace dtrrt::core {
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
-double dist(Point2 a, Point2 b) { return std::hypot(a.x - b.x, a.y - b.y); }
-Point2 pos(const State& s) { return {s.x, s.y}; }
+double dist(Point2 a, Point2 b) {
+  return std::sqrt((a.x - b.x) * (a.x - b.x) + (a.y - b.y) * (a.y - b.y));
+}
+Point2 pos(const State& s) {
+  return {s.x, s.y};
+}
 }  // namespace
+
+// Least time for the robot at s to cover distance d at the limits (accelerating from s.v). Edge pruning
+// compares this with the cost to beat; edges end at their closest approach, normally a few centimetres from
+// the target, so the distance used is d minus that small tolerance rather than minus E_r (which would prune
+// almost nothing).
+double DtRrtPlanner::minTravelTime(const State& s, double d) const {
+  d = std::max(0.0, d - params_.pruneTolerance);
+  const double a = limits_.maxAccel, vm = limits_.maxV, v0 = std::min(s.v, vm);
+  const double dAcc = (vm * vm - v0 * v0) / (2.0 * a);
+  if (d <= dAcc) return (-v0 + std::sqrt(v0 * v0 + 2.0 * a * d)) / a;
+  return (vm - v0) / a + (d - dAcc) / vm;
+}
 
 DtRrtPlanner::DtRrtPlanner(const RobotLimits& limits, const PlannerParams& params, std::uint64_t seed)
     : limits_(limits),
@@ -80,7 +96,8 @@ PlanResult DtRrtPlanner::solve(const StopPredicate& stop, const SolveLimits& lim
   if (!hasProblem_) return makeResult(PlanStatus::NoProblem);
   prepareForPlanning();
   std::uint64_t it = 0;
-  while (it < limits.maxIterations && !(limits.stopAtFirstSolution && bestGoalNode_ >= 0) && !(stop && stop())) {
+  while (it < limits.maxIterations && !(limits.stopAtFirstSolution && bestGoalNode_ >= 0) &&
+         !(stop && stop())) {
     iterate();
     ++it;
   }
@@ -131,7 +148,8 @@ Point2 DtRrtPlanner::randomSample() {
   }
   Point2 p;
   for (int tries = 0; tries < 20; ++tries) {
-    p = {sampleMinX_ + u01(rng_) * (sampleMaxX_ - sampleMinX_), sampleMinY_ + u01(rng_) * (sampleMaxY_ - sampleMinY_)};
+    p = {sampleMinX_ + u01(rng_) * (sampleMaxX_ - sampleMinX_),
+         sampleMinY_ + u01(rng_) * (sampleMaxY_ - sampleMinY_)};
     if (field_->discFree(p.x, p.y, limits_.radius)) break;
   }
   return p;
@@ -170,14 +188,17 @@ int DtRrtPlanner::findParentState(int qNear, Point2 qNew, NodeType type, double&
   bestCost = kInf;
   const double dt = params_.controlCycle;
   int tried = 0;
+  const Point2 qn = wnodes_[qNear].q;
+  const double heading = std::atan2(qNew.y - qn.y, qNew.x - qn.x);  // along the workspace edge
   // Bottom-up from Q_near through its workspace ancestors to the root; each offers its state node.
   for (int n = qNear; n >= 0 && tried < params_.maxParentCandidates; n = wnodes_[n].parent, ++tried) {
     const int x = wnodes_[n].state;
     const XNode& xn = xnodes_[x];
-    const double lowerBound = xn.cost + std::max(0.0, dist(pos(xn.x), qNew) - params_.extendRadius) / limits_.maxV;
+    const double lowerBound = xn.cost + minTravelTime(xn.x, dist(pos(xn.x), qNew));
     if (lowerBound >= bestCost) continue;
     ++edgesSimulated_;
-    if (edges_.generate(xn.x, qNew, type, checker_.get(), scratch_) != EdgeOutcome::Reached) continue;
+    if (edges_.generate(xn.x, qNew, heading, type, checker_.get(), scratch_) != EdgeOutcome::Reached)
+      continue;
     const double c = xn.cost + static_cast<double>(scratch_.size()) * dt;
     if (c < bestCost) {
       bestCost = c;
@@ -198,34 +219,53 @@ int DtRrtPlanner::addNodes(int wParent, Point2 qNew, NodeType type, int xParent,
 
 void DtRrtPlanner::reconnectTrees(int qNew, int xNew) {
   if (params_.reconnectRadius <= 0.0) return;
-  index_->within(wnodes_[qNew].q, params_.reconnectRadius, neighbours_);
-  // Q_new's workspace ancestors (its parent included) are never reconnected to it: that would make a cycle.
+  // The new node tries to improve its neighbours within B_r. A neighbour that improved tries its own
+  // neighbours in turn (bounded by reconnectCascade), so that a better path reaches the nodes beyond it.
+  cascade_.clear();
+  cascade_.push_back(qNew);
+  for (std::size_t head = 0; head < cascade_.size(); ++head) {
+    const int q = cascade_[head];
+    reconnectNeighbours(q, wnodes_[q].state, true);
+    if (head > 0) tryGoalConnection(q, wnodes_[q].state);  // an improved node may reach the goal sooner
+  }
+}
+
+void DtRrtPlanner::reconnectNeighbours(int q, int x, bool mayCascade) {
+  index_->within(wnodes_[q].q, params_.reconnectRadius, neighbours_);
+  // q's workspace ancestors (its parent included) are never reconnected to it: that would make a cycle.
   ++stamp_;
   wStamp_.resize(wnodes_.size(), 0);
-  for (int n = qNew; n >= 0; n = wnodes_[n].parent) wStamp_[n] = stamp_;
+  for (int n = q; n >= 0; n = wnodes_[n].parent) wStamp_[n] = stamp_;
   const double dt = params_.controlCycle;
   for (const std::size_t id : neighbours_) {
     const int n = static_cast<int>(id);
     if (wStamp_[n] == stamp_ || !wnodes_[n].alive) continue;
     const int s = wnodes_[n].state;
     if (s == root_) continue;
-    const XNode& xn = xnodes_[xNew];
+    const XNode& xn = xnodes_[x];
     const double current = xnodes_[s].cost;
-    const double lowerBound =
-        xn.cost + std::max(0.0, dist(pos(xn.x), wnodes_[n].q) - params_.extendRadius) / limits_.maxV;
+    const double lowerBound = xn.cost + minTravelTime(xn.x, dist(pos(xn.x), wnodes_[n].q));
     if (lowerBound >= current) continue;
     ++edgesSimulated_;
-    if (edges_.generate(xn.x, wnodes_[n].q, wnodes_[n].type, checker_.get(), scratch_) != EdgeOutcome::Reached) {
+    const Point2 qn = wnodes_[n].q;
+    const double heading = std::atan2(qn.y - wnodes_[q].q.y, qn.x - wnodes_[q].q.x);
+    if (edges_.generate(xn.x, qn, heading, wnodes_[n].type, checker_.get(), scratch_) !=
+        EdgeOutcome::Reached) {
       continue;
     }
     const double newCost = xn.cost + static_cast<double>(scratch_.size()) * dt;
-    if (newCost < current - 1e-9) reconnect(n, xNew, newCost);
+    if (newCost < current - 1e-9) {
+      reconnect(n, x, newCost);
+      // Cascades refine paths; before the first solution exploration matters more.
+      if (mayCascade && bestGoalNode_ >= 0 && cascade_.size() <= params_.reconnectCascade)
+        cascade_.push_back(n);
+    }
   }
 }
 
-// Paper Fig. 4: the workspace node and its state node move under Q_new/X_new. The old state node's children keep
-// their trajectories: each child's edge becomes old edge + child edge, hung from the old node's parent, so every
-// edge still starts exactly at its parent's end state and no child changes cost or end state.
+// Paper Fig. 4: the workspace node and its state node move under Q_new/X_new. The old state node's children
+// keep their trajectories: each child's edge becomes old edge + child edge, hung from the old node's parent,
+// so every edge still starts exactly at its parent's end state and no child changes cost or end state.
 void DtRrtPlanner::reconnect(int n, int xNew, double newCost) {
   const int old = wnodes_[n].state;
   const int s2 = newStateNode(xNew, std::vector<State>(scratch_), newCost, n);
@@ -242,11 +282,12 @@ void DtRrtPlanner::tryGoalConnection(int qNew, int xNew) {
   if (xn.arrival < kInf) return;
   const double d = dist(pos(xn.x), goalTarget_);
   if (d > params_.goalConnectRadius) return;
-  const double lowerBound = xn.cost + std::max(0.0, d - goal_.radius) / limits_.maxV;
+  const double lowerBound = xn.cost + minTravelTime(xn.x, d - goal_.radius);
   if (bestGoalNode_ >= 0 && lowerBound >= xnodes_[bestGoalNode_].arrival) return;
   for (const NodeType type : {NodeType::Move, NodeType::Stop}) {
     ++edgesSimulated_;
-    if (edges_.generate(xnodes_[xNew].x, goalTarget_, type, checker_.get(), scratch_) != EdgeOutcome::Reached) {
+    if (edges_.generate(xnodes_[xNew].x, goalTarget_, type, checker_.get(), scratch_) !=
+        EdgeOutcome::Reached) {
       continue;
     }
     const double cost = xnodes_[xNew].cost + static_cast<double>(scratch_.size()) * params_.controlCycle;
@@ -274,7 +315,8 @@ void DtRrtPlanner::updateArrival(int x) {
       }
     }
   }
-  if (n.arrival < kInf && (bestGoalNode_ < 0 || n.arrival < xnodes_[bestGoalNode_].arrival)) bestGoalNode_ = x;
+  if (n.arrival < kInf && (bestGoalNode_ < 0 || n.arrival < xnodes_[bestGoalNode_].arrival))
+    bestGoalNode_ = x;
 }
 
 void DtRrtPlanner::recomputeBest() {
@@ -328,6 +370,8 @@ PlanResult DtRrtPlanner::makeResult(PlanStatus status) const {
   return r;
 }
 
-PlanResult DtRrtPlanner::bestSolution() const { return makeResult(PlanStatus::Solved); }
+PlanResult DtRrtPlanner::bestSolution() const {
+  return makeResult(PlanStatus::Solved);
+}
 
 }  // namespace dtrrt::core

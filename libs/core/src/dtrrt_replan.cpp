@@ -75,7 +75,8 @@ int DtRrtPlanner::findTrajectory() {
   return target;
 }
 
-// Splits every root edge into pieces of segmentLength (arc length), each ending at a state that can stop safely.
+// Splits every root edge into pieces of segmentLength (arc length), each ending at a state that can stop
+// safely.
 void DtRrtPlanner::segmentRootEdges() {
   const double dt = params_.controlCycle;
   const std::vector<int> rootChildren = xnodes_[root_].children;
@@ -161,7 +162,8 @@ Trajectory DtRrtPlanner::getTrajectory(int target, int from, double t0) const {
   for (int x = target; x >= 0 && x != from; x = xnodes_[x].parent) chain.push_back(x);
   const State& s = xnodes_[from].x;
   t.points.push_back({t0, s.x, s.y, s.theta, s.v, s.omega});
-  for (auto it = chain.rbegin(); it != chain.rend(); ++it) appendEdge(t, xnodes_[*it].edge, params_.controlCycle);
+  for (auto it = chain.rbegin(); it != chain.rend(); ++it)
+    appendEdge(t, xnodes_[*it].edge, params_.controlCycle);
   return t;
 }
 

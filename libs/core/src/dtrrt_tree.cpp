@@ -1,4 +1,5 @@
-// DT-RRT tree bookkeeping: node creation, deletion with orphan reconnection (paper Fig. 5), compaction, views.
+// DT-RRT tree bookkeeping: node creation, deletion with orphan reconnection (paper Fig. 5), compaction,
+// views.
 #include <algorithm>
 #include <cmath>
 
@@ -61,7 +62,8 @@ std::size_t DtRrtPlanner::deleteCollidingNodes() {
     const XNode& n = xnodes_[k];
     if (!n.alive || static_cast<int>(k) == root_) continue;
     const State& from = xnodes_[n.parent].x;
-    if (!checker_->sweptFree(from, n.edge.data(), n.edge.size()) || !checker_->canStopSafely(n.x)) dead[k] = 1;
+    if (!checker_->sweptFree(from, n.edge.data(), n.edge.size()) || !checker_->canStopSafely(n.x))
+      dead[k] = 1;
   }
   mapDirty_ = false;
   const std::size_t count = deleteMarked(dead);
@@ -69,8 +71,8 @@ std::size_t DtRrtPlanner::deleteCollidingNodes() {
   return count;
 }
 
-// Deletes the marked state nodes and all their descendants, their workspace nodes, and reconnects the workspace
-// nodes left without a parent.
+// Deletes the marked state nodes and all their descendants, their workspace nodes, and reconnects the
+// workspace nodes left without a parent.
 std::size_t DtRrtPlanner::deleteMarked(std::vector<char>& dead) {
   dead.resize(xnodes_.size(), 0);
   std::vector<int> stack;

@@ -16,18 +16,16 @@ Velocity limitVelocity(const State& current, Velocity desired, const RobotLimits
 State integrate(const State& s, Velocity next, double dt) {
   const double v = 0.5 * (s.v + next.v);
   const double w = 0.5 * (s.omega + next.omega);
-  const double dth = w * dt;
+  const double half = 0.5 * w * dt;
+  // Exact arc: chord length v dt sin(h)/h along the mean heading theta + h (h = half the turn).
+  const double h2 = half * half;
+  const double sinc = std::abs(half) < 1e-2 ? 1.0 - h2 / 6.0 + h2 * h2 / 120.0 : std::sin(half) / half;
+  const double chord = v * dt * sinc;
+  const double th = s.theta + half;
   State out = s;
-  if (std::abs(dth) < 1e-9) {
-    const double th = s.theta + 0.5 * dth;
-    out.x += v * dt * std::cos(th);
-    out.y += v * dt * std::sin(th);
-  } else {
-    const double r = v / w;
-    out.x += r * (std::sin(s.theta + dth) - std::sin(s.theta));
-    out.y -= r * (std::cos(s.theta + dth) - std::cos(s.theta));
-  }
-  out.theta = wrapAngle(s.theta + dth);
+  out.x += chord * std::cos(th);
+  out.y += chord * std::sin(th);
+  out.theta = wrapAngle(s.theta + 2.0 * half);
   out.v = next.v;
   out.omega = next.omega;
   return out;
@@ -44,7 +42,7 @@ Velocity aicardi(const State& s, Point2 target, double approachHeading, const Co
   const double px = c * dx + sn * dy;
   const double py = -sn * dx + c * dy;
   const double th = wrapAngle(s.theta - approachHeading);
-  const double rho = std::hypot(px, py);
+  const double rho = std::sqrt(px * px + py * py);
   if (rho < 1e-6) return {0.0, 0.0};
   const double gamma = wrapAngle(std::atan2(py, px) - th + kPi);
   const double delta = wrapAngle(gamma + th);

@@ -6,11 +6,27 @@
 namespace dtrrt::core {
 namespace {
 
-constexpr double kFaceTolerance = 0.03;    // rad: a stop start turns on the spot until this close
-constexpr double kStopTolerance = 0.02;    // m: Aicardi hands over to braking this close to the target
-constexpr double kBrakeSlack = 0.9;        // stop edges plan their braking at 90 % of a_max
+constexpr double kFaceTolerance = 0.03;  // rad: a stop start turns on the spot until this close
+constexpr double kStopTolerance = 0.02;  // m: Aicardi hands over to braking this close to the target
+constexpr double kBrakeSlack = 0.9;      // stop edges plan their braking at 90 % of a_max
 
-double distanceTo(const State& s, Point2 p) { return std::hypot(s.x - p.x, s.y - p.y); }
+double distanceTo(const State& s, Point2 p) {
+  const double dx = s.x - p.x, dy = s.y - p.y;
+  return std::sqrt(dx * dx + dy * dy);
+}
+
+// Kanayama (dynamics.cpp) with the reference heading's sine and cosine precomputed: one sincos per cycle.
+Velocity kanayamaFast(const State& s, Point2 ref, double refTheta, double cr, double sr, double vMax,
+                      const ControllerGains& g) {
+  const double c = std::cos(s.theta), sn = std::sin(s.theta);
+  const double dx = ref.x - s.x, dy = ref.y - s.y;
+  const double xe = c * dx + sn * dy;
+  const double ye = -sn * dx + c * dy;
+  const double cte = cr * c + sr * sn;  // cos(refTheta - theta)
+  const double ste = sr * c - cr * sn;  // sin(refTheta - theta)
+  const double te = wrapAngle(refTheta - s.theta);
+  return {vMax * cte + g.kx * xe, te + vMax * (g.ky * ye + g.ktheta * ste)};
+}
 
 }  // namespace
 
@@ -70,8 +86,8 @@ bool CollisionChecker::canStopSafely(const State& s) const {
   return true;
 }
 
-bool EdgeGenerator::push(State& s, Velocity desired, const CollisionChecker* checker, CollisionChecker::Sweep& sweep,
-                         std::vector<State>& out) const {
+bool EdgeGenerator::push(State& s, Velocity desired, const CollisionChecker* checker,
+                         CollisionChecker::Sweep& sweep, std::vector<State>& out) const {
   const double dt = params_.controlCycle;
   const State next = integrate(s, limitVelocity(s, desired, limits_, dt), dt);
   if (checker != nullptr && !checker->advance(sweep, s, next)) return false;
@@ -91,7 +107,8 @@ bool EdgeGenerator::turnOnSpot(State& s, double heading, const CollisionChecker*
       continue;
     }
     // Fastest rotation that can still stop at the heading: omega^2 = 2 alpha |e|.
-    const double w = std::copysign(std::min(limits_.maxOmega, std::sqrt(2.0 * limits_.maxAlpha * std::abs(e))), e);
+    const double w =
+        std::copysign(std::min(limits_.maxOmega, std::sqrt(2.0 * limits_.maxAlpha * std::abs(e))), e);
     if (!push(s, {0.0, w}, checker, sweep, out)) return false;
   }
 }
@@ -100,6 +117,7 @@ bool EdgeGenerator::runController(State& s, Point2 target, NodeType endType, dou
                                   const CollisionChecker* checker, CollisionChecker::Sweep& sweep,
                                   std::vector<State>& out) const {
   const ControllerGains& g = params_.gains;
+  const double cr = std::cos(heading), sr = std::sin(heading);
   double dPrev = distanceTo(s, target);
   while (true) {
     Velocity u;
@@ -109,7 +127,7 @@ bool EdgeGenerator::runController(State& s, Point2 target, NodeType endType, dou
       // Saturation by the dynamic constraint: never faster than what can still brake before the target.
       u.v = std::min(u.v, std::sqrt(2.0 * kBrakeSlack * limits_.maxAccel * dPrev));
     } else {
-      u = kanayama(s, {target.x, target.y, heading}, limits_.maxV, g);
+      u = kanayamaFast(s, target, heading, cr, sr, limits_.maxV, g);
     }
     const State before = s;
     const std::size_t sizeBefore = out.size();
@@ -145,16 +163,43 @@ void EdgeGenerator::appendBraking(const State& s, std::vector<State>& out) const
 
 EdgeOutcome EdgeGenerator::generate(const State& from, Point2 target, NodeType endType,
                                     const CollisionChecker* checker, std::vector<State>& out) const {
+  return generate(from, target, std::atan2(target.y - from.y, target.x - from.x), endType, checker, out);
+}
+
+EdgeOutcome EdgeGenerator::generate(const State& from, Point2 target, double approachHeading,
+                                    NodeType endType, const CollisionChecker* checker,
+                                    std::vector<State>& out) const {
+  // A stop start turns on the spot to face the target. It first tries stopping the turn turnInPlaceAbove
+  // short (the controller finishes it while already moving, which is faster), then, if that fails, the full
+  // turn (straight out of a stop: what threads narrow passages).
+  const double facing = std::atan2(target.y - from.y, target.x - from.x);
+  const double e0 = wrapAngle(facing - from.theta);
+  if (isStopped(from) && std::abs(e0) >= params_.turnInPlaceAbove) {
+    const double partial = wrapAngle(facing - std::copysign(0.8 * params_.turnInPlaceAbove, e0));
+    const EdgeOutcome first = simulate(from, target, endType, partial, approachHeading, checker, out);
+    if (first == EdgeOutcome::Reached) return first;
+    return simulate(from, target, endType, facing, approachHeading, checker, out);
+  }
+  return simulate(from, target, endType, isStopped(from) ? facing : from.theta, approachHeading, checker,
+                  out);
+}
+
+EdgeOutcome EdgeGenerator::simulate(const State& from, Point2 target, NodeType endType, double faceHeading,
+                                    double approachHeading, const CollisionChecker* checker,
+                                    std::vector<State>& out) const {
   out.clear();
   CollisionChecker::Sweep sweep;
   if (checker != nullptr && !checker->begin(sweep, from)) return EdgeOutcome::Collision;
   State s = from;
-  const double heading = std::atan2(target.y - from.y, target.x - from.x);
-  if (isStopped(from) && !turnOnSpot(s, heading, checker, sweep, out)) return EdgeOutcome::Collision;
-  if (!runController(s, target, endType, heading, checker, sweep, out)) return EdgeOutcome::Collision;
+  if (isStopped(from) && std::abs(wrapAngle(faceHeading - from.theta)) >= kFaceTolerance &&
+      !turnOnSpot(s, faceHeading, checker, sweep, out)) {
+    return EdgeOutcome::Collision;
+  }
+  if (!runController(s, target, endType, approachHeading, checker, sweep, out)) return EdgeOutcome::Collision;
   if (endType == NodeType::Stop && !brake(s, checker, sweep, out)) return EdgeOutcome::Collision;
   if (out.empty() || distanceTo(s, target) > params_.extendRadius) return EdgeOutcome::Missed;
-  if (checker != nullptr && endType == NodeType::Move && !checker->canStopSafely(s)) return EdgeOutcome::Unsafe;
+  if (checker != nullptr && endType == NodeType::Move && !checker->canStopSafely(s))
+    return EdgeOutcome::Unsafe;
   return EdgeOutcome::Reached;
 }
 

@@ -8,16 +8,26 @@ namespace dtrrt::core {
 
 const char* toString(PlanStatus status) {
   switch (status) {
-    case PlanStatus::Solved: return "Solved";
-    case PlanStatus::Approximate: return "Approximate";
-    case PlanStatus::NoSolution: return "NoSolution";
-    case PlanStatus::NoMap: return "NoMap";
-    case PlanStatus::NoProblem: return "NoProblem";
-    case PlanStatus::StartInCollision: return "StartInCollision";
-    case PlanStatus::GoalInCollision: return "GoalInCollision";
-    case PlanStatus::StartOutsideMap: return "StartOutsideMap";
-    case PlanStatus::GoalOutsideMap: return "GoalOutsideMap";
-    case PlanStatus::InvalidInput: return "InvalidInput";
+    case PlanStatus::Solved:
+      return "Solved";
+    case PlanStatus::Approximate:
+      return "Approximate";
+    case PlanStatus::NoSolution:
+      return "NoSolution";
+    case PlanStatus::NoMap:
+      return "NoMap";
+    case PlanStatus::NoProblem:
+      return "NoProblem";
+    case PlanStatus::StartInCollision:
+      return "StartInCollision";
+    case PlanStatus::GoalInCollision:
+      return "GoalInCollision";
+    case PlanStatus::StartOutsideMap:
+      return "StartOutsideMap";
+    case PlanStatus::GoalOutsideMap:
+      return "GoalOutsideMap";
+    case PlanStatus::InvalidInput:
+      return "InvalidInput";
   }
   return "Unknown";
 }

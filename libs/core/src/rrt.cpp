@@ -1,10 +1,9 @@
 // The conventional kinodynamic RRT baseline (one state tree, state-space metric, same edges and controllers).
 #include "dtrrt/core/rrt.hpp"
 
-#include <nanoflann.hpp>
-
 #include <cmath>
 #include <limits>
+#include <nanoflann.hpp>
 
 namespace dtrrt::core {
 namespace {
@@ -18,10 +17,14 @@ struct Cloud {
   double kdtree_get_pt(std::size_t i, std::size_t dim) const {
     const State& s = (*nodes)[i].x;
     switch (dim) {
-      case 0: return s.x;
-      case 1: return s.y;
-      case 2: return RrtPlanner::kHeadingWeight * std::cos(s.theta);
-      default: return RrtPlanner::kHeadingWeight * std::sin(s.theta);
+      case 0:
+        return s.x;
+      case 1:
+        return s.y;
+      case 2:
+        return RrtPlanner::kHeadingWeight * std::cos(s.theta);
+      default:
+        return RrtPlanner::kHeadingWeight * std::sin(s.theta);
     }
   }
   template <class Bbox>
@@ -101,7 +104,8 @@ PlanResult RrtPlanner::solve(const StopPredicate& stop, const SolveLimits& limit
   if (!field_) return makeResult(PlanStatus::NoMap);
   if (!hasProblem_) return makeResult(PlanStatus::NoProblem);
   std::uint64_t it = 0;
-  while (it < limits.maxIterations && !(limits.stopAtFirstSolution && bestGoalNode_ >= 0) && !(stop && stop())) {
+  while (it < limits.maxIterations && !(limits.stopAtFirstSolution && bestGoalNode_ >= 0) &&
+         !(stop && stop())) {
     iterate();
     ++it;
   }
@@ -116,10 +120,12 @@ void RrtPlanner::iterate() {
   const OccupancyGrid& g = field_->grid();
   Point2 target{goal_.x, goal_.y};
   if (u01(rng_) >= params_.goalBias) {
-    target = {g.origin.x + u01(rng_) * g.width * g.resolution, g.origin.y + u01(rng_) * g.height * g.resolution};
+    target = {g.origin.x + u01(rng_) * g.width * g.resolution,
+              g.origin.y + u01(rng_) * g.height * g.resolution};
   }
   const double heading = 2.0 * kPi * u01(rng_);
-  const double q[4] = {target.x, target.y, kHeadingWeight * std::cos(heading), kHeadingWeight * std::sin(heading)};
+  const double q[4] = {target.x, target.y, kHeadingWeight * std::cos(heading),
+                       kHeadingWeight * std::sin(heading)};
   std::uint32_t idx = 0;
   double d2 = 0.0;
   nanoflann::KNNResultSet<double, std::uint32_t> result(1);
@@ -148,7 +154,8 @@ void RrtPlanner::addNode(int parent, NodeType /*type*/) {
   const Node& added = nodes_.back();
   const double arrival = arrivalOf(added, goal_, params_.controlCycle);
   if (arrival < kInf) {
-    const double best = bestGoalNode_ >= 0 ? arrivalOf(nodes_[bestGoalNode_], goal_, params_.controlCycle) : kInf;
+    const double best =
+        bestGoalNode_ >= 0 ? arrivalOf(nodes_[bestGoalNode_], goal_, params_.controlCycle) : kInf;
     if (arrival < best) bestGoalNode_ = static_cast<int>(id);
   }
   const State& nr = nodes_[nearestToGoal_].x;
@@ -172,7 +179,8 @@ PlanResult RrtPlanner::makeResult(PlanStatus status) const {
   for (int x = target; x > 0; x = nodes_[x].parent) chain.push_back(x);
   const State& s = nodes_[0].x;
   r.trajectory.points.push_back({0.0, s.x, s.y, s.theta, s.v, s.omega});
-  for (auto it = chain.rbegin(); it != chain.rend(); ++it) appendEdge(r.trajectory, nodes_[*it].edge, params_.controlCycle);
+  for (auto it = chain.rbegin(); it != chain.rend(); ++it)
+    appendEdge(r.trajectory, nodes_[*it].edge, params_.controlCycle);
   if (bestGoalNode_ >= 0) {
     r.status = PlanStatus::Solved;
     truncateAtGoal(r.trajectory, goal_);
@@ -185,7 +193,9 @@ PlanResult RrtPlanner::makeResult(PlanStatus status) const {
   return r;
 }
 
-PlanResult RrtPlanner::bestSolution() const { return makeResult(PlanStatus::Solved); }
+PlanResult RrtPlanner::bestSolution() const {
+  return makeResult(PlanStatus::Solved);
+}
 
 TreeView RrtPlanner::treeView() const {
   TreeView v;

@@ -8,7 +8,9 @@ namespace {
 struct Cloud {
   const std::vector<Point2>* points;
   std::size_t kdtree_get_point_count() const { return points->size(); }
-  double kdtree_get_pt(std::size_t i, std::size_t dim) const { return dim == 0 ? (*points)[i].x : (*points)[i].y; }
+  double kdtree_get_pt(std::size_t i, std::size_t dim) const {
+    return dim == 0 ? (*points)[i].x : (*points)[i].y;
+  }
   template <class Bbox>
   bool kdtree_get_bbox(Bbox& /*bb*/) const {
     return false;
@@ -37,7 +39,9 @@ std::size_t WorkspaceIndex::add(Point2 p) {
   return id;
 }
 
-void WorkspaceIndex::remove(std::size_t id) { impl_->tree.removePoint(id); }
+void WorkspaceIndex::remove(std::size_t id) {
+  impl_->tree.removePoint(id);
+}
 
 void WorkspaceIndex::clear() {
   impl_.reset();

@@ -92,9 +92,11 @@ class DtRrtPlanner final : public Planner {
   int findParentState(int qNear, Point2 qNew, NodeType type, double& bestCost);
   int addNodes(int wParent, Point2 qNew, NodeType type, int xParent, double cost);
   void reconnectTrees(int qNew, int xNew);
+  void reconnectNeighbours(int q, int x, bool mayCascade);
   void reconnect(int n, int xNew, double newCost);
   void tryGoalConnection(int qNew, int xNew);
   void updateArrival(int x);
+  double minTravelTime(const State& s, double d) const;
   void recomputeBest();
   // Algorithm II
   int findTrajectory();
@@ -140,6 +142,7 @@ class DtRrtPlanner final : public Planner {
   std::vector<State> scratch_;
   std::vector<State> best_;
   std::vector<std::size_t> neighbours_;
+  std::vector<int> cascade_;
   std::vector<std::uint32_t> wStamp_;
   std::uint32_t stamp_ = 0;
 };

@@ -62,6 +62,10 @@ class EdgeGenerator {
 
   EdgeOutcome generate(const State& from, Point2 target, NodeType endType, const CollisionChecker* checker,
                        std::vector<State>& out) const;
+  /// Same, with the reference heading at the target given (DT-RRT passes the workspace edge's direction, so
+  /// that the robot converges onto the collision-free workspace segment).
+  EdgeOutcome generate(const State& from, Point2 target, double approachHeading, NodeType endType,
+                       const CollisionChecker* checker, std::vector<State>& out) const;
   /// Appends the braking states (limits, v and omega to 0) after s; used by the safe-stop check and tests.
   void appendBraking(const State& s, std::vector<State>& out) const;
 
@@ -69,13 +73,17 @@ class EdgeGenerator {
   const PlannerParams& params() const { return params_; }
 
  private:
+  EdgeOutcome simulate(const State& from, Point2 target, NodeType endType, double faceHeading,
+                       double approachHeading, const CollisionChecker* checker,
+                       std::vector<State>& out) const;
   // Each appends states to out; false on collision (with a checker) or when the duration cap is hit.
   bool push(State& s, Velocity desired, const CollisionChecker* checker, CollisionChecker::Sweep& sweep,
             std::vector<State>& out) const;
   bool turnOnSpot(State& s, double heading, const CollisionChecker* checker, CollisionChecker::Sweep& sweep,
                   std::vector<State>& out) const;
-  bool runController(State& s, Point2 target, NodeType endType, double heading, const CollisionChecker* checker,
-                     CollisionChecker::Sweep& sweep, std::vector<State>& out) const;
+  bool runController(State& s, Point2 target, NodeType endType, double heading,
+                     const CollisionChecker* checker, CollisionChecker::Sweep& sweep,
+                     std::vector<State>& out) const;
   bool brake(State& s, const CollisionChecker* checker, CollisionChecker::Sweep& sweep,
              std::vector<State>& out) const;
 

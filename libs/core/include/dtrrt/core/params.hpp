@@ -29,7 +29,7 @@ struct PlannerParams {
   double extendRadius = 0.5;     ///< E_r (m): a state node must end this close to its workspace node
   double reconnectRadius = 1.5;  ///< B_r (m): ReConnectTrees neighbourhood (paper 0.5; larger = better paths)
   double stepLength = 1.5;       ///< ExtendWorkspace step (m)
-  double goalBias = 0.2;         ///< probability that RandomSample returns the goal
+  double goalBias = 0.05;        ///< probability that RandomSample returns the goal
   double goalFocusBias = 0.3;    ///< after a solution: probability of sampling the informed ellipse
   double stopNodeProbability = 0.1;  ///< ExtendWorkspace: chance of a stop node where there is room
   double tightClearance = 0.25;  ///< m beyond the radius under which new nodes are stop nodes (tight spots)
@@ -39,6 +39,11 @@ struct PlannerParams {
   double maxEdgeDuration = 30.0;  ///< s; edges are simulated at most this long
   int maxParentCandidates = 64;   ///< FindParentState: ancestors tried at most (depth cap)
   bool stopFallback = true;       ///< FindParentState: retry a failed move extension as a stop node
+  std::size_t reconnectCascade =
+      16;                       ///< ReConnectTrees: improved neighbours that reconnect their own (0 = paper)
+  double pruneTolerance = 0.1;  ///< m: edge pruning assumes an edge ends at most this short of its target
+  double turnInPlaceAbove =
+      0.5;  ///< rad: a stop start turns on the spot until the heading error is below this
   ControllerGains gains;
 
   /// Empty string when usable, else the first bad field.

@@ -11,10 +11,15 @@ constexpr double kPi = std::numbers::pi;
 inline double degToRad(double deg) {
   return deg * kPi / 180.0;
 }
-/// Wraps an angle into (-pi, pi].
+/// Wraps an angle into (-pi, pi]. Cheap for angles that are already near that range (the usual case).
 inline double wrapAngle(double a) {
-  a = std::remainder(a, 2.0 * kPi);
-  return a <= -kPi ? a + 2.0 * kPi : a;
+  if (!(std::abs(a) < 8.0 * kPi)) {
+    if (!std::isfinite(a)) return a;
+    a = std::remainder(a, 2.0 * kPi);
+  }
+  while (a > kPi) a -= 2.0 * kPi;
+  while (a <= -kPi) a += 2.0 * kPi;
+  return a;
 }
 
 struct Point2 {
@@ -52,7 +57,9 @@ struct Goal {
   double x = 0.0;
   double y = 0.0;
   double radius = 0.5;
-  bool contains(double px, double py) const { return std::hypot(px - x, py - y) <= radius; }
+  bool contains(double px, double py) const {
+    return (px - x) * (px - x) + (py - y) * (py - y) <= radius * radius;
+  }
 };
 
 struct TrajectoryPoint {
