@@ -25,25 +25,61 @@ transport::QosSettings benchQos() {
   return q;
 }
 
-// Sequence numbers travel in header.stamp: sec = size class, nanosec = sequence.
-class Replies {
+// Sequence numbers travel in header.stamp.nanosec. The reply callback sends the next ping itself, so a round
+// trip costs no extra thread wake-up on the ping side (the pong side echoes from its callback too).
+class PingLoop {
  public:
-  void arrived(uint32_t seq) {
-    {
-      std::lock_guard l(m_);
-      last_ = seq;
-    }
-    cv_.notify_one();
-  }
-  bool waitFor(uint32_t seq, std::chrono::milliseconds timeout) {
+  explicit PingLoop(transport::Publisher<Grid>* pub) : pub_(pub) {}
+
+  // Runs n timed round trips of msg; returns the one-way times and how many pings got no reply in 1 s.
+  SizeResult run(Grid msg, int n) {
+    SizeResult r;
+    r.size_bytes = msg.data.size();
     std::unique_lock l(m_);
-    return cv_.wait_for(l, timeout, [&] { return last_ == seq; });
+    msg_ = std::move(msg);
+    result_ = &r;
+    remaining_ = n;
+    const auto start = Clock::now();
+    sendLocked();
+    while (remaining_ > 0) {
+      const int before = remaining_;
+      if (!cv_.wait_for(l, 1s, [&] { return remaining_ == 0; }) && remaining_ == before) {
+        ++r.lost;  // the ping or its pong vanished: count it and go on
+        --remaining_;
+        if (remaining_ > 0) sendLocked();
+      }
+    }
+    r.elapsed_s = std::chrono::duration<double>(Clock::now() - start).count();
+    result_ = nullptr;
+    return r;
+  }
+
+  void onReply(const Grid& g) {
+    const auto now = Clock::now();
+    std::lock_guard l(m_);
+    if (result_ == nullptr || g.header.stamp.nanosec != seq_) return;  // warm-up leftovers, late replies
+    result_->one_way_us.push_back(std::chrono::duration<double, std::micro>(now - sent_at_).count() / 2);
+    if (--remaining_ > 0)
+      sendLocked();
+    else
+      cv_.notify_one();
   }
 
  private:
+  void sendLocked() {
+    msg_.header.stamp.nanosec = ++seq_;
+    sent_at_ = Clock::now();
+    if (auto s = pub_->publish(msg_); !s) spdlog::warn("ping: {}", s.message());
+  }
+
+  transport::Publisher<Grid>* pub_;
   std::mutex m_;
   std::condition_variable cv_;
-  uint32_t last_ = 0;
+  Grid msg_;
+  SizeResult* result_ = nullptr;
+  int remaining_ = 0;
+  uint32_t seq_ = 0;
+  Clock::time_point sent_at_;
 };
 
 bool waitMatched(const auto& pub, const auto& sub, std::chrono::seconds timeout) {
@@ -75,50 +111,25 @@ int runDdsPong(const transport::TransportOptions& options) {
 int runDdsPing(const transport::TransportOptions& options, const PingConfig& config) {
   auto p = transport::Participant::create(options);
   if (!p) return std::printf("FAIL %s\n", p.message().c_str()), 1;
-  Replies replies;
-  auto sub = p.value()->createSubscriber<Grid>(
-      "bench/pong", benchQos(), [&](const Grid& g) { replies.arrived(g.header.stamp.nanosec); });
   auto pub = p.value()->createPublisher<Grid>("bench/ping", benchQos());
-  if (!sub || !pub) return std::printf("FAIL %s%s\n", sub.message().c_str(), pub.message().c_str()), 1;
+  if (!pub) return std::printf("FAIL %s\n", pub.message().c_str()), 1;
+  PingLoop loop(pub.value().get());
+  auto sub =
+      p.value()->createSubscriber<Grid>("bench/pong", benchQos(), [&](const Grid& g) { loop.onReply(g); });
+  if (!sub) return std::printf("FAIL %s\n", sub.message().c_str()), 1;
   if (!waitMatched(*pub.value(), *sub.value(), 15s)) return std::printf("FAIL no match in 15 s\n"), 1;
 
-  uint32_t seq = 0;
   Grid msg;
   msg.header.frame_id = "map";
   // Warm-up: "matched" on one side does not mean the other side has matched, so early pings may vanish.
-  for (int ok = 0, tries = 0; ok < config.warmup; ++tries) {
-    if (tries > 2000) return std::printf("FAIL warm-up: no pongs\n"), 1;
-    msg.header.stamp.nanosec = ++seq;
-    if (!pub.value()->publish(msg)) continue;
-    ok = replies.waitFor(seq, 100ms) ? ok + 1 : 0;
-  }
+  SizeResult warm = loop.run(msg, config.warmup);
+  if (warm.one_way_us.empty()) return std::printf("FAIL warm-up: no pongs\n"), 1;
   for (const std::size_t size : config.sizes) {
     msg.data.assign(size, 42);
     msg.info.width = static_cast<uint32_t>(size);
     msg.info.height = 1;
-    // A few untimed round trips at this size first (allocations, fragment buffers).
-    for (int i = 0; i < 5; ++i) {
-      msg.header.stamp.nanosec = ++seq;
-      (void)pub.value()->publish(msg);
-      (void)replies.waitFor(seq, 1000ms);
-    }
-    SizeResult r;
-    r.size_bytes = size;
-    const int n = iterationsFor(config, size);
-    r.one_way_us.reserve(static_cast<std::size_t>(n));
-    const auto start = Clock::now();
-    for (int i = 0; i < n; ++i) {
-      msg.header.stamp.nanosec = ++seq;
-      const auto t0 = Clock::now();
-      if (auto s = pub.value()->publish(msg); !s) return std::printf("FAIL %s\n", s.message().c_str()), 1;
-      if (!replies.waitFor(seq, 1000ms)) {
-        ++r.lost;
-        continue;
-      }
-      r.one_way_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count() / 2);
-    }
-    r.elapsed_s = std::chrono::duration<double>(Clock::now() - start).count();
-    printResult(r);
+    (void)loop.run(msg, 5);  // untimed: allocations, fragment buffers
+    printResult(loop.run(msg, iterationsFor(config, size)));
   }
   std::printf("DONE\n");
   std::fflush(stdout);

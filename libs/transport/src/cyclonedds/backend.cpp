@@ -3,6 +3,7 @@
 #include <dds/dds.h>
 #include <spdlog/spdlog.h>
 
+#include <cstdlib>
 #include <mutex>
 
 #include "../backends.hpp"
@@ -28,7 +29,9 @@ std::string domainConfig(const TransportOptions& o) {
   for (const auto& i : o.interfaces) {
     x += isIpv4(i) ? "<NetworkInterface address=\"" + i + "\"/>" : "<NetworkInterface name=\"" + i + "\"/>";
   }
-  x += "</Interfaces></General>";
+  // Loopback's MTU is 64 KiB: large datagrams instead of Cyclone's default 1344-byte fragments cut the cost
+  // of a 1 MB map from hundreds of fragments to a few (and Fast DDS readers reassemble them much faster).
+  x += "</Interfaces><MaxMessageSize>65000B</MaxMessageSize><FragmentSize>64000B</FragmentSize></General>";
   if (!o.peers.empty()) {
     x += "<Discovery><ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>20</"
          "MaxAutoParticipantIndex>"
@@ -37,7 +40,11 @@ std::string domainConfig(const TransportOptions& o) {
     x += "</Peers></Discovery>";
   }
   // Large samples (maps) arrive in bursts of fragments; a bigger socket buffer avoids loss and repair.
-  x += "<Internal><SocketReceiveBufferSize min=\"default\" max=\"4MB\"/></Internal>";
+  // A writer holding more unacknowledged data than WhcHigh blocks; a map is bigger than the 500 kB default.
+  x += "<Internal><SocketReceiveBufferSize min=\"default\" max=\"4MB\"/>"
+       "<Watermarks><WhcHigh>16MB</WhcHigh></Watermarks></Internal>";
+  // Expert override for tuning or tracing, appended last so that it wins.
+  if (const char* extra = std::getenv("DTRRT_CYCLONEDDS_XML")) x += extra;
   return x;
 }
 
