@@ -184,7 +184,7 @@ TEST_F(LaunchTest, SubstitutesVariablesAndPassesTransportSettings) {
                  "    env: {EXTRA: 'bin=${bin_dir}'}\n"
                  "  - name: b\n    exec: ./show.sh\n    dds: cyclonedds\n    required: false\n"
                  "    transport_args: false\n    args: ['${dds}', '${node}']\n");
-  ASSERT_EQ(run({yaml.string(), "--set", "goal=5,6", "--domain", "53", "--namespace", "r2"}), 0);
+  ASSERT_EQ(run({"--set", "goal=5,6", yaml.string(), "--domain", "53", "--namespace", "r2"}), 0);
   const std::string dir = dir_.string();
   const std::string bin = std::filesystem::path(DTRRT_LAUNCH_EXE).parent_path().string();
   EXPECT_THAT(output(), HasSubstr("[a     ] args: --goal=5,6 " + dir +
@@ -250,6 +250,16 @@ TEST_F(LaunchTest, UnknownKeysAreWarnedAboutButDoNotStopTheLaunch) {
   EXPECT_THAT(output(), HasSubstr("warning: " + yaml.string() + ": line 1: unknown key 'colour'"));
   EXPECT_THAT(output(), HasSubstr("line 5: unknown key 'requird' in node 'a'"));
   EXPECT_THAT(output(), HasSubstr("started a"));
+}
+
+TEST_F(LaunchTest, BadCommandLineIsAConfigurationError) {
+  const auto yaml = write_file("set.yaml", node_set(sh_node("a", "exit 0")));
+  EXPECT_EQ(run({yaml.string(), "--domain", "999"}), 2);
+  EXPECT_EQ(run({yaml.string(), "--dds", "rti"}), 2);
+  EXPECT_EQ(run({yaml.string(), "--set", "novalue"}), 2);
+  EXPECT_EQ(run({"--dry-run"}), 2);
+  EXPECT_THAT(output(), Not(HasSubstr("started")));
+  EXPECT_EQ(run({"--help"}), 0);
 }
 
 // The example in tools/launch/examples (the README points at it) keeps working.

@@ -26,7 +26,8 @@ void add_options(CLI::App& app, Options& options) {
   app.add_option("--dds", options.overrides.dds, "default DDS vendor (a node's own 'dds' still wins)")
       ->check(CLI::IsMember({"fastdds", "cyclonedds"}));
   app.add_option("--namespace", options.overrides.ns, "topic namespace for every node (overrides the file)");
-  app.add_option("--set", options.overrides.sets, "override a 'vars' entry: key=value (repeatable)");
+  app.add_option("--set", options.overrides.sets, "override a 'vars' entry: key=value (repeatable)")
+      ->allow_extra_args(false);  // one key=value per --set, so that a later positional is not taken
   app.add_option("--grace", options.overrides.grace_period_s,
                  "seconds between the stop signal and SIGKILL (overrides grace_period_s)")
       ->check(CLI::NonNegativeNumber);
@@ -54,7 +55,12 @@ int main(int argc, char** argv) {
       "to be ready, and stops them all on Ctrl-C or when a required node dies."};
   Options options;
   add_options(app, options);
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);  // prints the help or the error
+    return code == 0 ? 0 : kExitBadConfig;
+  }
 
   setup_launcher_log(prefix_width({}));
   auto set = load_node_set(options.file);
