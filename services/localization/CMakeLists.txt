@@ -21,3 +21,20 @@ add_library(dtrrt_localization_logic
 add_library(dtrrt::localization_logic ALIAS dtrrt_localization_logic)
 target_include_directories(dtrrt_localization_logic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(dtrrt_localization_logic PRIVATE dtrrt_pose_log_proto dtrrt::warnings)
+
+# The process needs the transport layer; it joins once that is in the build.
+if(TARGET dtrrt::transport)
+  find_package(CLI11 REQUIRED)
+  add_library(dtrrt_localization_adapter src/localization_adapter.cpp)
+  add_library(dtrrt::localization_adapter ALIAS dtrrt_localization_adapter)
+  target_include_directories(dtrrt_localization_adapter PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  target_link_libraries(dtrrt_localization_adapter PUBLIC dtrrt::localization_logic dtrrt::services_common
+    PRIVATE dtrrt::warnings)
+  add_executable(localization
+    src/main.cpp
+    src/live_localization.cpp
+    src/localization_params.cpp
+    src/replay.cpp)
+  target_link_libraries(localization PRIVATE dtrrt_localization_adapter dtrrt::localization_logic
+    dtrrt::services_common dtrrt::transport CLI11::CLI11 dtrrt::warnings)
+endif()

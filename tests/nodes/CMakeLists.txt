@@ -10,3 +10,15 @@ add_executable(test_localization_logic test_pose_log.cpp test_pose_estimator.cpp
 target_link_libraries(test_localization_logic PRIVATE dtrrt::localization_logic dtrrt_pose_log_proto dtrrt::warnings
   GTest::gtest_main)
 gtest_discover_tests(test_localization_logic PROPERTIES LABELS nodes DISCOVERY_TIMEOUT 30)
+
+# Multi-process DDS tests: the real node binaries, started and stopped by the test, each file on its own domain.
+if(TARGET localization)
+  add_executable(test_localization_replay test_localization_replay.cpp)
+  target_link_libraries(test_localization_replay PRIVATE dtrrt::localization_adapter dtrrt::transport
+    dtrrt::warnings GTest::gtest_main)
+  target_compile_definitions(test_localization_replay PRIVATE DTRRT_LOCALIZATION_BIN="$<TARGET_FILE:localization>")
+  add_dependencies(test_localization_replay localization)
+  # One ctest per test case would run them in parallel on the same domain; keep the file as one test.
+  add_test(NAME localization_replay COMMAND test_localization_replay)
+  set_tests_properties(localization_replay PROPERTIES LABELS "nodes;integration" TIMEOUT 180)
+endif()

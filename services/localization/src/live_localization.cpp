@@ -1,0 +1,100 @@
+#include "live_localization.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <sstream>
+
+#include "dtrrt/services/node_runtime.hpp"
+#include "localization_adapter.hpp"
+
+namespace dtrrt::localization {
+
+namespace {
+
+std::chrono::steady_clock::time_point steadyAt(std::int64_t ns) {
+  return std::chrono::steady_clock::time_point(std::chrono::nanoseconds(ns));
+}
+
+std::string describe(const NoiseParams& n) {
+  std::ostringstream os;
+  os << "localization live, seed " << n.seed << ", sigma_xy " << n.sigma_xy << ", sigma_theta "
+     << n.sigma_theta << ", latency_s " << n.latency_s << ", rate_hz " << n.rate_hz;
+  return os.str();
+}
+
+}  // namespace
+
+LiveLocalization::LiveLocalization(LocalizationParams params,
+                                   std::unique_ptr<transport::Participant> participant)
+    : params_(std::move(params)), participant_(std::move(participant)), estimator_(params_.noise) {}
+
+std::string LiveLocalization::start() {
+  if (!params_.record_file.empty()) {
+    recorder_ = std::make_unique<PoseLogWriter>(params_.record_file, describe(params_.noise));
+    if (!recorder_->ok()) return "cannot record: " + recorder_->error();
+  }
+  auto pub = participant_->createPublisher<msgs::geometry_msgs::PoseWithCovarianceStamped>(
+      params_.pose_topic, transport::QosProfile::kSensor);
+  if (!pub) return "cannot create pose publisher: " + pub.message();
+  pose_pub_ = std::move(pub.value());
+  auto sub = participant_->createSubscriber<msgs::nav_msgs::Odometry>(
+      params_.truth_topic, transport::QosProfile::kSensor, [this](const auto& msg) { onTruth(msg); });
+  if (!sub) return "cannot create ground-truth subscriber: " + sub.message();
+  truth_sub_ = std::move(sub.value());
+  spdlog::info("ready: live, {} -> {} ({}){}", truth_sub_->topic(), pose_pub_->topic(),
+               describe(params_.noise), recorder_ ? ", recording to " + params_.record_file : "");
+  return {};
+}
+
+void LiveLocalization::onTruth(const msgs::nav_msgs::Odometry& msg) {
+  PoseEstimator::Verdict verdict = PoseEstimator::Verdict::kQueued;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    verdict = estimator_.addTruth(toTruth(msg), services::steadyNowNs());
+  }
+  if (verdict == PoseEstimator::Verdict::kNotFinite) {
+    warnings_.warn("truth", "ignoring ground truth that is not finite (or has a zero quaternion)");
+  } else if (verdict == PoseEstimator::Verdict::kQueued) {
+    services::wakeSleepers();  // the main loop may be sleeping with nothing queued
+  }
+}
+
+void LiveLocalization::publish(const PoseSample& sample) {
+  if (const auto status = pose_pub_->publish(toPoseMessage(sample)); !status) {
+    warnings_.warn("publish", "publishing a pose failed: " + status.message());
+    return;
+  }
+  ++published_;
+  if (recorder_ && recorder_->ok() && !recorder_->write(sample)) {
+    spdlog::error("recording stopped: {}", recorder_->error());
+  }
+}
+
+void LiveLocalization::run() {
+  constexpr std::int64_t kIdleNs = 200'000'000;  // re-check now and then even with nothing queued
+  auto next_stats = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  for (;;) {
+    std::optional<std::int64_t> due;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      due = estimator_.nextDue();
+    }
+    if (!services::sleepUntil(steadyAt(due.value_or(services::steadyNowNs() + kIdleNs)))) break;
+    std::vector<PoseSample> ready;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      ready = estimator_.popDue(services::steadyNowNs());
+    }
+    for (const auto& sample : ready) publish(sample);
+    if (std::chrono::steady_clock::now() >= next_stats) {
+      next_stats += std::chrono::seconds(10);
+      spdlog::info("poses published {}{}", published_,
+                   recorder_ ? ", recorded " + std::to_string(recorder_->written()) : "");
+    }
+  }
+  spdlog::info("stopped after {} poses{}", published_,
+               recorder_ ? ", " + std::to_string(recorder_->written()) + " recorded" : "");
+}
+
+}  // namespace dtrrt::localization

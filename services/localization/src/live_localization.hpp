@@ -1,0 +1,43 @@
+// Live mode: ground truth in, a noisy, late, decimated estimate out on `pose`, optionally recorded.
+#pragma once
+
+#include <memory>
+#include <mutex>
+#include <string>
+
+#include "dtrrt/localization/pose_estimator.hpp"
+#include "dtrrt/localization/pose_log.hpp"
+#include "dtrrt/services/throttled_log.hpp"
+#include "dtrrt/transport/transport.hpp"
+#include "localization_params.hpp"
+
+namespace dtrrt::localization {
+
+class LiveLocalization {
+ public:
+  LiveLocalization(LocalizationParams params, std::unique_ptr<transport::Participant> participant);
+
+  // Opens the log (when recording) and creates the endpoints. Returns an error message, empty on success.
+  std::string start();
+  // Publishes estimates as they fall due, until a stop is requested.
+  void run();
+
+ private:
+  void onTruth(const msgs::nav_msgs::Odometry& msg);
+  void publish(const PoseSample& sample);
+
+  LocalizationParams params_;
+  std::unique_ptr<transport::Participant> participant_;
+  std::unique_ptr<PoseLogWriter> recorder_;
+  std::mutex mutex_;  // guards estimator_: the DDS callback feeds it, the main loop drains it
+  PoseEstimator estimator_;
+  std::uint64_t published_ = 0;
+  services::ThrottledLog warnings_;
+  std::unique_ptr<transport::Publisher<msgs::geometry_msgs::PoseWithCovarianceStamped>> pose_pub_;
+  std::unique_ptr<transport::Subscriber<msgs::nav_msgs::Odometry>> truth_sub_;
+};
+
+// Replay mode: publishes a log with its original timing (or scaled by --rate). Returns the exit code.
+int runReplay(const LocalizationParams& params, transport::Participant& participant);
+
+}  // namespace dtrrt::localization

@@ -1,0 +1,246 @@
+// Multi-process: localization records what it publishes from a ground-truth stream, then replays the log;
+// the replayed pose stream must equal the recorded one, with the recorded timing.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cmath>
+#include <filesystem>
+#include <mutex>
+#include <thread>
+
+#include "child_process.hpp"
+#include "dtrrt/localization/pose_log.hpp"
+#include "dtrrt/services/node_runtime.hpp"
+#include "dtrrt/transport/transport.hpp"
+#include "localization_adapter.hpp"
+
+namespace dtrrt::localization {
+namespace {
+
+using namespace std::chrono_literals;
+namespace tp = dtrrt::transport;
+using PoseMsg = msgs::geometry_msgs::PoseWithCovarianceStamped;
+
+constexpr int kDomain = 62;                        // this file's DDS domain (node tests use 60-79)
+constexpr std::int64_t kToleranceNs = 20'000'000;  // per-sample timing tolerance
+
+class Collector {
+ public:
+  void add(const PoseMsg& msg) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    samples_.push_back(fromPoseMessage(msg, services::steadyNowNs()));
+  }
+  std::vector<PoseSample> samples() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return samples_;
+  }
+  std::size_t size() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return samples_.size();
+  }
+  void clear() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    samples_.clear();
+  }
+
+ private:
+  std::mutex mutex_;
+  std::vector<PoseSample> samples_;
+};
+
+class LocalizationReplayTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = std::filesystem::temp_directory_path() / ("dtrrt_loc_replay_" + std::to_string(::getpid()));
+    std::filesystem::create_directories(dir_);
+    tp::TransportOptions options;
+    options.domain = kDomain;
+    options.participant_name = "test_localization_replay";
+    auto participant = tp::Participant::create(options);
+    ASSERT_TRUE(participant) << participant.message();
+    participant_ = std::move(participant.value());
+    auto truth =
+        participant_->createPublisher<msgs::nav_msgs::Odometry>("ground_truth", tp::QosProfile::kSensor);
+    ASSERT_TRUE(truth) << truth.message();
+    truth_pub_ = std::move(truth.value());
+    auto sub = participant_->createSubscriber<PoseMsg>("pose", tp::QosProfile::kSensor,
+                                                       [this](const PoseMsg& m) { received_.add(m); });
+    ASSERT_TRUE(sub) << sub.message();
+    pose_sub_ = std::move(sub.value());
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+
+  // A robot driving a circle, at 100 Hz, for `duration`.
+  void publishGroundTruth(std::chrono::milliseconds duration) {
+    const auto start = std::chrono::steady_clock::now();
+    auto next = start;
+    for (int i = 0; std::chrono::steady_clock::now() - start < duration; ++i) {
+      msgs::nav_msgs::Odometry odom;
+      odom.header.stamp = services::fromNs(1'000'000'000LL + i * 10'000'000LL);
+      odom.header.frame_id = "map";
+      const double a = 0.01 * i;
+      odom.pose.pose.position.x = 5.0 + 2.0 * std::cos(a);
+      odom.pose.pose.position.y = 5.0 + 2.0 * std::sin(a);
+      odom.pose.pose.orientation = services::quaternionFromYaw(a + M_PI / 2);
+      ASSERT_TRUE(truth_pub_->publish(odom));
+      next += 10ms;
+      std::this_thread::sleep_until(next);
+    }
+  }
+
+  testing::ChildProcess startNode(const std::vector<std::string>& args, const std::string& log_name) {
+    std::vector<std::string> argv{DTRRT_LOCALIZATION_BIN, "--domain", std::to_string(kDomain)};
+    argv.insert(argv.end(), args.begin(), args.end());
+    return testing::ChildProcess(argv, path(log_name));
+  }
+
+  bool waitForSamples(std::size_t n, std::chrono::milliseconds timeout) {
+    const auto give_up = std::chrono::steady_clock::now() + timeout;
+    while (received_.size() < n && std::chrono::steady_clock::now() < give_up)
+      std::this_thread::sleep_for(10ms);
+    return received_.size() >= n;
+  }
+
+  // Records a log of about 3 s and returns its samples.
+  std::vector<PoseSample> record(const std::string& log_file) {
+    auto node = startNode({"--record", log_file, "--noise-rate-hz", "25", "--noise-latency-s", "0.04",
+                           "--noise-sigma-xy", "0.03", "--noise-seed", "7"},
+                          "record.out");
+    EXPECT_TRUE(node.waitForOutput("ready", 10s)) << node.output();
+    // Discovery: the node's ground-truth reader must have matched before the stream starts.
+    const auto give_up = std::chrono::steady_clock::now() + 10s;
+    while ((truth_pub_->matchedCount() < 1 || pose_sub_->matchedCount() < 1) &&
+           std::chrono::steady_clock::now() < give_up) {
+      std::this_thread::sleep_for(20ms);
+    }
+    std::this_thread::sleep_for(300ms);
+    publishGroundTruth(3000ms);
+    std::this_thread::sleep_for(200ms);  // let the latency queue drain
+    EXPECT_EQ(node.stop(), 0) << node.output();
+    const LogReadResult log = readPoseLog(log_file);
+    EXPECT_EQ(log.status, LogStatus::kOk) << log.error;
+    return log.samples;
+  }
+
+  std::filesystem::path dir_;
+  std::unique_ptr<tp::Participant> participant_;
+  std::unique_ptr<tp::Publisher<msgs::nav_msgs::Odometry>> truth_pub_;
+  std::unique_ptr<tp::Subscriber<PoseMsg>> pose_sub_;
+  Collector received_;
+};
+
+void expectSamePose(const PoseSample& got, const PoseSample& want, std::size_t i) {
+  EXPECT_EQ(got.stamp_ns, want.stamp_ns) << "sample " << i;
+  EXPECT_DOUBLE_EQ(got.x, want.x) << "sample " << i;
+  EXPECT_DOUBLE_EQ(got.y, want.y) << "sample " << i;
+  EXPECT_NEAR(std::remainder(got.theta - want.theta, 2 * M_PI), 0.0, 1e-9) << "sample " << i;
+  EXPECT_EQ(got.covariance, want.covariance) << "sample " << i;
+  EXPECT_EQ(got.frame_id, want.frame_id) << "sample " << i;
+}
+
+// Each replayed interval matches the logged interval divided by rate, within the tolerance.
+void expectTiming(const std::vector<PoseSample>& got, const std::vector<PoseSample>& want, double rate) {
+  ASSERT_EQ(got.size(), want.size());
+  for (std::size_t i = 1; i < got.size(); ++i) {
+    const double want_gap = static_cast<double>(want[i].receive_time_ns - want[i - 1].receive_time_ns) / rate;
+    const double got_gap = static_cast<double>(got[i].receive_time_ns - got[i - 1].receive_time_ns);
+    EXPECT_NEAR(got_gap, want_gap, kToleranceNs) << "interval before sample " << i;
+  }
+  const double want_total =
+      static_cast<double>(want.back().receive_time_ns - want.front().receive_time_ns) / rate;
+  const double got_total = static_cast<double>(got.back().receive_time_ns - got.front().receive_time_ns);
+  EXPECT_NEAR(got_total, want_total, kToleranceNs) << "whole replay";
+}
+
+TEST_F(LocalizationReplayTest, RecordedLogReplaysToTheSamePoseStreamWithItsTiming) {
+  const std::string log_file = path("poses.log");
+  const std::vector<PoseSample> recorded = record(log_file);
+  // 25 Hz for 3 s; the rate decimation must be visible, and the log must match what went on the wire.
+  ASSERT_GE(recorded.size(), 60U);
+  ASSERT_LE(recorded.size(), 80U);
+  const auto live = received_.samples();
+  EXPECT_GE(live.size(), recorded.size() * 9 / 10) << "live stream mostly lost?";
+  for (std::size_t i = 0; i < live.size() && i < recorded.size(); ++i) {
+    if (live[i].stamp_ns == recorded[i].stamp_ns) expectSamePose(live[i], recorded[i], i);
+  }
+
+  received_.clear();
+  // Replay on the other vendor: the log and the wire contract do not depend on who wrote them.
+  auto replay = startNode({"--replay", log_file, "--dds", "cyclonedds"}, "replay.out");
+  ASSERT_TRUE(replay.waitForOutput("ready", 10s)) << replay.output();
+  ASSERT_TRUE(waitForSamples(recorded.size(), 20s))
+      << "got " << received_.size() << " of " << recorded.size() << "\n"
+      << replay.output();
+  EXPECT_EQ(replay.waitForExit(10s), 0) << replay.output();
+  const auto replayed = received_.samples();
+  ASSERT_EQ(replayed.size(), recorded.size());
+  for (std::size_t i = 0; i < replayed.size(); ++i) expectSamePose(replayed[i], recorded[i], i);
+  expectTiming(replayed, recorded, 1.0);
+}
+
+TEST_F(LocalizationReplayTest, RateFactorScalesTheReplayTiming) {
+  // A log written directly, so this test needs no live run: 40 samples, 50 ms apart with a 300 ms gap.
+  const std::string log_file = path("synthetic.log");
+  std::vector<PoseSample> samples;
+  {
+    PoseLogWriter writer(log_file, "test");
+    std::int64_t t = 0;
+    for (int i = 0; i < 40; ++i) {
+      t += (i == 20 ? 300 : 50) * 1'000'000LL;
+      PoseSample s;
+      s.stamp_ns = 7'000'000'000LL + t;
+      s.receive_time_ns = t;
+      s.x = i;
+      s.y = -i;
+      s.theta = 0.1 * i - 1.0;
+      s.covariance[0] = 0.5;
+      ASSERT_TRUE(writer.write(s));
+      samples.push_back(s);
+    }
+  }
+  auto replay = startNode({"--replay", log_file, "--rate", "2"}, "rate.out");
+  ASSERT_TRUE(replay.waitForOutput("ready", 10s)) << replay.output();
+  ASSERT_TRUE(waitForSamples(samples.size(), 20s)) << received_.size() << "\n" << replay.output();
+  EXPECT_EQ(replay.waitForExit(10s), 0) << replay.output();
+  const auto replayed = received_.samples();
+  ASSERT_EQ(replayed.size(), samples.size());
+  for (std::size_t i = 0; i < replayed.size(); ++i) expectSamePose(replayed[i], samples[i], i);
+  expectTiming(replayed, samples, 2.0);
+}
+
+TEST_F(LocalizationReplayTest, CorruptLogReplaysItsReadablePartAndMissingLogFailsClearly) {
+  auto missing = startNode({"--replay", path("nope.log")}, "missing.out");
+  EXPECT_EQ(missing.waitForExit(20s), 2);
+  EXPECT_NE(missing.output().find("cannot replay"), std::string::npos) << missing.output();
+
+  const std::string log_file = path("cut.log");
+  {
+    PoseLogWriter writer(log_file, "test");
+    for (int i = 0; i < 10; ++i) {
+      PoseSample s;
+      s.stamp_ns = i;
+      s.receive_time_ns = i * 10'000'000LL;
+      s.x = i;
+      ASSERT_TRUE(writer.write(s));
+    }
+  }
+  std::filesystem::resize_file(log_file, std::filesystem::file_size(log_file) - 3);  // cut the last record
+  auto replay = startNode({"--replay", log_file}, "cut.out");
+  ASSERT_TRUE(waitForSamples(9, 20s)) << replay.output();
+  EXPECT_EQ(replay.waitForExit(10s), 0) << replay.output();
+  EXPECT_NE(replay.output().find("truncated"), std::string::npos) << replay.output();
+  EXPECT_EQ(received_.size(), 9U);
+}
+
+TEST_F(LocalizationReplayTest, BadParametersExitWithAClearMessage) {
+  auto node = startNode({"--noise-sigma-xy", "-1", "--rate", "0"}, "bad.out");
+  EXPECT_EQ(node.waitForExit(20s), 2);
+  EXPECT_NE(node.output().find("sigma_xy"), std::string::npos) << node.output();
+  EXPECT_NE(node.output().find("rate"), std::string::npos) << node.output();
+}
+
+}  // namespace
+}  // namespace dtrrt::localization
