@@ -9,184 +9,210 @@ namespace {
 
 using core::Point2;
 constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kEps = 1e-9;
 
 double dist(Point2 a, Point2 b) {
   return std::hypot(a.x - b.x, a.y - b.y);
 }
 
-/// The free-cell test and grid geometry shared by line of sight and the search.
+/// The planner's free cells, in grid units (cell (i, j) is the unit square [i, i+1) x [j, j+1)).
 class FreeCells {
  public:
-  FreeCells(const core::DistanceField& field, double radius)
-      : field_(field), grid_(field.grid()), r_(radius) {}
-
-  int width() const { return grid_.width; }
-  int height() const { return grid_.height; }
-  bool free(int i, int j) const {
-    if (!grid_.inBounds(i, j)) return false;
-    const Point2 c = grid_.cellCenter(i, j);
-    return field_.clearance(c.x, c.y) > r_;
-  }
-  Point2 centre(int i, int j) const { return grid_.cellCenter(i, j); }
-  double fx(double x) const { return (x - grid_.origin.x) / grid_.resolution; }
-  double fy(double y) const { return (y - grid_.origin.y) / grid_.resolution; }
-
-  /// Amanatides-Woo traversal of every cell the segment crosses.
-  bool lineOfSight(Point2 a, Point2 b) const {
-    const double x0 = fx(a.x), y0 = fy(a.y), x1 = fx(b.x), y1 = fy(b.y);
-    int i = static_cast<int>(std::floor(x0)), j = static_cast<int>(std::floor(y0));
-    const int iEnd = static_cast<int>(std::floor(x1)), jEnd = static_cast<int>(std::floor(y1));
-    if (!free(i, j) || !free(iEnd, jEnd)) return false;
-    const double dx = x1 - x0, dy = y1 - y0;
-    const int sx = dx > 0 ? 1 : -1, sy = dy > 0 ? 1 : -1;
-    const double tdx = dx != 0.0 ? 1.0 / std::abs(dx) : kInf;
-    const double tdy = dy != 0.0 ? 1.0 / std::abs(dy) : kInf;
-    double tx = dx != 0.0 ? ((sx > 0 ? i + 1 : i) - x0) / dx : kInf;
-    double ty = dy != 0.0 ? ((sy > 0 ? j + 1 : j) - y0) / dy : kInf;
-    constexpr double kCornerEps = 1e-9;
-    for (int guard = std::abs(iEnd - i) + std::abs(jEnd - j) + 2; guard > 0 && (i != iEnd || j != jEnd);
-         --guard) {
-      if (std::min(tx, ty) > 1.0) break;  // rounding: the end cell is already reached
-      if (std::abs(tx - ty) < kCornerEps) {
-        if (!free(i + sx, j) || !free(i, j + sy)) return false;  // squeezing through a corner point
-        i += sx, j += sy, tx += tdx, ty += tdy;
-      } else if (tx < ty) {
-        i += sx, tx += tdx;
-      } else {
-        j += sy, ty += tdy;
+  FreeCells(const core::DistanceField& field, double radius) : grid_(field.grid()) {
+    w_ = grid_.width, h_ = grid_.height;
+    free_.resize(static_cast<std::size_t>(w_) * h_);
+    for (int j = 0; j < h_; ++j) {
+      for (int i = 0; i < w_; ++i) {
+        const Point2 c = grid_.cellCenter(i, j);
+        free_[static_cast<std::size_t>(j) * w_ + i] = field.clearance(c.x, c.y) > radius ? 1 : 0;
       }
-      if (!free(i, j)) return false;
+    }
+  }
+
+  int width() const { return w_; }
+  int height() const { return h_; }
+  bool free(int i, int j) const {
+    return i >= 0 && j >= 0 && i < w_ && j < h_ && free_[static_cast<std::size_t>(j) * w_ + i] != 0;
+  }
+  /// Coordinates within 1e-9 cells of a grid line are snapped onto it, so that world points on cell edges
+  /// (0.4 / 0.1 = 4.000000000000001) keep their meaning.
+  Point2 toGrid(Point2 p) const {
+    return {snap((p.x - grid_.origin.x) / grid_.resolution), snap((p.y - grid_.origin.y) / grid_.resolution)};
+  }
+  Point2 toWorld(Point2 g) const {
+    return {grid_.origin.x + g.x * grid_.resolution, grid_.origin.y + g.y * grid_.resolution};
+  }
+  double resolution() const { return grid_.resolution; }
+
+  /// A grid point where the free set turns around exactly one blocked cell: the only places where a shortest
+  /// path can bend (reflex vertices of the free polygon).
+  bool isReflexCorner(int x, int y) const {
+    const int blocked = !free(x - 1, y - 1) + !free(x, y - 1) + !free(x - 1, y) + !free(x, y);
+    return blocked == 1;
+  }
+
+  /// The segment a-b (grid units) lies in the closed union of free cells, without squeezing through a point
+  /// where two blocked cells touch diagonally.
+  bool lineOfSight(Point2 a, Point2 b) const {
+    const double dx = b.x - a.x, dy = b.y - a.y;
+    if (dx == 0.0 && dy == 0.0) return pointFree(a);
+    if (dx == 0.0 && isInteger(a.x))
+      return alongGridLine(a.y, b.y, [&](int k) {
+        return free(static_cast<int>(a.x) - 1, k) || free(static_cast<int>(a.x), k);
+      });
+    if (dy == 0.0 && isInteger(a.y))
+      return alongGridLine(a.x, b.x, [&](int k) {
+        return free(k, static_cast<int>(a.y) - 1) || free(k, static_cast<int>(a.y));
+      });
+    return crossingCells(a, dx, dy);
+  }
+
+ private:
+  static bool isInteger(double v) { return v == std::floor(v); }
+  static double snap(double v) {
+    const double r = std::round(v);
+    return std::abs(v - r) < kEps ? r : v;
+  }
+
+  bool pointFree(Point2 p) const {
+    const int i = static_cast<int>(std::floor(p.x)), j = static_cast<int>(std::floor(p.y));
+    return free(i, j) || (isInteger(p.x) && free(i - 1, j)) || (isInteger(p.y) && free(i, j - 1)) ||
+           (isInteger(p.x) && isInteger(p.y) && free(i - 1, j - 1));
+  }
+
+  // Along a grid line from u0 to u1: every unit piece needs a free cell on one side.
+  template <typename SideFree>
+  bool alongGridLine(double u0, double u1, SideFree&& sideFree) const {
+    const double lo = std::min(u0, u1), hi = std::max(u0, u1);
+    for (int k = static_cast<int>(std::floor(lo)); k < hi; ++k) {
+      if (std::min(hi, k + 1.0) - std::max(lo, static_cast<double>(k)) > kEps && !sideFree(k)) return false;
     }
     return true;
   }
 
- private:
-  const core::DistanceField& field_;
+  // Walks the pieces between successive grid-line crossings; the cell of each piece is the cell of its
+  // midpoint, which is exact for segments that start or end on grid points.
+  bool crossingCells(Point2 a, double dx, double dy) const {
+    const int sx = dx > 0 ? 1 : -1, sy = dy > 0 ? 1 : -1;
+    const double tdx = dx != 0.0 ? 1.0 / std::abs(dx) : kInf, tdy = dy != 0.0 ? 1.0 / std::abs(dy) : kInf;
+    double tx = dx != 0.0 ? ((sx > 0 ? std::floor(a.x) + 1 : std::ceil(a.x) - 1) - a.x) / dx : kInf;
+    double ty = dy != 0.0 ? ((sy > 0 ? std::floor(a.y) + 1 : std::ceil(a.y) - 1) - a.y) / dy : kInf;
+    double t = 0.0;
+    int ci = 0, cj = 0;
+    while (t < 1.0) {
+      const double next = std::min({tx, ty, 1.0});
+      if (next - t > kEps) {
+        const double m = 0.5 * (t + next);
+        ci = static_cast<int>(std::floor(a.x + m * dx)), cj = static_cast<int>(std::floor(a.y + m * dy));
+        if (!free(ci, cj)) return false;
+      }
+      if (next >= 1.0) break;
+      if (std::abs(tx - ty) < kEps) {  // through a grid point: one side cell must be free
+        if (!free(ci + sx, cj) && !free(ci, cj + sy)) return false;
+        tx += tdx, ty += tdy;
+      } else if (tx < ty) {
+        tx += tdx;
+      } else {
+        ty += tdy;
+      }
+      t = next;
+    }
+    return true;
+  }
+
   const core::OccupancyGrid& grid_;
-  double r_;
+  int w_ = 0, h_ = 0;
+  std::vector<char> free_;
 };
 
-/// Lazy Theta* toward a goal disc (see the header for the exact definition).
-class DiscSearch {
+/// A* over the visibility graph of {start} + reflex corners (+ extra targets), toward the goal disc.
+class VisibilitySearch {
  public:
-  DiscSearch(const FreeCells& cells, Point2 start, const core::Goal& goal)
-      : cells_(cells), start_(start), goal_(goal) {
-    const std::size_t n = static_cast<std::size_t>(cells.width()) * cells.height();
-    g_.assign(n, kInf);
-    parent_.assign(n, -1);
-    closed_.assign(n, 0);
+  VisibilitySearch(const FreeCells& cells, Point2 start, Point2 goalCentre, double goalRadius)
+      : cells_(cells), centre_(goalCentre), radius_(goalRadius) {
+    nodes_.push_back(start);
+    for (int y = 0; y <= cells.height(); ++y) {
+      for (int x = 0; x <= cells.width(); ++x) {
+        if (cells.isReflexCorner(x, y)) nodes_.push_back({static_cast<double>(x), static_cast<double>(y)});
+      }
+    }
   }
 
-  LowerBound run(int si, int sj) {
-    startId_ = id(si, sj);
-    g_[startId_] = 0.0;
-    parent_[startId_] = startId_;
-    open_.push({heuristic(startId_), startId_});
-    LowerBound lb;
-    while (!open_.empty()) {
-      const auto [f, u] = open_.top();
-      open_.pop();
+  /// Fallback targets for a goal disc that obstacles cover in part: free cell centres inside the disc.
+  void addDiscCellTargets() {
+    const int i0 = static_cast<int>(std::floor(centre_.x - radius_)),
+              i1 = static_cast<int>(centre_.x + radius_);
+    const int j0 = static_cast<int>(std::floor(centre_.y - radius_)),
+              j1 = static_cast<int>(centre_.y + radius_);
+    for (int j = j0; j <= j1; ++j) {
+      for (int i = i0; i <= i1; ++i) {
+        const Point2 c{i + 0.5, j + 0.5};
+        if (cells_.free(i, j) && dist(c, centre_) <= radius_) nodes_.push_back(c);
+      }
+    }
+  }
+
+  /// Length in grid units (inf when unreachable); fills the path (grid units) and the expansion count.
+  double run(std::vector<Point2>& path, std::size_t& expanded) {
+    const std::size_t n = nodes_.size();
+    g_.assign(n, kInf);
+    parent_.assign(n, -1);
+    std::vector<char> closed(n, 0);
+    using Entry = std::pair<double, int>;
+    std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
+    g_[0] = 0.0;
+    open.push({heuristic(0), 0});
+    while (!open.empty()) {
+      const auto [f, u] = open.top();
+      open.pop();
       if (f >= best_) break;
-      if (closed_[u]) continue;
-      closed_[u] = 1;
-      ++lb.expanded;
-      repairParent(u);
+      if (closed[u]) continue;
+      closed[u] = 1;
+      ++expanded;
       tryGoal(u);
-      expand(u);
+      for (std::size_t v = 1; v < n; ++v) {
+        if (closed[v]) continue;
+        const double ng = g_[u] + dist(nodes_[u], nodes_[v]);
+        if (ng >= g_[v] || ng + heuristic(static_cast<int>(v)) >= best_) continue;
+        if (!cells_.lineOfSight(nodes_[u], nodes_[v])) continue;
+        g_[v] = ng, parent_[v] = u;
+        open.push({ng + heuristic(static_cast<int>(v)), static_cast<int>(v)});
+      }
     }
-    if (bestNode_ < 0) {
-      lb.status = LowerBoundStatus::GoalUnreachable;
-      lb.message = "no collision-free path for the robot disc enters the goal region";
-      return lb;
-    }
-    lb.status = LowerBoundStatus::Ok;
-    lb.length = best_;
-    lb.path = extractPath();
-    return lb;
+    if (bestNode_ >= 0) path = extractPath();
+    return best_;
   }
 
  private:
-  struct Entry {
-    double f;
-    int id;
-    bool operator>(const Entry& o) const { return f > o.f; }
-  };
-
-  int id(int i, int j) const { return j * cells_.width() + i; }
-  int ci(int n) const { return n % cells_.width(); }
-  int cj(int n) const { return n / cells_.width(); }
-  Point2 pos(int n) const { return n == startId_ ? start_ : cells_.centre(ci(n), cj(n)); }
-  double heuristic(int n) const { return std::max(0.0, dist(pos(n), {goal_.x, goal_.y}) - goal_.radius); }
-
-  // Lazy Theta*: the parent was assumed visible when u was generated; if it is not, take the best closed
-  // neighbour (an 8-connected step is always free: diagonals never cut corners).
-  void repairParent(int u) {
-    if (u == startId_ || cells_.lineOfSight(pos(parent_[u]), pos(u))) return;
-    g_[u] = kInf;
-    forEachNeighbour(u, [&](int n) {
-      if (!closed_[n]) return;
-      const double g = g_[n] + dist(pos(n), pos(u));
-      if (g < g_[u]) g_[u] = g, parent_[u] = n;
-    });
-  }
+  double heuristic(int n) const { return std::max(0.0, dist(nodes_[n], centre_) - radius_); }
 
   void tryGoal(int u) {
-    const Point2 p = pos(u), c{goal_.x, goal_.y};
-    const double d = dist(p, c);
-    if (d <= goal_.radius) {
+    const Point2 p = nodes_[u];
+    const double d = dist(p, centre_);
+    if (d <= radius_) {
       if (g_[u] < best_) best_ = g_[u], bestNode_ = u, bestEnd_ = p;
       return;
     }
-    const double k = (d - goal_.radius) / d;
-    const Point2 end{p.x + (c.x - p.x) * k, p.y + (c.y - p.y) * k};
-    const double cost = g_[u] + d - goal_.radius;
+    const double k = (d - radius_) / d;
+    const Point2 end{p.x + (centre_.x - p.x) * k, p.y + (centre_.y - p.y) * k};
+    const double cost = g_[u] + d - radius_;
     if (cost < best_ && cells_.lineOfSight(p, end)) best_ = cost, bestNode_ = u, bestEnd_ = end;
-  }
-
-  void expand(int u) {
-    const int pu = parent_[u];
-    forEachNeighbour(u, [&](int n) {
-      if (closed_[n]) return;
-      const double g = g_[pu] + dist(pos(pu), pos(n));
-      if (g < g_[n]) {
-        g_[n] = g;
-        parent_[n] = pu;
-        open_.push({g + heuristic(n), n});
-      }
-    });
-  }
-
-  template <typename F>
-  void forEachNeighbour(int u, F&& f) const {
-    const int i = ci(u), j = cj(u);
-    for (int dj = -1; dj <= 1; ++dj) {
-      for (int di = -1; di <= 1; ++di) {
-        if ((di == 0 && dj == 0) || !cells_.free(i + di, j + dj)) continue;
-        if (di != 0 && dj != 0 && (!cells_.free(i + di, j) || !cells_.free(i, j + dj))) continue;
-        f(id(i + di, j + dj));
-      }
-    }
   }
 
   std::vector<Point2> extractPath() const {
     std::vector<Point2> path;
-    for (int n = bestNode_;; n = parent_[n]) {
-      path.push_back(pos(n));
-      if (n == startId_) break;
-    }
+    for (int n = bestNode_; n >= 0; n = parent_[n]) path.push_back(nodes_[n]);
     std::reverse(path.begin(), path.end());
     if (dist(path.back(), bestEnd_) > 0.0) path.push_back(bestEnd_);
     return path;
   }
 
   const FreeCells& cells_;
-  Point2 start_;
-  core::Goal goal_;
-  int startId_ = -1;
+  Point2 centre_;
+  double radius_;
+  std::vector<Point2> nodes_;
   std::vector<double> g_;
   std::vector<int> parent_;
-  std::vector<char> closed_;
-  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open_;
   double best_ = kInf;
   int bestNode_ = -1;
   Point2 bestEnd_;
@@ -228,7 +254,8 @@ double minTravelTime(double length, double maxV, double maxAccel) {
 
 bool segmentFree(const core::DistanceField& field, Point2 a, Point2 b, double robotRadius) {
   if (field.empty()) return false;
-  return FreeCells(field, robotRadius).lineOfSight(a, b);
+  const FreeCells cells(field, robotRadius);
+  return cells.lineOfSight(cells.toGrid(a), cells.toGrid(b));
 }
 
 double pathLength(const std::vector<Point2>& path) {
@@ -245,15 +272,30 @@ LowerBound lowerBound(const core::DistanceField& field, Point2 start, const core
     return lb;
   }
   const FreeCells cells(field, robotRadius);
-  int si = 0, sj = 0;
-  field.grid().worldToCell(start.x, start.y, si, sj);
-  if (!cells.free(si, sj)) {
+  const Point2 s = cells.toGrid(start);
+  if (!cells.free(static_cast<int>(std::floor(s.x)), static_cast<int>(std::floor(s.y)))) {
     lb.status = LowerBoundStatus::StartBlocked;
     lb.message = "the robot disc at the start collides or lies outside the map";
     return lb;
   }
-  lb = DiscSearch(cells, start, goal).run(si, sj);
-  if (lb.status == LowerBoundStatus::Ok) lb.time = minTravelTime(lb.length, maxV, maxAccel);
+  const Point2 c = cells.toGrid({goal.x, goal.y});
+  const double r = goal.radius / cells.resolution();
+  std::vector<Point2> path;
+  double length = VisibilitySearch(cells, s, c, r).run(path, lb.expanded);
+  if (!std::isfinite(length)) {  // the disc may be reachable only where obstacles cut it
+    VisibilitySearch fallback(cells, s, c, r);
+    fallback.addDiscCellTargets();
+    length = fallback.run(path, lb.expanded);
+  }
+  if (!std::isfinite(length)) {
+    lb.status = LowerBoundStatus::GoalUnreachable;
+    lb.message = "no collision-free path for the robot disc enters the goal region";
+    return lb;
+  }
+  lb.status = LowerBoundStatus::Ok;
+  lb.length = length * cells.resolution();
+  lb.time = minTravelTime(lb.length, maxV, maxAccel);
+  for (const Point2& p : path) lb.path.push_back(cells.toWorld(p));
   return lb;
 }
 

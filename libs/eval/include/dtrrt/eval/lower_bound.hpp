@@ -30,19 +30,22 @@ struct LowerBound {
 };
 
 /// What is computed, exactly:
-/// - The free set is the planner's: the union of the grid cells whose conservative clearance
-///   (DistanceField::clearance) exceeds `robotRadius`. The planner can put the robot centre nowhere else, so
-///   every trajectory it returns lies in this set.
-/// - Lazy Theta* (8-connected, no corner cutting) over the centres of free cells, with the start at its exact
-///   position. Line of sight walks every cell a segment crosses (exact grid traversal; at an exact corner
-///   crossing both side cells must be free).
-/// - The goal is the disc: from every expanded vertex v the search also tries the straight segment toward the
-///   goal centre, ending on the goal circle (length |v - c| - R, when that segment is free), and a vertex
-///   already inside the disc ends there. The search stops when no open node can beat the best such ending
-///   (admissible heuristic max(0, |v - c| - R)).
-/// Because path vertices are cell centres, `length` can exceed the exact continuous optimum in the free set
-/// by up to about half a cell per corner the path turns around (1-2 cm on 2.5 cm maps); it never goes below
-/// it.
+/// - The free set is the planner's: the closed union of the grid cells whose conservative clearance
+///   (DistanceField::clearance) exceeds `robotRadius`; squeezing through a point where two blocked cells
+///   touch diagonally is not allowed. The planner can put the robot centre nowhere else, so every trajectory
+///   it returns lies in this set, and the bound never exceeds the length of any of them.
+/// - The shortest path from the exact start point to the goal disc in that set, found exactly: A* (Dijkstra
+///   with the admissible heuristic max(0, |v - c| - R)) over the visibility graph whose vertices are the
+///   start and the reflex corners of the free set (grid points with exactly one blocked cell around them, the
+///   only places where a shortest path bends). Line of sight is exact on the grid (every cell a segment
+///   crosses, or one side of a grid line it runs along, must be free).
+/// - The path may end anywhere in the goal disc: from every settled vertex v the search tries the straight
+///   segment toward the goal centre, stopping on the goal circle (length |v - c| - R, when that segment is
+///   free), and a vertex inside the disc ends there. If obstacles cut the disc so that no such segment is
+///   free, a second search also targets the centres of the free cells inside the disc (then the length can
+///   exceed the optimum by up to half a cell diagonal).
+/// Cost: O(V^2) line-of-sight checks in the worst case, V = number of reflex corners (a few hundred on the
+/// public maps; the search takes milliseconds).
 LowerBound lowerBound(const core::DistanceField& field, core::Point2 start, const core::Goal& goal,
                       double robotRadius, double maxV, double maxAccel);
 

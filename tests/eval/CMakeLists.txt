@@ -1,0 +1,18 @@
+# Tests of dtrrt::eval and the dtrrt_bench command line (ctest label "eval").
+add_executable(dtrrt_eval_tests
+  test_lower_bound.cpp
+  test_statistics.cpp
+  test_svg.cpp
+  test_report.cpp
+)
+target_link_libraries(dtrrt_eval_tests PRIVATE dtrrt::eval dtrrt::core dtrrt::warnings GTest::gtest GTest::gtest_main)
+include(GoogleTest)
+gtest_discover_tests(dtrrt_eval_tests PROPERTIES LABELS eval TIMEOUT 60 DISCOVERY_TIMEOUT 60)
+
+if(TARGET dtrrt_bench)
+  add_executable(dtrrt_bench_cli_tests test_bench_cli.cpp)
+  target_link_libraries(dtrrt_bench_cli_tests PRIVATE dtrrt::warnings GTest::gtest GTest::gtest_main)
+  target_compile_definitions(dtrrt_bench_cli_tests PRIVATE DTRRT_BENCH_EXE="$<TARGET_FILE:dtrrt_bench>")
+  add_dependencies(dtrrt_bench_cli_tests dtrrt_bench)
+  gtest_discover_tests(dtrrt_bench_cli_tests PROPERTIES LABELS eval TIMEOUT 120 DISCOVERY_TIMEOUT 60)
+endif()
