@@ -22,3 +22,13 @@ if(TARGET localization)
   add_test(NAME localization_replay COMMAND test_localization_replay)
   set_tests_properties(localization_replay PROPERTIES LABELS "nodes;integration" TIMEOUT 180)
 endif()
+
+if(TARGET mapping)
+  add_executable(test_mapping_node test_mapping_node.cpp)
+  target_link_libraries(test_mapping_node PRIVATE dtrrt::services_common dtrrt::transport dtrrt::warnings
+    GTest::gtest_main)
+  target_compile_definitions(test_mapping_node PRIVATE DTRRT_MAPPING_BIN="$<TARGET_FILE:mapping>")
+  add_dependencies(test_mapping_node mapping)
+  add_test(NAME mapping_node COMMAND test_mapping_node)
+  set_tests_properties(mapping_node PROPERTIES LABELS "nodes;integration" TIMEOUT 180)
+endif()
