@@ -9,3 +9,5 @@ add_dependencies(transport_tests transport_peer)
 
 include(GoogleTest)
 gtest_discover_tests(transport_tests PROPERTIES LABELS transport TIMEOUT 60 DISCOVERY_TIMEOUT 30)
+# GCC 12 reports a false -Wstringop-overflow inside std::vector::resize of small structs (samples.hpp).
+target_compile_options(transport_peer PRIVATE -Wno-stringop-overflow)

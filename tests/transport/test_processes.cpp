@@ -21,6 +21,7 @@ struct Pair {
 std::string pairName(const Pair& p) {
   return std::string(transport::toString(p.pub)) + "_to_" + std::string(transport::toString(p.sub));
 }
+void PrintTo(const Pair& p, std::ostream* os) { *os << pairName(p); }
 const Pair kAllPairs[] = {{Vendor::kFastDds, Vendor::kFastDds},
                           {Vendor::kFastDds, Vendor::kCycloneDds},
                           {Vendor::kCycloneDds, Vendor::kFastDds},
