@@ -192,6 +192,7 @@ struct PlannerStatus {
   uint32_t state_nodes = 0;
   double best_cost_s = -1;  // travel time of the best trajectory; -1 if none
   uint64_t replans = 0;     // UpdateTargetTrajectory calls on this plan
+  builtin_interfaces::Time goal_stamp;  // header stamp of the goal this status is about
   bool operator==(const PlannerStatus&) const = default;
 };
 

@@ -1,0 +1,7 @@
+# The demo's map, in the ROS map_server format: what the planner knows.
+image: demo.pgm
+resolution: 0.05
+origin: [0.0, 0.0, 0.0]
+negate: 0
+occupied_thresh: 0.65
+free_thresh: 0.196

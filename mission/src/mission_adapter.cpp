@@ -1,0 +1,95 @@
+#include "mission_adapter.hpp"
+
+#include <cmath>
+
+#include "dtrrt/services/node_runtime.hpp"
+
+namespace dtrrt::mission {
+
+double toSeconds(const msgs::builtin_interfaces::Time& t) {
+  return static_cast<double>(t.sec) + 1e-9 * static_cast<double>(t.nanosec);
+}
+
+core::Expected<core::OccupancyGrid> gridFromMsg(const msgs::nav_msgs::OccupancyGrid& msg) {
+  using R = core::Expected<core::OccupancyGrid>;
+  const auto& info = msg.info;
+  if (!(info.resolution > 0.0f) || static_cast<std::uint64_t>(info.width) * info.height != msg.data.size() ||
+      info.width == 0) {
+    return R::failure("map message is inconsistent (resolution or size)");
+  }
+  core::OccupancyGrid g;
+  g.width = static_cast<int>(info.width);
+  g.height = static_cast<int>(info.height);
+  g.resolution = info.resolution;
+  g.origin = {info.origin.position.x, info.origin.position.y, 0.0};
+  g.cells = msg.data;
+  return g;
+}
+
+bool applyUpdate(core::OccupancyGrid& grid, const msgs::map_msgs::OccupancyGridUpdate& msg) {
+  if (static_cast<std::uint64_t>(msg.width) * msg.height != msg.data.size()) return false;
+  return grid.applyPatch(msg.x, msg.y, static_cast<int>(msg.width), static_cast<int>(msg.height), msg.data)
+      .empty();
+}
+
+core::TreeView treesFromMsg(const msgs::dtrrt_msgs::PlannerTrees& msg) {
+  core::TreeView view;
+  view.workspace.reserve(msg.workspace_nodes.size());
+  for (const auto& w : msg.workspace_nodes) {
+    core::TreeView::WorkspaceNode n;
+    n.q = {w.x, w.y};
+    n.parent = w.parent;
+    n.type = w.type == msgs::dtrrt_msgs::WorkspaceNode::kStop ? core::NodeType::Stop : core::NodeType::Move;
+    view.workspace.push_back(n);
+  }
+  view.states.reserve(msg.state_nodes.size());
+  for (const auto& s : msg.state_nodes) {
+    core::TreeView::StateNode n;
+    n.x = {s.x, s.y, s.theta, s.v, 0.0};
+    n.parent = s.parent;
+    n.cost = s.cost;
+    const std::size_t end = std::min<std::size_t>(msg.edge_points.size(), std::size_t{s.edge_begin} + s.edge_count);
+    for (std::size_t k = s.edge_begin; k < end; ++k) {
+      n.edge.push_back({msg.edge_points[k].x, msg.edge_points[k].y, 0.0, 0.0, 0.0});
+    }
+    if (s.parent < 0 && view.root < 0) view.root = static_cast<int>(view.states.size());
+    view.states.push_back(std::move(n));
+  }
+  return view;
+}
+
+core::Trajectory trajectoryFromMsg(const msgs::dtrrt_msgs::Trajectory& msg) {
+  core::Trajectory t;
+  const double t0 = toSeconds(msg.header.stamp);
+  for (const auto& p : msg.points) t.points.push_back({t0 + p.t, p.x, p.y, p.theta, p.v, p.omega});
+  return t;
+}
+
+msgs::geometry_msgs::PoseStamped goalToMsg(double x, double y, double theta, const std::string& frame) {
+  msgs::geometry_msgs::PoseStamped g;
+  g.header.frame_id = frame;
+  g.header.stamp = services::wallNow();
+  g.pose.position.x = x;
+  g.pose.position.y = y;
+  g.pose.orientation = services::quaternionFromYaw(std::isfinite(theta) ? theta : 0.0);
+  return g;
+}
+
+const char* statusName(msgs::dtrrt_msgs::PlannerStatusCode code) {
+  using C = msgs::dtrrt_msgs::PlannerStatusCode;
+  switch (code) {
+    case C::kIdle: return "idle";
+    case C::kPlanning: return "planning";
+    case C::kPathFound: return "path found";
+    case C::kPartial: return "partial";
+    case C::kGoalReached: return "goal reached";
+    case C::kNoPath: return "no path";
+    case C::kInvalidGoal: return "invalid goal";
+    case C::kInvalidStart: return "invalid start";
+    case C::kNoMap: return "no map";
+    case C::kError: return "error";
+  }
+  return "?";
+}
+
+}  // namespace dtrrt::mission

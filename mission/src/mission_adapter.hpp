@@ -1,0 +1,19 @@
+#pragma once
+// The mission client's one conversion point between wire types and core types.
+#include "dtrrt/core/expected.hpp"
+#include "dtrrt/core/occupancy_grid.hpp"
+#include "dtrrt/core/planner.hpp"
+#include "dtrrt/transport/messages.hpp"
+
+namespace dtrrt::mission {
+
+double toSeconds(const msgs::builtin_interfaces::Time& t);
+core::Expected<core::OccupancyGrid> gridFromMsg(const msgs::nav_msgs::OccupancyGrid& msg);
+/// Applies an update to the grid; false when it does not fit.
+bool applyUpdate(core::OccupancyGrid& grid, const msgs::map_msgs::OccupancyGridUpdate& msg);
+core::TreeView treesFromMsg(const msgs::dtrrt_msgs::PlannerTrees& msg);
+core::Trajectory trajectoryFromMsg(const msgs::dtrrt_msgs::Trajectory& msg);
+msgs::geometry_msgs::PoseStamped goalToMsg(double x, double y, double theta, const std::string& frame);
+const char* statusName(msgs::dtrrt_msgs::PlannerStatusCode code);
+
+}  // namespace dtrrt::mission

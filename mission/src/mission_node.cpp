@@ -1,0 +1,262 @@
+#include "mission_node.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "dtrrt/core/params.hpp"
+#include "dtrrt/eval/lower_bound.hpp"
+#include "dtrrt/eval/svg.hpp"
+#include "dtrrt/services/node_runtime.hpp"
+#include "mission_adapter.hpp"
+
+namespace dtrrt::mission {
+namespace {
+
+double wallSeconds() { return 1e-9 * static_cast<double>(services::toNs(services::wallNow())); }
+
+template <typename T>
+std::shared_ptr<void> keep(transport::Result<std::unique_ptr<T>>&& r, std::string& err, const char* what) {
+  if (!r) {
+    err += std::string(what) + ": " + r.message() + "; ";
+    return nullptr;
+  }
+  return std::shared_ptr<T>(std::move(r).value());
+}
+
+}  // namespace
+
+core::Expected<std::unique_ptr<MissionNode>> MissionNode::create(const MissionParams& params,
+                                                                 const transport::TransportOptions& transport) {
+  using R = core::Expected<std::unique_ptr<MissionNode>>;
+  core::RobotLimits limits;
+  if (!params.robot_file.empty()) {
+    auto loaded = core::loadRobotLimits(params.robot_file);
+    if (!loaded) return R::failure(loaded.error());
+    limits = *loaded;
+  }
+  std::unique_ptr<MissionNode> node(new MissionNode(params, limits));
+  if (std::string err = node->connect(transport); !err.empty()) return R::failure(err);
+  return node;
+}
+
+MissionNode::MissionNode(MissionParams params, core::RobotLimits limits)
+    : params_(std::move(params)), limits_(limits), goal_{params_.goal_x, params_.goal_y, params_.goal_radius} {}
+
+std::string MissionNode::connect(const transport::TransportOptions& transport) {
+  auto participant = transport::Participant::create(transport);
+  if (!participant) return "DDS participant: " + participant.message();
+  participant_ = std::move(participant.value());
+  auto& p = *participant_;
+  using transport::QosProfile;
+  auto goal = p.createPublisher<msgs::geometry_msgs::PoseStamped>("goal_pose", QosProfile::kGoal);
+  if (!goal) return "goal_pose: " + goal.message();
+  goalPub_ = std::move(goal.value());
+
+  std::string err;
+  auto into = [this](auto member) {
+    return [this, member](const auto& msg) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      inbox_.*member = msg;
+    };
+  };
+  using namespace msgs;
+  subscriptions_.push_back(keep(p.createSubscriber<nav_msgs::Odometry>(
+      "odom", QosProfile::kSensor, std::function<void(const nav_msgs::Odometry&)>(into(&Latest::odom))), err, "odom"));
+  subscriptions_.push_back(keep(p.createSubscriber<dtrrt_msgs::SimStatus>(
+      "sim_status", QosProfile::kSensor, std::function<void(const dtrrt_msgs::SimStatus&)>(into(&Latest::sim))),
+      err, "sim_status"));
+  subscriptions_.push_back(keep(p.createSubscriber<dtrrt_msgs::PlannerStatus>(
+      "planner_status", QosProfile::kCommand,
+      std::function<void(const dtrrt_msgs::PlannerStatus&)>(into(&Latest::planner))), err, "planner_status"));
+  subscriptions_.push_back(keep(p.createSubscriber<dtrrt_msgs::PlannerTrees>(
+      "planner_trees", QosProfile::kMap,
+      std::function<void(const dtrrt_msgs::PlannerTrees&)>(into(&Latest::trees))), err, "planner_trees"));
+  subscriptions_.push_back(keep(p.createSubscriber<dtrrt_msgs::Trajectory>(
+      "trajectory", QosProfile::kTrajectory,
+      [this](const dtrrt_msgs::Trajectory& msg) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        inbox_.trajectory = msg;
+        ++trajectories_;
+      }), err, "trajectory"));
+  subscriptions_.push_back(keep(p.createSubscriber<nav_msgs::OccupancyGrid>(
+      "map", QosProfile::kMap, std::function<void(const nav_msgs::OccupancyGrid&)>(into(&Latest::map))), err, "map"));
+  transport::QosSettings updatesQos = transport::qos(QosProfile::kMap);
+  updatesQos.depth = 64;
+  subscriptions_.push_back(keep(p.createSubscriber<map_msgs::OccupancyGridUpdate>(
+      "map_updates", updatesQos,
+      [this](const map_msgs::OccupancyGridUpdate& msg) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        inbox_.updates.push_back(msg);
+      }), err, "map_updates"));
+  return err;
+}
+
+void MissionNode::absorb(double now) {
+  Latest in;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::swap(in, inbox_);
+  }
+  if (in.map) {
+    if (auto g = gridFromMsg(*in.map)) {
+      grid_ = *g;
+      if (!staticGrid_) staticGrid_ = *g;
+    }
+  }
+  for (const auto& u : in.updates) {
+    if (grid_) applyUpdate(*grid_, u);
+  }
+  if (in.sim) latest_.sim = in.sim;
+  if (in.planner) latest_.planner = in.planner;
+  if (in.trees) latest_.trees = in.trees;
+  if (in.trajectory) latest_.trajectory = in.trajectory;
+  if (!in.odom) return;
+  latest_.odom = in.odom;
+  const auto& pose = in.odom->pose.pose;
+  const core::Point2 p{pose.position.x, pose.position.y};
+  if (!start_) start_ = core::Pose2{p.x, p.y, services::yawOf(pose.orientation)};
+  if (executed_.empty() || std::hypot(p.x - executed_.back().x, p.y - executed_.back().y) > 0.02) {
+    executed_.push_back(p);
+  }
+  if (motionTime_ < 0.0 && std::abs(in.odom->twist.twist.linear.x) > 0.01) motionTime_ = now;
+  if (reachTime_ < 0.0 && goal_.contains(p.x, p.y)) {
+    reachTime_ = now;
+    spdlog::info("goal region entered after {:.2f} s of travel", now - std::max(motionTime_, startTime_));
+  }
+}
+
+void MissionNode::printProgress(double now) const {
+  std::string robot = "no odometry yet";
+  if (latest_.odom) {
+    const auto& o = *latest_.odom;
+    const double d = std::hypot(o.pose.pose.position.x - goal_.x, o.pose.pose.position.y - goal_.y);
+    robot = fmt::format("distance to goal {:5.2f} m | speed {:4.2f} m/s", d, o.twist.twist.linear.x);
+  }
+  std::string planner = "no planner status yet";
+  if (latest_.planner) {
+    const auto& s = *latest_.planner;
+    planner = fmt::format("planner {} | replans {} | first plan {} | best {} | nodes {}/{}",
+                          statusName(s.status), s.replans,
+                          s.plan_time_s >= 0 ? fmt::format("{:.3f} s", s.plan_time_s) : std::string("-"),
+                          s.best_cost_s >= 0 ? fmt::format("{:.1f} s", s.best_cost_s) : std::string("-"),
+                          s.workspace_nodes, s.state_nodes);
+  }
+  std::string sim;
+  if (latest_.sim) sim = fmt::format(" | robot {}", latest_.sim->reason);
+  spdlog::info("[{:6.1f} s] {} | {}{}", now - startTime_, robot, planner, sim);
+}
+
+void MissionNode::writePicture() const {
+  if (params_.svg_file.empty()) return;
+  eval::SvgScene scene;
+  const core::TreeView trees = latest_.trees ? treesFromMsg(*latest_.trees) : core::TreeView{};
+  const core::Trajectory traj = latest_.trajectory ? trajectoryFromMsg(*latest_.trajectory) : core::Trajectory{};
+  if (grid_) scene.grid = &*grid_;
+  if (latest_.trees) scene.trees = &trees;
+  if (latest_.trajectory) scene.trajectory = &traj;
+  scene.executed = executed_;
+  scene.lowerBoundPath = lowerBoundPath_;
+  scene.start = start_;
+  scene.goal = goal_;
+  scene.robotRadius = limits_.radius;
+  scene.title = "dtrrt demo: executed path (orange) over the planner's final trees";
+  std::error_code ec;
+  std::filesystem::create_directories(std::filesystem::path(params_.svg_file).parent_path(), ec);
+  if (std::string err = eval::writeSvg(params_.svg_file, scene); !err.empty()) {
+    spdlog::error("{}", err);
+  } else {
+    spdlog::info("picture written to {}", params_.svg_file);
+  }
+}
+
+int MissionNode::finish(double now, const std::string& outcome, int code) {
+  const auto& sim = latest_.sim;
+  const auto& pl = latest_.planner;
+  const double travel = reachTime_ >= 0.0 ? reachTime_ - std::max(motionTime_, startTime_) : -1.0;
+  const int collisions = sim ? static_cast<int>(sim->collisions) : -1;
+  const double clearance = sim ? sim->min_clearance : -1.0;
+  if (code == kReached && collisions > 0) code = kFailed;
+  const std::string json = fmt::format(
+      R"({{"arrived": {}, "outcome": "{}", "travel_time_s": {:.3f}, "lower_bound_s": {:.3f}, "ratio": {:.3f}, )"
+      R"("min_clearance_m": {:.3f}, "collisions": {}, "first_plan_time_s": {:.3f}, "replans": {}, )"
+      R"("trajectories_received": {}, "planner_status": "{}", "planner_reason": "{}", "elapsed_s": {:.2f}}})",
+      code == kReached, outcome, travel, lowerBound_, lowerBound_ > 0 && travel > 0 ? travel / lowerBound_ : -1.0,
+      clearance, collisions, pl ? pl->plan_time_s : -1.0, pl ? pl->replans : 0, trajectories_,
+      pl ? statusName(pl->status) : "none", pl ? pl->reason : "", now - startTime_);
+  spdlog::info("------------------------------------------------------------------");
+  if (code == kReached) {
+    spdlog::info("SUMMARY: goal reached in {:.2f} s of travel (lower bound {:.2f} s, ratio {:.2f})", travel,
+                 lowerBound_, lowerBound_ > 0 ? travel / lowerBound_ : -1.0);
+  } else {
+    spdlog::info("SUMMARY: FAILED: {}", outcome);
+  }
+  spdlog::info("SUMMARY: minimum clearance {:.3f} m, collisions {}", clearance, collisions);
+  if (pl) {
+    spdlog::info("SUMMARY: first plan {:.3f} s, replans {}, trajectories {}, last planner status: {} ({})",
+                 pl->plan_time_s, pl->replans, trajectories_, statusName(pl->status), pl->reason);
+  }
+  spdlog::info("SUMMARY-JSON {}", json);
+  writePicture();
+  if (!params_.summary_file.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(std::filesystem::path(params_.summary_file).parent_path(), ec);
+    std::ofstream out(params_.summary_file);
+    out << json << "\n";
+    if (!out) spdlog::error("cannot write summary file {}", params_.summary_file);
+  }
+  return code;
+}
+
+int MissionNode::run() {
+  using Clock = std::chrono::steady_clock;
+  startTime_ = wallSeconds();
+  const auto goalMsg = goalToMsg(params_.goal_x, params_.goal_y, params_.goal_theta, params_.frame_id);
+  if (auto st = goalPub_->publish(goalMsg); !st) spdlog::error("goal not sent: {}", st.message());
+  spdlog::info("mission ready: goal ({:.2f}, {:.2f}) radius {:.2f}", goal_.x, goal_.y, goal_.radius);
+  double nextProgress = startTime_ + params_.progress_period_s;
+  double nextGoal = params_.goal_repeat_s > 0 ? startTime_ + params_.goal_repeat_s : 1e300;
+  auto next = Clock::now();
+  while (!services::stopRequested()) {
+    next += std::chrono::milliseconds(50);
+    if (!services::sleepUntil(next)) break;
+    const double now = wallSeconds();
+    absorb(now);
+    if (lowerBound_ < 0.0 && staticGrid_ && start_) {
+      const core::DistanceField field(*staticGrid_);
+      const auto lb = eval::lowerBound(field, {start_->x, start_->y}, goal_, limits_.radius, limits_.maxV,
+                                       limits_.maxAccel);
+      lowerBound_ = lb.status == eval::LowerBoundStatus::Ok ? lb.time : 0.0;
+      lowerBoundPath_ = lb.path;
+      spdlog::info("lower bound on travel time: {:.2f} s ({})", lb.time, eval::toString(lb.status));
+    }
+    if (now >= nextGoal) {
+      (void)goalPub_->publish(goalMsg);
+      nextGoal += params_.goal_repeat_s;
+    }
+    if (now >= nextProgress) {
+      printProgress(now);
+      nextProgress += params_.progress_period_s;
+    }
+    if (latest_.planner && latest_.planner->goal_stamp == goalMsg.header.stamp &&
+        (latest_.planner->status == msgs::dtrrt_msgs::PlannerStatusCode::kInvalidGoal ||
+         latest_.planner->status == msgs::dtrrt_msgs::PlannerStatusCode::kInvalidStart)) {
+      spdlog::warn("the planner refused the goal: {}", latest_.planner->reason);
+      return finish(now, "goal refused: " + latest_.planner->reason, kRejected);
+    }
+    if (reachTime_ >= 0.0 && latest_.odom) {
+      const auto& tw = latest_.odom->twist.twist;
+      const bool atRest = std::abs(tw.linear.x) < 0.01 && std::abs(tw.angular.z) < 0.01;
+      if (atRest || now - reachTime_ > params_.settle_s) return finish(now, "goal region entered", kReached);
+    }
+    if (now - startTime_ > params_.timeout_s) {
+      return finish(now, fmt::format("timeout after {:.0f} s", params_.timeout_s), kFailed);
+    }
+  }
+  return finish(wallSeconds(), "interrupted", kFailed);
+}
+
+}  // namespace dtrrt::mission

@@ -1,0 +1,28 @@
+#pragma once
+// Every parameter of the mission client, with its default, in one struct.
+#include <string>
+
+#include "dtrrt/services/param_binder.hpp"
+
+namespace dtrrt::mission {
+
+struct MissionParams {
+  double goal_x = 0.0;
+  double goal_y = 0.0;
+  double goal_theta = 0.0;
+  double goal_radius = 0.5;  // must match the planner's goal radius
+  std::string robot_file;    // robot limits for the lower bound; empty = the paper's robot
+  double timeout_s = 120.0;  // give up after this long without reaching the goal
+  double settle_s = 4.0;     // after arrival, wait at most this long for the robot to stop
+  double progress_period_s = 1.0;
+  double goal_repeat_s = 0.0;  // > 0: send the goal again this often (transient-local already covers restarts)
+  std::string svg_file;        // executed path over the final trees
+  std::string summary_file;    // JSON summary
+  std::string frame_id = "map";
+  std::string log_level = "info";
+};
+
+void bindParams(services::ParamBinder& binder, MissionParams& p);
+std::string validate(const MissionParams& p);
+
+}  // namespace dtrrt::mission

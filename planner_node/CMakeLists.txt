@@ -1,0 +1,20 @@
+# planner_node: DT-RRT over DDS.
+if(NOT TARGET dtrrt::transport OR NOT TARGET dtrrt::services_common)
+  return()
+endif()
+find_package(spdlog REQUIRED)
+find_package(CLI11 REQUIRED)
+
+# The logic, without DDS, so that tests can drive it directly.
+add_library(dtrrt_planner_logic src/executive.cpp)
+add_library(dtrrt::planner_logic ALIAS dtrrt_planner_logic)
+target_include_directories(dtrrt_planner_logic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(dtrrt_planner_logic PUBLIC dtrrt::core PRIVATE dtrrt::warnings)
+
+add_executable(planner_node
+  src/main.cpp
+  src/planner_node.cpp
+  src/planner_params.cpp
+  src/planner_adapter.cpp)
+target_link_libraries(planner_node PRIVATE dtrrt::planner_logic dtrrt::services_common dtrrt::transport
+  spdlog::spdlog CLI11::CLI11 dtrrt::warnings)

@@ -1,0 +1,294 @@
+#include "executive.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace dtrrt::planner {
+namespace {
+
+using Code = ExecutiveStatus::Code;
+
+bool atRest(const core::State& s, double eps) { return std::abs(s.v) < eps && std::abs(s.omega) < eps; }
+
+Code codeFor(core::PlanStatus s) {
+  switch (s) {
+    case core::PlanStatus::StartInCollision:
+    case core::PlanStatus::StartOutsideMap: return Code::InvalidStart;
+    case core::PlanStatus::GoalInCollision:
+    case core::PlanStatus::GoalOutsideMap:
+    case core::PlanStatus::InvalidInput: return Code::InvalidGoal;
+    case core::PlanStatus::NoMap: return Code::NoMap;
+    default: return Code::Planning;
+  }
+}
+
+/// Keeps the points of `plan` up to time `until`, then appends `tail` (whose t = 0 is at `until`).
+void splice(core::Trajectory& plan, double until, const core::Trajectory& tail) {
+  while (!plan.points.empty() && plan.points.back().t > until + 1e-9) plan.points.pop_back();
+  const bool joined = !plan.points.empty();
+  for (std::size_t k = joined ? 1 : 0; k < tail.points.size(); ++k) {
+    core::TrajectoryPoint p = tail.points[k];
+    p.t += until;
+    plan.points.push_back(p);
+  }
+}
+
+/// The state of `traj` whose time is closest to t (the trajectory holds one state per control cycle).
+core::State stateNear(const core::Trajectory& traj, double t) {
+  const auto it = std::min_element(traj.points.begin(), traj.points.end(), [t](const auto& a, const auto& b) {
+    return std::abs(a.t - t) < std::abs(b.t - t);
+  });
+  return core::toState(*it);
+}
+
+}  // namespace
+
+const char* toString(Phase phase) {
+  switch (phase) {
+    case Phase::Idle: return "idle";
+    case Phase::WaitingForRest: return "waiting for the robot to stop";
+    case Phase::Planning: return "planning";
+    case Phase::Executing: return "executing";
+    case Phase::Arrived: return "arrived";
+  }
+  return "?";
+}
+
+Executive::Executive(const core::RobotLimits& limits, const core::PlannerParams& params, ExecutiveParams exec,
+                     std::uint64_t seed)
+    : limits_(limits),
+      params_(params),
+      exec_(exec),
+      planner_(std::make_unique<core::DtRrtPlanner>(limits, params, seed)) {}
+
+std::string Executive::setMap(const core::OccupancyGrid& grid) {
+  std::string err = planner_->setMap(grid);
+  if (err.empty()) hasMap_ = true;
+  return err;
+}
+
+std::string Executive::applyPatch(int x0, int y0, int w, int h, const std::vector<std::int8_t>& data) {
+  if (!hasMap_) return "map update before any map";
+  return planner_->applyMapPatch(x0, y0, w, h, data);
+}
+
+void Executive::setGoal(const core::Goal& goal, std::uint64_t planId, double now) {
+  goal_ = goal;
+  goalPending_ = true;
+  goalTime_ = now;
+  status_ = ExecutiveStatus{};
+  status_.planId = planId;
+  status_.code = Code::Planning;
+  status_.reason = "goal received";
+}
+
+void Executive::rejectGoal(const std::string& reason, std::uint64_t planId, double now) {
+  goalPending_ = false;
+  hasGoal_ = false;
+  status_ = ExecutiveStatus{};
+  status_.planId = planId;
+  status_.code = Code::InvalidGoal;
+  status_.reason = reason;
+  if (phase_ == Phase::Executing || phase_ == Phase::Arrived) brakeNow(now, reason);
+  phase_ = phase_ == Phase::WaitingForRest ? Phase::WaitingForRest : Phase::Idle;
+}
+
+void Executive::takePendingGoal(double now, const RobotFeedback& robot) {
+  goalPending_ = false;
+  const core::State from = phase_ == Phase::Executing ? rootState_ : robot.state;
+  std::string message;
+  const core::PlanStatus check =
+      core::checkRequest({from, goal_}, planner_->checker()->field(), limits_, message);
+  if (check != core::PlanStatus::Solved) {
+    const std::uint64_t id = status_.planId;
+    rejectGoal(message.empty() ? core::toString(check) : message, id, now);
+    status_.code = codeFor(check);
+    return;
+  }
+  hasGoal_ = true;
+  if (phase_ == Phase::Executing && planner_->setGoal(goal_) == core::PlanStatus::Solved) return;
+  if (phase_ == Phase::Executing) brakeNow(now, "the new goal needs a new plan from rest");
+  phase_ = Phase::WaitingForRest;
+}
+
+void Executive::startFromRest(double now, const RobotFeedback& robot) {
+  core::State start = robot.state;
+  start.v = 0.0;
+  start.omega = 0.0;
+  const core::PlanStatus s = planner_->setProblem({start, goal_});
+  if (s != core::PlanStatus::Solved) {
+    status_.code = codeFor(s);
+    status_.reason = std::string("cannot plan from the robot's pose: ") + core::toString(s);
+    hasGoal_ = false;
+    phase_ = Phase::Idle;
+    return;
+  }
+  rootState_ = start;
+  plan_.points.clear();
+  phase_ = Phase::Planning;
+  if (goalTime_ <= 0.0) goalTime_ = now;
+}
+
+void Executive::noteResult(const core::PlanResult& r, double now) {
+  status_.iterations = r.totalIterations;
+  status_.workspaceNodes = r.workspaceNodes;
+  status_.stateNodes = r.stateNodes;
+  status_.elapsed = now - goalTime_;
+  status_.goalReached = r.status == core::PlanStatus::Solved;
+  status_.bestCost = r.status == core::PlanStatus::Solved ? r.travelTime : -1.0;
+  if (status_.goalReached && status_.planTime < 0.0) status_.planTime = now - goalTime_;
+  if (status_.code == Code::GoalReached) return;
+  if (r.status == core::PlanStatus::Solved) {
+    status_.code = Code::PathFound;
+    status_.reason = "a trajectory reaches the goal region";
+  } else if (status_.elapsed > exec_.no_path_after_s) {
+    status_.code = Code::NoPath;
+    status_.reason = "no trajectory to the goal found after " + std::to_string(exec_.no_path_after_s) + " s";
+  } else if (r.status == core::PlanStatus::Approximate) {
+    status_.code = Code::Partial;
+    status_.reason = "best effort toward the goal";
+  } else {
+    status_.code = Code::Planning;
+    status_.reason = "planning";
+  }
+}
+
+void Executive::planFromRest(double now, const core::StopPredicate& stop) {
+  const core::PlanResult r = planner_->solve(stop);
+  noteResult(r, now);
+  const bool good = r.status == core::PlanStatus::Solved;
+  const bool goodEnough = r.status == core::PlanStatus::Approximate && status_.elapsed >= exec_.initial_budget_s;
+  if (!good && !goodEnough) return;
+  const core::TargetUpdate u = planner_->updateTargetTrajectory(rootState_);
+  if (u.trajectory.points.size() < 2) return;
+  plan_.points.clear();
+  const double t0 = now + exec_.start_delay_s;
+  splice(plan_, t0, u.trajectory);
+  rootState_ = stateNear(u.trajectory, u.committedUntil);
+  rootTime_ = t0 + u.committedUntil;
+  phase_ = Phase::Executing;
+  ++status_.replans;
+}
+
+core::State Executive::stateAt(double t) const { return stateNear(plan_, t); }
+
+bool Executive::committedPartIsFree(double now) const {
+  std::vector<core::State> states;
+  for (const auto& p : plan_.points) {
+    if (p.t >= now - 0.1 && p.t <= rootTime_ + 1e-9) states.push_back(core::toState(p));
+  }
+  if (states.empty()) return true;
+  const core::CollisionChecker* checker = planner_->checker();
+  return checker->stateFree(states.front()) &&
+         checker->sweptFree(states.front(), states.data() + 1, states.size() - 1) &&
+         checker->canStopSafely(states.back());
+}
+
+void Executive::brakeNow(double now, const std::string& reason) {
+  const double from = now + exec_.start_delay_s;
+  while (plan_.points.size() > 1 && plan_.points.back().t > from) plan_.points.pop_back();
+  if (plan_.points.empty()) return;
+  core::TrajectoryPoint p = plan_.points.back();
+  core::State s = core::toState(p);
+  const double dt = params_.controlCycle;
+  for (int k = 0; k < 10000 && !atRest(s, 1e-9); ++k) {
+    s = core::stepDynamics(s, {0.0, 0.0}, limits_, dt);
+    p = {p.t + dt, s.x, s.y, s.theta, s.v, s.omega};
+    plan_.points.push_back(p);
+  }
+  rootTime_ = plan_.points.back().t;
+  rootState_ = s;
+  phase_ = Phase::WaitingForRest;
+  status_.reason = reason;
+}
+
+void Executive::adoptBest() {
+  const core::PlanResult best = planner_->bestSolution();
+  if (best.trajectory.points.size() >= 2) splice(plan_, rootTime_, best.trajectory);
+}
+
+void Executive::branch(double now, const std::optional<PoseEstimate>& pose) {
+  core::State current = rootState_;
+  if (pose && !plan_.empty() && pose->stamp >= plan_.points.front().t && pose->stamp <= plan_.points.back().t) {
+    // The localization correction: how far the robot is from where the plan had it at the pose's stamp.
+    const core::State planned = stateAt(pose->stamp);
+    const double ex = pose->pose.x - planned.x;
+    const double ey = pose->pose.y - planned.y;
+    const double eth = core::wrapAngle(pose->pose.theta - planned.theta);
+    if (std::hypot(ex, ey) > exec_.translate_threshold_m || std::abs(eth) > 0.05) {
+      current.x += ex;
+      current.y += ey;
+      current.theta = core::wrapAngle(current.theta + eth);
+    }
+  }
+  const core::TargetUpdate u = planner_->updateTargetTrajectory(current);
+  if (u.status == core::PlanStatus::NoSolution || u.trajectory.points.size() < 2 || u.committedUntil <= 0.0) {
+    // Nothing grows beyond the root: the robot stops there (every node can), then plans again from rest.
+    while (plan_.points.size() > 1 && plan_.points.back().t > rootTime_ + 1e-9) plan_.points.pop_back();
+    phase_ = Phase::WaitingForRest;
+    return;
+  }
+  splice(plan_, rootTime_, u.trajectory);
+  rootState_ = stateNear(u.trajectory, u.committedUntil);
+  rootTime_ += u.committedUntil;
+  ++status_.replans;
+  // Keep only the recent past, so that the published trajectory stays short.
+  const auto firstKept = std::find_if(plan_.points.begin(), plan_.points.end(),
+                                      [now](const auto& p) { return p.t >= now - 1.0; });
+  if (firstKept != plan_.points.begin() && firstKept != plan_.points.end()) {
+    plan_.points.erase(plan_.points.begin(), firstKept);
+  }
+}
+
+void Executive::execute(double now, const std::optional<RobotFeedback>& robot,
+                        const std::optional<PoseEstimate>& pose, const core::StopPredicate& stop) {
+  if (!committedPartIsFree(now)) {
+    brakeNow(now, "an obstacle appeared on the committed trajectory: braking");
+    return;
+  }
+  noteResult(planner_->solve(stop), now);
+  if (robot && goal_.contains(robot->state.x, robot->state.y)) {
+    phase_ = Phase::Arrived;
+    status_.code = Code::GoalReached;
+    status_.reason = "the robot is in the goal region";
+    return;
+  }
+  if (now >= rootTime_ - exec_.lookahead_s) {
+    branch(now, pose);
+  } else {
+    adoptBest();
+  }
+}
+
+std::optional<core::Trajectory> Executive::cycle(double now, const std::optional<RobotFeedback>& robot,
+                                                 const std::optional<PoseEstimate>& pose,
+                                                 const core::StopPredicate& stop) {
+  if (!hasMap_) {
+    status_.code = Code::NoMap;
+    status_.reason = "waiting for the map";
+    return std::nullopt;
+  }
+  if (goalPending_) {
+    if (robot) {
+      takePendingGoal(now, *robot);
+    } else {
+      status_.reason = "waiting for odometry";
+    }
+  }
+  if (phase_ == Phase::WaitingForRest && hasGoal_ && robot && atRest(robot->state, exec_.at_rest_v) &&
+      (plan_.empty() || now > plan_.points.back().t)) {
+    startFromRest(now, *robot);
+  }
+  if (phase_ == Phase::Planning) {
+    planFromRest(now, stop);
+  } else if (phase_ == Phase::Executing) {
+    execute(now, robot, pose, stop);
+  } else if (phase_ == Phase::Arrived && robot && atRest(robot->state, exec_.at_rest_v)) {
+    phase_ = Phase::Idle;
+    hasGoal_ = false;
+  }
+  if (!plan_.empty() && now <= plan_.points.back().t + 1.0) return plan_;
+  return std::nullopt;
+}
+
+}  // namespace dtrrt::planner

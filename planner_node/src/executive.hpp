@@ -1,0 +1,111 @@
+#pragma once
+// The planner node's logic, without DDS: it owns the DT-RRT planner and the timeline of the trajectory the
+// robot is executing, and turns map, goal and robot feedback into the trajectory to publish at each control
+// cycle (Algorithm II at a control-cycle cadence).
+//
+// Timeline: the robot executes `plan_` (absolute times). Its part up to `rootTime_` is committed: the planner's
+// tree root is the state at rootTime_. The part after it is the current best branch of the tree, which may
+// change at every cycle. Shortly before the robot reaches the root, UpdateTargetTrajectory branches the
+// trees at the next segment end and the commitment moves forward.
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "dtrrt/core/dtrrt.hpp"
+
+namespace dtrrt::planner {
+
+struct ExecutiveParams {
+  double lookahead_s = 0.4;        // branch when the robot is this close (in time) to the root
+  double start_delay_s = 0.1;      // a first trajectory starts this far in the future (transport latency)
+  double initial_budget_s = 1.0;   // from rest, wait this long for a trajectory that reaches the goal
+  double no_path_after_s = 10.0;   // report "no path" after this long without one
+  double translate_threshold_m = 0.02;
+  double at_rest_v = 0.02;         // m/s and rad/s under which the robot counts as at rest
+  double goal_radius = 0.5;
+};
+
+enum class Phase { Idle, WaitingForRest, Planning, Executing, Arrived };
+const char* toString(Phase phase);
+
+struct RobotFeedback {
+  core::State state;
+  double stamp = 0.0;  // s
+};
+
+struct PoseEstimate {
+  core::Pose2 pose;
+  double stamp = 0.0;
+};
+
+/// What the status message reports.
+struct ExecutiveStatus {
+  enum class Code { Idle, Planning, PathFound, Partial, GoalReached, NoPath, InvalidGoal, InvalidStart, NoMap };
+  Code code = Code::Idle;
+  std::string reason;
+  bool goalReached = false;       // the best trajectory ends in the goal region
+  double planTime = -1.0;         // s from the goal to the first trajectory that reaches it
+  double elapsed = 0.0;           // s of planning on this goal
+  double bestCost = -1.0;         // s, travel time of the best trajectory from the root
+  std::uint64_t iterations = 0;
+  std::size_t workspaceNodes = 0;
+  std::size_t stateNodes = 0;
+  std::uint64_t planId = 0;
+  std::uint64_t replans = 0;      // UpdateTargetTrajectory calls on this goal
+};
+
+class Executive {
+ public:
+  Executive(const core::RobotLimits& limits, const core::PlannerParams& params, ExecutiveParams exec,
+            std::uint64_t seed);
+
+  std::string setMap(const core::OccupancyGrid& grid);
+  std::string applyPatch(int x0, int y0, int w, int h, const std::vector<std::int8_t>& data);
+  /// Takes a new goal; it is checked against the map at the next cycle. A bad goal stops the robot safely and
+  /// is reported in the status.
+  void setGoal(const core::Goal& goal, std::uint64_t planId, double now);
+  /// A goal that could not even be read (NaN, wrong frame): reported, and the robot stops safely.
+  void rejectGoal(const std::string& reason, std::uint64_t planId, double now);
+
+  /// One control cycle: plans until `stop`, then returns the trajectory to publish, if any (absolute times).
+  std::optional<core::Trajectory> cycle(double now, const std::optional<RobotFeedback>& robot,
+                                        const std::optional<PoseEstimate>& pose, const core::StopPredicate& stop);
+
+  const ExecutiveStatus& status() const { return status_; }
+  Phase phase() const { return phase_; }
+  bool hasMap() const { return hasMap_; }
+  core::TreeView trees() const { return planner_->treeView(); }
+  std::uint64_t seed() const { return planner_->seed(); }
+
+ private:
+  void takePendingGoal(double now, const RobotFeedback& robot);
+  void startFromRest(double now, const RobotFeedback& robot);
+  void planFromRest(double now, const core::StopPredicate& stop);
+  void execute(double now, const std::optional<RobotFeedback>& robot, const std::optional<PoseEstimate>& pose,
+               const core::StopPredicate& stop);
+  void branch(double now, const std::optional<PoseEstimate>& pose);
+  void adoptBest();
+  bool committedPartIsFree(double now) const;
+  void brakeNow(double now, const std::string& reason);
+  void noteResult(const core::PlanResult& r, double now);
+  core::State stateAt(double t) const;
+
+  core::RobotLimits limits_;
+  core::PlannerParams params_;
+  ExecutiveParams exec_;
+  std::unique_ptr<core::DtRrtPlanner> planner_;
+  bool hasMap_ = false;
+  bool hasGoal_ = false;
+  bool goalPending_ = false;
+  core::Goal goal_;
+  core::State rootState_;
+  double goalTime_ = 0.0;
+  Phase phase_ = Phase::Idle;
+  core::Trajectory plan_;  // absolute times
+  double rootTime_ = 0.0;
+  bool published_ = false;
+  ExecutiveStatus status_;
+};
+
+}  // namespace dtrrt::planner

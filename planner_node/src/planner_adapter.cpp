@@ -1,0 +1,179 @@
+#include "planner_adapter.hpp"
+
+#include <cmath>
+
+#include "dtrrt/services/node_runtime.hpp"
+
+namespace dtrrt::planner {
+namespace {
+
+bool finite(const msgs::geometry_msgs::Pose& p) {
+  return std::isfinite(p.position.x) && std::isfinite(p.position.y) && std::isfinite(p.position.z) &&
+         std::isfinite(p.orientation.x) && std::isfinite(p.orientation.y) && std::isfinite(p.orientation.z) &&
+         std::isfinite(p.orientation.w);
+}
+
+}  // namespace
+
+double toSeconds(const msgs::builtin_interfaces::Time& t) {
+  return static_cast<double>(t.sec) + 1e-9 * static_cast<double>(t.nanosec);
+}
+
+msgs::builtin_interfaces::Time toStamp(double seconds) {
+  return services::fromNs(static_cast<std::int64_t>(std::llround(seconds * 1e9)));
+}
+
+core::Expected<core::OccupancyGrid> gridFromMsg(const msgs::nav_msgs::OccupancyGrid& msg) {
+  using R = core::Expected<core::OccupancyGrid>;
+  const auto& info = msg.info;
+  if (!(std::isfinite(info.resolution) && info.resolution > 0.0f)) return R::failure("map resolution must be > 0");
+  if (info.width == 0 || info.height == 0) return R::failure("map has no cells");
+  if (static_cast<std::uint64_t>(info.width) * info.height != msg.data.size()) {
+    return R::failure("map data holds " + std::to_string(msg.data.size()) + " cells, width*height is " +
+                      std::to_string(static_cast<std::uint64_t>(info.width) * info.height));
+  }
+  if (!finite(info.origin)) return R::failure("map origin is not finite");
+  const double yaw = services::yawOf(info.origin.orientation);
+  if (!std::isfinite(yaw) || std::abs(yaw) > 1e-6) return R::failure("rotated map origins are not supported");
+  core::OccupancyGrid g;
+  g.width = static_cast<int>(info.width);
+  g.height = static_cast<int>(info.height);
+  g.resolution = info.resolution;
+  g.origin = {info.origin.position.x, info.origin.position.y, 0.0};
+  g.cells = msg.data;
+  return g;
+}
+
+std::string checkUpdate(const msgs::map_msgs::OccupancyGridUpdate& msg) {
+  if (static_cast<std::uint64_t>(msg.width) * msg.height != msg.data.size()) {
+    return "map update data holds " + std::to_string(msg.data.size()) + " cells, width*height is " +
+           std::to_string(static_cast<std::uint64_t>(msg.width) * msg.height);
+  }
+  return {};
+}
+
+core::Expected<core::Goal> goalFromMsg(const msgs::geometry_msgs::PoseStamped& msg, double radius) {
+  using R = core::Expected<core::Goal>;
+  if (!finite(msg.pose)) return R::failure("goal pose holds a NaN or infinite value");
+  return core::Goal{msg.pose.position.x, msg.pose.position.y, radius};
+}
+
+core::Expected<RobotFeedback> feedbackFromMsg(const msgs::nav_msgs::Odometry& msg) {
+  using R = core::Expected<RobotFeedback>;
+  const double yaw = services::yawOf(msg.pose.pose.orientation);
+  const auto& tw = msg.twist.twist;
+  if (!finite(msg.pose.pose) || !std::isfinite(yaw) || !std::isfinite(tw.linear.x) ||
+      !std::isfinite(tw.angular.z)) {
+    return R::failure("odometry holds a NaN or infinite value");
+  }
+  RobotFeedback f;
+  f.state = {msg.pose.pose.position.x, msg.pose.pose.position.y, yaw, tw.linear.x, tw.angular.z};
+  f.stamp = toSeconds(msg.header.stamp);
+  return f;
+}
+
+core::Expected<PoseEstimate> poseFromMsg(const msgs::geometry_msgs::PoseWithCovarianceStamped& msg) {
+  using R = core::Expected<PoseEstimate>;
+  const double yaw = services::yawOf(msg.pose.pose.orientation);
+  if (!finite(msg.pose.pose) || !std::isfinite(yaw)) return R::failure("pose holds a NaN or infinite value");
+  return PoseEstimate{{msg.pose.pose.position.x, msg.pose.pose.position.y, yaw}, toSeconds(msg.header.stamp)};
+}
+
+msgs::dtrrt_msgs::Trajectory trajectoryToMsg(const core::Trajectory& traj, std::uint64_t id, std::uint64_t planId,
+                                             const std::string& frame) {
+  msgs::dtrrt_msgs::Trajectory msg;
+  msg.id = id;
+  msg.plan_id = planId;
+  msg.header.frame_id = frame;
+  if (traj.points.empty()) return msg;
+  const double t0 = traj.points.front().t;
+  msg.header.stamp = toStamp(t0);
+  const double stamp = toSeconds(msg.header.stamp);  // rounded to the nanosecond, as the receiver sees it
+  msg.points.reserve(traj.points.size());
+  for (const auto& p : traj.points) msg.points.push_back({p.t - stamp, p.x, p.y, p.theta, p.v, p.omega});
+  return msg;
+}
+
+msgs::nav_msgs::Path pathToMsg(const core::Trajectory& traj, const std::string& frame) {
+  msgs::nav_msgs::Path path;
+  path.header.frame_id = frame;
+  if (!traj.points.empty()) path.header.stamp = toStamp(traj.points.front().t);
+  for (const auto& p : traj.points) {
+    msgs::geometry_msgs::PoseStamped ps;
+    ps.header.frame_id = frame;
+    ps.header.stamp = toStamp(p.t);
+    ps.pose.position.x = p.x;
+    ps.pose.position.y = p.y;
+    ps.pose.orientation = services::quaternionFromYaw(p.theta);
+    path.poses.push_back(ps);
+  }
+  return path;
+}
+
+msgs::dtrrt_msgs::PlannerTrees treesToMsg(const core::TreeView& view, std::uint64_t planId,
+                                          const std::string& frame, double stamp, std::size_t maxEdgePoints) {
+  msgs::dtrrt_msgs::PlannerTrees msg;
+  msg.header.frame_id = frame;
+  msg.header.stamp = toStamp(stamp);
+  msg.plan_id = planId;
+  msg.workspace_nodes.reserve(view.workspace.size());
+  for (const auto& w : view.workspace) {
+    msg.workspace_nodes.push_back({static_cast<float>(w.q.x), static_cast<float>(w.q.y), w.parent,
+                                   w.type == core::NodeType::Stop ? msgs::dtrrt_msgs::WorkspaceNode::kStop
+                                                                  : msgs::dtrrt_msgs::WorkspaceNode::kMove});
+  }
+  std::size_t total = 0;
+  for (const auto& s : view.states) total += s.edge.size();
+  const std::size_t every = std::max<std::size_t>(1, (total + maxEdgePoints - 1) / std::max<std::size_t>(1, maxEdgePoints));
+  msg.state_nodes.reserve(view.states.size());
+  for (const auto& s : view.states) {
+    msgs::dtrrt_msgs::StateNode n;
+    n.x = static_cast<float>(s.x.x);
+    n.y = static_cast<float>(s.x.y);
+    n.theta = static_cast<float>(s.x.theta);
+    n.v = static_cast<float>(s.x.v);
+    n.cost = static_cast<float>(s.cost);
+    n.parent = s.parent;
+    n.edge_begin = static_cast<std::uint32_t>(msg.edge_points.size());
+    for (std::size_t k = 0; k < s.edge.size(); ++k) {
+      if (k % every == 0 || k + 1 == s.edge.size()) {
+        msg.edge_points.push_back({static_cast<float>(s.edge[k].x), static_cast<float>(s.edge[k].y)});
+      }
+    }
+    n.edge_count = static_cast<std::uint32_t>(msg.edge_points.size()) - n.edge_begin;
+    msg.state_nodes.push_back(n);
+  }
+  return msg;
+}
+
+msgs::dtrrt_msgs::PlannerStatus statusToMsg(const ExecutiveStatus& s, double stamp,
+                                            const msgs::builtin_interfaces::Time& goalStamp) {
+  using C = msgs::dtrrt_msgs::PlannerStatusCode;
+  msgs::dtrrt_msgs::PlannerStatus msg;
+  msg.header.stamp = toStamp(stamp);
+  msg.plan_id = s.planId;
+  switch (s.code) {
+    case ExecutiveStatus::Code::Idle: msg.status = C::kIdle; break;
+    case ExecutiveStatus::Code::Planning: msg.status = C::kPlanning; break;
+    case ExecutiveStatus::Code::PathFound: msg.status = C::kPathFound; break;
+    case ExecutiveStatus::Code::Partial: msg.status = C::kPartial; break;
+    case ExecutiveStatus::Code::GoalReached: msg.status = C::kGoalReached; break;
+    case ExecutiveStatus::Code::NoPath: msg.status = C::kNoPath; break;
+    case ExecutiveStatus::Code::InvalidGoal: msg.status = C::kInvalidGoal; break;
+    case ExecutiveStatus::Code::InvalidStart: msg.status = C::kInvalidStart; break;
+    case ExecutiveStatus::Code::NoMap: msg.status = C::kNoMap; break;
+  }
+  msg.reason = s.reason.substr(0, 1023);
+  msg.goal_reached = s.goalReached;
+  msg.plan_time_s = s.planTime;
+  msg.elapsed_s = s.elapsed;
+  msg.iterations = s.iterations;
+  msg.workspace_nodes = static_cast<std::uint32_t>(s.workspaceNodes);
+  msg.state_nodes = static_cast<std::uint32_t>(s.stateNodes);
+  msg.best_cost_s = s.bestCost;
+  msg.replans = s.replans;
+  msg.goal_stamp = goalStamp;
+  return msg;
+}
+
+}  // namespace dtrrt::planner

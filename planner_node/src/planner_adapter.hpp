@@ -1,0 +1,33 @@
+#pragma once
+// The planner node's one conversion point between wire types and core types. Everything received is
+// validated here; a message that does not hold usable values comes back as an error naming the field.
+#include <string>
+
+#include "dtrrt/core/expected.hpp"
+#include "dtrrt/core/occupancy_grid.hpp"
+#include "dtrrt/core/planner.hpp"
+#include "dtrrt/transport/messages.hpp"
+#include "executive.hpp"
+
+namespace dtrrt::planner {
+
+double toSeconds(const msgs::builtin_interfaces::Time& t);
+msgs::builtin_interfaces::Time toStamp(double seconds);
+
+core::Expected<core::OccupancyGrid> gridFromMsg(const msgs::nav_msgs::OccupancyGrid& msg);
+std::string checkUpdate(const msgs::map_msgs::OccupancyGridUpdate& msg);
+core::Expected<core::Goal> goalFromMsg(const msgs::geometry_msgs::PoseStamped& msg, double radius);
+core::Expected<RobotFeedback> feedbackFromMsg(const msgs::nav_msgs::Odometry& msg);
+core::Expected<PoseEstimate> poseFromMsg(const msgs::geometry_msgs::PoseWithCovarianceStamped& msg);
+
+/// Absolute-time trajectory -> message whose stamp is the first point's time.
+msgs::dtrrt_msgs::Trajectory trajectoryToMsg(const core::Trajectory& traj, std::uint64_t id, std::uint64_t planId,
+                                             const std::string& frame);
+msgs::nav_msgs::Path pathToMsg(const core::Trajectory& traj, const std::string& frame);
+/// Edge polylines are decimated to at most about maxEdgePoints points in all.
+msgs::dtrrt_msgs::PlannerTrees treesToMsg(const core::TreeView& view, std::uint64_t planId,
+                                          const std::string& frame, double stamp, std::size_t maxEdgePoints);
+msgs::dtrrt_msgs::PlannerStatus statusToMsg(const ExecutiveStatus& status, double stamp,
+                                            const msgs::builtin_interfaces::Time& goalStamp);
+
+}  // namespace dtrrt::planner

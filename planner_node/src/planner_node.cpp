@@ -1,0 +1,215 @@
+#include "planner_node.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+
+#include "dtrrt/core/params.hpp"
+#include "dtrrt/services/node_runtime.hpp"
+#include "planner_adapter.hpp"
+
+namespace dtrrt::planner {
+namespace {
+
+double wallSeconds() { return 1e-9 * static_cast<double>(services::toNs(services::wallNow())); }
+
+/// Moves a created endpoint into `out`, or returns why it could not be created.
+template <typename T>
+std::string created(transport::Result<std::unique_ptr<T>>&& r, std::unique_ptr<T>& out, const char* what) {
+  if (!r) return std::string(what) + ": " + r.message() + "; ";
+  out = std::move(r).value();
+  return {};
+}
+
+}  // namespace
+
+core::Expected<std::unique_ptr<PlannerNode>> PlannerNode::create(const PlannerNodeParams& params,
+                                                                 const transport::TransportOptions& transport) {
+  using R = core::Expected<std::unique_ptr<PlannerNode>>;
+  core::RobotLimits limits;
+  if (!params.robot_file.empty()) {
+    auto loaded = core::loadRobotLimits(params.robot_file);
+    if (!loaded) return R::failure(loaded.error());
+    limits = *loaded;
+  }
+  core::PlannerParams plannerParams;
+  if (!params.planner_file.empty()) {
+    auto loaded = core::loadPlannerParams(params.planner_file);
+    if (!loaded) return R::failure(loaded.error());
+    plannerParams = *loaded;
+  }
+  if (std::string err = plannerParams.validate(); !err.empty()) return R::failure("planner parameters: " + err);
+  std::unique_ptr<PlannerNode> node(new PlannerNode(params, limits, plannerParams));
+  if (std::string err = node->connect(transport); !err.empty()) return R::failure(err);
+  return node;
+}
+
+PlannerNode::PlannerNode(PlannerNodeParams params, core::RobotLimits limits, core::PlannerParams plannerParams)
+    : params_(std::move(params)), exec_(limits, plannerParams, params_.exec, params_.seed) {}
+
+std::string PlannerNode::connect(const transport::TransportOptions& transport) {
+  auto participant = transport::Participant::create(transport);
+  if (!participant) return "DDS participant: " + participant.message();
+  participant_ = std::move(participant.value());
+  auto& p = *participant_;
+  using transport::QosProfile;
+
+  transport::QosSettings trajQos = transport::qos(QosProfile::kTrajectory);
+  trajQos.deadline = std::chrono::nanoseconds(static_cast<std::int64_t>(params_.deadline_s * 1e9));
+  trajQos.liveliness_lease = std::chrono::nanoseconds(static_cast<std::int64_t>(params_.liveliness_lease_s * 1e9));
+  std::string err;
+  err += created(p.createPublisher<msgs::dtrrt_msgs::Trajectory>("trajectory", trajQos), trajPub_, "trajectory");
+  err += created(p.createPublisher<msgs::nav_msgs::Path>("plan", QosProfile::kTrajectory), pathPub_, "plan");
+  err += created(p.createPublisher<msgs::dtrrt_msgs::PlannerTrees>("planner_trees", QosProfile::kMap), treesPub_,
+                 "planner_trees");
+  err += created(p.createPublisher<msgs::dtrrt_msgs::PlannerStatus>("planner_status", QosProfile::kCommand),
+                 statusPub_, "planner_status");
+
+  auto store = [this](auto member) {
+    return [this, member](const auto& msg) {
+      std::lock_guard<std::mutex> lock(inboxMutex_);
+      inbox_.*member = msg;
+    };
+  };
+  err += created(p.createSubscriber<msgs::nav_msgs::OccupancyGrid>(
+                     "map", QosProfile::kMap,
+                     std::function<void(const msgs::nav_msgs::OccupancyGrid&)>(store(&Inbox::map))),
+                 mapSub_, "map");
+  transport::QosSettings updatesQos = transport::qos(QosProfile::kMap);
+  updatesQos.depth = 64;
+  err += created(p.createSubscriber<msgs::map_msgs::OccupancyGridUpdate>(
+                     "map_updates", updatesQos,
+                     [this](const msgs::map_msgs::OccupancyGridUpdate& msg) {
+                       std::lock_guard<std::mutex> lock(inboxMutex_);
+                       inbox_.updates.push_back(msg);
+                     }),
+                 updateSub_, "map_updates");
+  err += created(p.createSubscriber<msgs::geometry_msgs::PoseStamped>(
+                     "goal_pose", QosProfile::kGoal,
+                     std::function<void(const msgs::geometry_msgs::PoseStamped&)>(store(&Inbox::goal))),
+                 goalSub_, "goal_pose");
+  err += created(p.createSubscriber<msgs::nav_msgs::Odometry>(
+                     "odom", QosProfile::kSensor,
+                     [this](const msgs::nav_msgs::Odometry& msg) {
+                       auto f = feedbackFromMsg(msg);
+                       if (!f) {
+                         badInput_.warn("odom", "odometry ignored: " + f.error());
+                         return;
+                       }
+                       std::lock_guard<std::mutex> lock(inboxMutex_);
+                       inbox_.feedback = *f;
+                     }),
+                 odomSub_, "odom");
+  if (!params_.pose_topic.empty()) {
+    err += created(p.createSubscriber<msgs::geometry_msgs::PoseWithCovarianceStamped>(
+                       params_.pose_topic, QosProfile::kSensor,
+                       [this](const msgs::geometry_msgs::PoseWithCovarianceStamped& msg) {
+                         auto e = poseFromMsg(msg);
+                         if (!e) {
+                           badInput_.warn("pose", "pose ignored: " + e.error());
+                           return;
+                         }
+                         std::lock_guard<std::mutex> lock(inboxMutex_);
+                         inbox_.pose = *e;
+                       }),
+                   poseSub_, "pose");
+  }
+  return err;
+}
+
+void PlannerNode::drainInbox(double now) {
+  Inbox in;
+  {
+    std::lock_guard<std::mutex> lock(inboxMutex_);
+    std::swap(in, inbox_);
+  }
+  if (in.feedback) feedback_ = in.feedback;
+  if (in.pose) pose_ = in.pose;
+  if (in.map) {
+    auto grid = gridFromMsg(*in.map);
+    if (!grid) {
+      spdlog::error("map refused: {}", grid.error());
+    } else if (std::string err = exec_.setMap(*grid); !err.empty()) {
+      spdlog::error("map refused: {}", err);
+    } else {
+      spdlog::info("map: {}x{} cells at {} m", grid->width, grid->height, grid->resolution);
+    }
+  }
+  for (const auto& u : in.updates) {
+    std::string err = checkUpdate(u);
+    if (err.empty()) {
+      err = exec_.applyPatch(u.x, u.y, static_cast<int>(u.width), static_cast<int>(u.height), u.data);
+    }
+    if (!err.empty()) {
+      badInput_.warn("update", "map update refused: " + err);
+    } else {
+      spdlog::debug("map update {}x{} at ({}, {})", u.width, u.height, u.x, u.y);
+    }
+  }
+  if (in.goal) {
+    ++planId_;
+    goalStamp_ = in.goal->header.stamp;
+    auto goal = goalFromMsg(*in.goal, params_.exec.goal_radius);
+    if (!goal) {
+      spdlog::warn("goal {} refused: {}", planId_, goal.error());
+      exec_.rejectGoal(goal.error(), planId_, now);
+    } else {
+      spdlog::info("goal {}: ({:.2f}, {:.2f}) radius {:.2f}", planId_, goal->x, goal->y, goal->radius);
+      exec_.setGoal(*goal, planId_, now);
+    }
+  }
+}
+
+void PlannerNode::publish(double now, const std::optional<core::Trajectory>& traj) {
+  if (traj) {
+    const auto msg = trajectoryToMsg(*traj, ++trajectoryId_, planId_, params_.frame_id);
+    if (auto st = trajPub_->publish(msg); !st) spdlog::error("trajectory not sent: {}", st.message());
+    if (auto st = pathPub_->publish(pathToMsg(*traj, params_.frame_id)); !st) {
+      badInput_.warn("path", "path not sent: " + st.message());
+    }
+  }
+  if (auto st = statusPub_->publish(statusToMsg(exec_.status(), now, goalStamp_)); !st) {
+    badInput_.warn("status", "status not sent: " + st.message());
+  }
+}
+
+int PlannerNode::run() {
+  using Clock = std::chrono::steady_clock;
+  const auto period = std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / params_.cycle_hz));
+  const auto budget = std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 * params_.plan_fraction / params_.cycle_hz));
+  const auto treesPeriod = params_.trees_rate_hz > 0.0
+                               ? std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / params_.trees_rate_hz))
+                               : std::chrono::nanoseconds::max();
+  spdlog::info("planner ready: {} Hz, seed {}", params_.cycle_hz, exec_.seed());
+  auto next = Clock::now();
+  auto nextTrees = next;
+  Phase lastPhase = exec_.phase();
+  while (!services::stopRequested()) {
+    const auto cycleStart = Clock::now();
+    const double now = wallSeconds();
+    drainInbox(now);
+    std::optional<RobotFeedback> feedback = feedback_;
+    if (feedback && now - feedback->stamp > params_.max_feedback_age_s) feedback.reset();
+    const auto stopAt = cycleStart + budget;
+    const auto traj =
+        exec_.cycle(now, feedback, pose_, [stopAt] { return Clock::now() >= stopAt || services::stopRequested(); });
+    publish(wallSeconds(), traj);
+    if (exec_.phase() != lastPhase) {
+      spdlog::info("phase: {} ({})", toString(exec_.phase()), exec_.status().reason);
+      lastPhase = exec_.phase();
+    }
+    if (treesPeriod != std::chrono::nanoseconds::max() && Clock::now() >= nextTrees && exec_.hasMap()) {
+      nextTrees = Clock::now() + treesPeriod;
+      const auto trees = treesToMsg(exec_.trees(), planId_, params_.frame_id, now,
+                                    static_cast<std::size_t>(params_.trees_max_edge_points));
+      if (auto st = treesPub_->publish(trees); !st) badInput_.warn("trees", "trees not sent: " + st.message());
+    }
+    next += period;
+    if (Clock::now() > next + 5 * period) next = Clock::now();
+    if (!services::sleepUntil(next)) break;
+  }
+  spdlog::info("planner stopping");
+  return 0;
+}
+
+}  // namespace dtrrt::planner

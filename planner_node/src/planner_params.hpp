@@ -1,0 +1,31 @@
+#pragma once
+// Every parameter of the planner node, with its default, in one struct.
+#include <cstdint>
+#include <string>
+
+#include "dtrrt/services/param_binder.hpp"
+#include "executive.hpp"
+
+namespace dtrrt::planner {
+
+struct PlannerNodeParams {
+  std::string robot_file;    // robot limits (robot.yaml format); empty = the paper's robot
+  std::string planner_file;  // DT-RRT parameters YAML; empty = the core's defaults
+  double cycle_hz = 10.0;    // control-cycle cadence of Algorithm II
+  double plan_fraction = 0.7;  // share of each cycle spent growing the trees
+  double trees_rate_hz = 2.0;
+  int trees_max_edge_points = 20000;
+  double deadline_s = 1.0;          // offered deadline of the trajectory topic
+  double liveliness_lease_s = 0.5;  // offered liveliness lease of the trajectory topic
+  double max_feedback_age_s = 0.5;  // odometry older than this is not used
+  std::string pose_topic = "pose";  // localization estimate (PoseWithCovarianceStamped); "" = odometry only
+  std::string frame_id = "map";
+  std::uint64_t seed = 1;
+  ExecutiveParams exec;
+  std::string log_level = "info";
+};
+
+void bindParams(services::ParamBinder& binder, PlannerNodeParams& p);
+std::string validate(const PlannerNodeParams& p);
+
+}  // namespace dtrrt::planner

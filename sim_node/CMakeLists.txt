@@ -1,0 +1,23 @@
+# sim_node: the robot simulator with its onboard controller.
+if(NOT TARGET dtrrt::transport OR NOT TARGET dtrrt::services_common)
+  return()
+endif()
+find_package(spdlog REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+
+# The logic, without DDS, so that tests can drive it directly.
+add_library(dtrrt_sim_logic
+  src/world.cpp
+  src/onboard_controller.cpp)
+add_library(dtrrt::sim_logic ALIAS dtrrt_sim_logic)
+target_include_directories(dtrrt_sim_logic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(dtrrt_sim_logic PUBLIC dtrrt::core PRIVATE dtrrt::warnings)
+
+add_executable(sim_node
+  src/main.cpp
+  src/sim_node.cpp
+  src/sim_params.cpp
+  src/sim_adapter.cpp)
+target_link_libraries(sim_node PRIVATE dtrrt::sim_logic dtrrt::services_common dtrrt::transport yaml-cpp
+  spdlog::spdlog CLI11::CLI11 dtrrt::warnings)

@@ -1,0 +1,115 @@
+#include "onboard_controller.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace dtrrt::sim {
+namespace {
+
+bool finitePoint(const core::TrajectoryPoint& p) {
+  return std::isfinite(p.t) && std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.theta) &&
+         std::isfinite(p.v) && std::isfinite(p.omega);
+}
+
+std::string checkTrajectory(const core::Trajectory& traj, const core::RobotLimits& limits) {
+  if (traj.points.empty()) return "trajectory has no points";
+  constexpr double kSlack = 1e-6;
+  for (std::size_t k = 0; k < traj.points.size(); ++k) {
+    const core::TrajectoryPoint& p = traj.points[k];
+    if (!finitePoint(p)) return "trajectory point " + std::to_string(k) + " is not finite";
+    if (p.v < -kSlack || p.v > limits.maxV + kSlack) {
+      return "trajectory point " + std::to_string(k) + " has v=" + std::to_string(p.v) + " outside [0, v_max]";
+    }
+    if (std::abs(p.omega) > limits.maxOmega + kSlack) {
+      return "trajectory point " + std::to_string(k) + " has |omega| above omega_max";
+    }
+    if (k > 0 && !(p.t > traj.points[k - 1].t)) {
+      return "trajectory times are not increasing at point " + std::to_string(k);
+    }
+  }
+  return {};
+}
+
+}  // namespace
+
+const char* toString(ControlMode mode) {
+  switch (mode) {
+    case ControlMode::Idle: return "idle";
+    case ControlMode::Tracking: return "tracking";
+    case ControlMode::Braking: return "braking";
+    case ControlMode::Stopped: return "stopped";
+  }
+  return "?";
+}
+
+std::string OnboardController::accept(TimedTrajectory trajectory, const core::State& robot, double now) {
+  if (!std::isfinite(trajectory.start)) return "trajectory start time is not finite";
+  if (std::string err = checkTrajectory(trajectory.trajectory, params_.limits); !err.empty()) return err;
+  const auto& pts = trajectory.trajectory.points;
+  if (trajectory.start + pts.back().t < now) return "trajectory ended before it arrived";
+  TimedTrajectory previous = std::move(current_);
+  const bool wasActive = active_;
+  current_ = std::move(trajectory);
+  active_ = true;
+  const core::TrajectoryPoint ref = referenceAt(now);
+  if (std::hypot(ref.x - robot.x, ref.y - robot.y) > params_.maxPositionJump) {
+    current_ = std::move(previous);
+    active_ = wasActive;
+    return "trajectory is more than " + std::to_string(params_.maxPositionJump) + " m from the robot";
+  }
+  lastReceived_ = now;
+  return {};
+}
+
+void OnboardController::plannerLost(const std::string& reason) {
+  active_ = false;
+  brake(reason);
+}
+
+void OnboardController::brake(const std::string& reason) {
+  if (mode_ == ControlMode::Tracking || mode_ == ControlMode::Idle) mode_ = ControlMode::Braking;
+  reason_ = reason;
+}
+
+core::TrajectoryPoint OnboardController::referenceAt(double now) const {
+  const auto& pts = current_.trajectory.points;
+  const double t = now - current_.start;
+  if (t <= pts.front().t) return pts.front();
+  if (t >= pts.back().t) return pts.back();
+  const auto it = std::upper_bound(pts.begin(), pts.end(), t,
+                                   [](double value, const core::TrajectoryPoint& p) { return value < p.t; });
+  const core::TrajectoryPoint& b = *it;
+  const core::TrajectoryPoint& a = *(it - 1);
+  const double f = (t - a.t) / (b.t - a.t);
+  core::TrajectoryPoint r;
+  r.t = t;
+  r.x = a.x + f * (b.x - a.x);
+  r.y = a.y + f * (b.y - a.y);
+  r.theta = core::wrapAngle(a.theta + f * core::wrapAngle(b.theta - a.theta));
+  r.v = a.v + f * (b.v - a.v);
+  r.omega = a.omega + f * (b.omega - a.omega);
+  return r;
+}
+
+core::Velocity OnboardController::update(const core::State& robot, double now, double dt) {
+  if (active_ && lastReceived_ >= 0.0 && now - lastReceived_ > params_.stalePeriod) {
+    active_ = false;
+    brake("trajectory is stale");
+  }
+  if (active_ && now > current_.start + current_.trajectory.points.back().t) {
+    active_ = false;
+    brake("trajectory ended");
+  }
+  core::Velocity desired{0.0, 0.0};
+  if (active_) {
+    mode_ = ControlMode::Tracking;
+    reason_ = "tracking";
+    desired = core::trackReference(robot, referenceAt(now), params_.gains);
+  } else if (mode_ != ControlMode::Idle) {
+    const bool atRest = robot.v == 0.0 && robot.omega == 0.0;
+    mode_ = atRest ? ControlMode::Stopped : ControlMode::Braking;
+  }
+  return core::limitVelocity(robot, desired, params_.limits, dt);
+}
+
+}  // namespace dtrrt::sim

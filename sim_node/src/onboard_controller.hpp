@@ -1,0 +1,60 @@
+#pragma once
+// The robot's onboard controller: tracks the last received trajectory with the Kanayama controller, and
+// brakes within the limits to a stop when there is nothing valid to track. It is the part that stays on the
+// robot when the planner runs offboard, so it trusts nothing it receives.
+#include <cstdint>
+#include <string>
+
+#include "dtrrt/core/dynamics.hpp"
+#include "dtrrt/core/types.hpp"
+
+namespace dtrrt::sim {
+
+enum class ControlMode : std::uint8_t { Idle, Tracking, Braking, Stopped };
+const char* toString(ControlMode mode);
+
+/// A trajectory on the robot's clock: point k is due at start + points[k].t (seconds).
+struct TimedTrajectory {
+  core::Trajectory trajectory;
+  double start = 0.0;  ///< s, on the same clock as update()'s `now`
+  std::uint64_t id = 0;
+};
+
+struct OnboardParams {
+  core::RobotLimits limits;
+  core::ControllerGains gains;
+  double stalePeriod = 1.0;  ///< s: brake when no trajectory arrived for this long
+  double maxPositionJump = 1.0;  ///< m: reject a trajectory whose current point is this far from the robot
+};
+
+class OnboardController {
+ public:
+  explicit OnboardController(OnboardParams params) : params_(std::move(params)) {}
+
+  /// Validates and adopts a trajectory received at `now`. Returns an empty string, or why it was refused
+  /// (the previous trajectory stays in force then).
+  std::string accept(TimedTrajectory trajectory, const core::State& robot, double now);
+  /// The planner is gone (liveliness lost) or late (deadline missed): brake until a new trajectory arrives.
+  void plannerLost(const std::string& reason);
+
+  /// The velocities to command this cycle (already within the acceleration and velocity limits).
+  core::Velocity update(const core::State& robot, double now, double dt);
+
+  ControlMode mode() const { return mode_; }
+  const std::string& reason() const { return reason_; }
+  std::uint64_t trajectoryId() const { return active_ ? current_.id : 0; }
+
+ private:
+  /// Reference point at time `now` (linear interpolation, heading along the shorter arc).
+  core::TrajectoryPoint referenceAt(double now) const;
+  void brake(const std::string& reason);
+
+  OnboardParams params_;
+  TimedTrajectory current_;
+  bool active_ = false;
+  double lastReceived_ = -1.0;
+  ControlMode mode_ = ControlMode::Idle;
+  std::string reason_ = "no trajectory yet";
+};
+
+}  // namespace dtrrt::sim

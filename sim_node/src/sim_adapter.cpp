@@ -1,0 +1,40 @@
+#include "sim_adapter.hpp"
+
+#include <cmath>
+
+#include "dtrrt/services/node_runtime.hpp"
+
+namespace dtrrt::sim {
+
+double toSeconds(const msgs::builtin_interfaces::Time& t) {
+  return static_cast<double>(t.sec) + 1e-9 * static_cast<double>(t.nanosec);
+}
+
+msgs::builtin_interfaces::Time toStamp(double seconds) {
+  return services::fromNs(static_cast<std::int64_t>(std::llround(seconds * 1e9)));
+}
+
+TimedTrajectory fromMsg(const msgs::dtrrt_msgs::Trajectory& msg) {
+  TimedTrajectory out;
+  out.start = toSeconds(msg.header.stamp);
+  out.id = msg.id;
+  out.trajectory.points.reserve(msg.points.size());
+  for (const auto& p : msg.points) out.trajectory.points.push_back({p.t, p.x, p.y, p.theta, p.v, p.omega});
+  return out;
+}
+
+msgs::nav_msgs::Odometry toOdometry(const core::State& s, double stamp, const std::string& frame,
+                                    const std::string& childFrame) {
+  msgs::nav_msgs::Odometry odom;
+  odom.header.stamp = toStamp(stamp);
+  odom.header.frame_id = frame;
+  odom.child_frame_id = childFrame;
+  odom.pose.pose.position.x = s.x;
+  odom.pose.pose.position.y = s.y;
+  odom.pose.pose.orientation = services::quaternionFromYaw(s.theta);
+  odom.twist.twist.linear.x = s.v;
+  odom.twist.twist.angular.z = s.omega;
+  return odom;
+}
+
+}  // namespace dtrrt::sim

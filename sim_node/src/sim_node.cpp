@@ -1,0 +1,259 @@
+#include "sim_node.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "dtrrt/core/map_loader.hpp"
+#include "dtrrt/core/params.hpp"
+#include "dtrrt/services/node_runtime.hpp"
+#include "sim_adapter.hpp"
+
+namespace dtrrt::sim {
+namespace {
+
+double wallSeconds() { return 1e-9 * static_cast<double>(services::toNs(services::wallNow())); }
+
+/// The planner's map plus the obstacles of a second map (looked up by world position, so the two grids
+/// may differ in size and resolution).
+core::Expected<core::OccupancyGrid> loadWorldGrid(const WorldDescription& w) {
+  auto base = core::loadMap(w.mapPath);
+  if (!base) return base;
+  if (w.extraMapPath.empty()) return base;
+  auto extra = core::loadMap(w.extraMapPath);
+  if (!extra) return core::Expected<core::OccupancyGrid>::failure("extra_map: " + extra.error());
+  core::OccupancyGrid grid = std::move(base.value());
+  for (int j = 0; j < grid.height; ++j) {
+    for (int i = 0; i < grid.width; ++i) {
+      const core::Point2 c = grid.cellCenter(i, j);
+      int ei = 0, ej = 0;
+      extra->worldToCell(c.x, c.y, ei, ej);
+      if (extra->inBounds(ei, ej) && extra->at(ei, ej) >= 50) grid.at(i, j) = core::kOccupied;
+    }
+  }
+  return grid;
+}
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  const auto k = static_cast<std::size_t>(q * static_cast<double>(v.size() - 1));
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
+  return v[k];
+}
+
+}  // namespace
+
+core::Expected<std::unique_ptr<SimNode>> SimNode::create(const SimParams& params,
+                                                         const transport::TransportOptions& transport) {
+  using R = core::Expected<std::unique_ptr<SimNode>>;
+  core::RobotLimits limits;
+  if (!params.robot_file.empty()) {
+    auto loaded = core::loadRobotLimits(params.robot_file);
+    if (!loaded) return R::failure(loaded.error());
+    limits = *loaded;
+  }
+  auto description = loadWorldDescription(params.world_file);
+  if (!description) return R::failure(description.error());
+  auto grid = loadWorldGrid(*description);
+  if (!grid) return R::failure("world map: " + grid.error());
+  // The world's own walls are real: unknown cells of the map count as walls too.
+  auto field = std::make_shared<core::DistanceField>(*grid);
+  World world(field, description->shapes);
+  std::unique_ptr<SimNode> node(new SimNode(params, limits, std::move(world)));
+  if (std::string err = node->connect(transport); !err.empty()) return R::failure(err);
+  return node;
+}
+
+SimNode::SimNode(SimParams params, core::RobotLimits limits, World world)
+    : params_(std::move(params)),
+      limits_(limits),
+      world_(std::move(world)),
+      controller_(OnboardParams{limits, {.kx = params_.kx, .ky = params_.ky, .ktheta = params_.ktheta},
+                                params_.stale_period_s, params_.max_position_jump}) {
+  state_ = {params_.start_x, params_.start_y, params_.start_theta, 0.0, 0.0};
+}
+
+std::string SimNode::connect(const transport::TransportOptions& transport) {
+  auto participant = transport::Participant::create(transport);
+  if (!participant) return "DDS participant: " + participant.message();
+  participant_ = std::move(participant.value());
+  auto odom = participant_->createPublisher<msgs::nav_msgs::Odometry>("odom", transport::QosProfile::kSensor);
+  auto truth =
+      participant_->createPublisher<msgs::nav_msgs::Odometry>("ground_truth", transport::QosProfile::kSensor);
+  auto scan = participant_->createPublisher<msgs::sensor_msgs::LaserScan>("scan", transport::QosProfile::kSensor);
+  auto status =
+      participant_->createPublisher<msgs::dtrrt_msgs::SimStatus>("sim_status", transport::QosProfile::kSensor);
+  if (!odom || !truth || !scan || !status) {
+    return "cannot create publishers: " + odom.message() + truth.message() + scan.message() + status.message();
+  }
+  odomPub_ = std::move(odom.value());
+  truthPub_ = std::move(truth.value());
+  scanPub_ = std::move(scan.value());
+  statusPub_ = std::move(status.value());
+
+  transport::QosSettings qos = transport::qos(transport::QosProfile::kTrajectory);
+  qos.deadline = std::chrono::nanoseconds(static_cast<std::int64_t>(params_.stale_period_s * 1e9));
+  qos.liveliness_lease = std::chrono::nanoseconds(static_cast<std::int64_t>(params_.liveliness_lease_s * 1e9));
+  transport::ReaderEvents events;
+  events.on_liveliness_changed = [this](const transport::LivelinessChangedStatus& s) {
+    if (s.alive_count == 0 && s.alive_count_change < 0) {
+      std::lock_guard<std::mutex> lock(inboxMutex_);
+      plannerLostReason_ = "planner liveliness lost";
+    }
+  };
+  events.on_deadline_missed = [this](const transport::DeadlineMissedStatus&) {
+    std::lock_guard<std::mutex> lock(inboxMutex_);
+    plannerLostReason_ = "trajectory deadline missed";
+  };
+  auto sub = participant_->createSubscriber<msgs::dtrrt_msgs::Trajectory>(
+      "trajectory", qos,
+      [this](const msgs::dtrrt_msgs::Trajectory& msg) {
+        std::lock_guard<std::mutex> lock(inboxMutex_);
+        inbox_ = fromMsg(msg);
+      },
+      events);
+  if (!sub) return "cannot subscribe to trajectory: " + sub.message();
+  trajSub_ = std::move(sub.value());
+  return {};
+}
+
+void SimNode::takeInbox(double now) {
+  std::optional<TimedTrajectory> received;
+  std::string lost;
+  {
+    std::lock_guard<std::mutex> lock(inboxMutex_);
+    received.swap(inbox_);
+    lost.swap(plannerLostReason_);
+  }
+  if (!lost.empty() && !received) {
+    spdlog::warn("{}: braking to a stop", lost);
+    controller_.plannerLost(lost);
+  }
+  if (received) {
+    const std::uint64_t id = received->id;
+    if (std::string err = controller_.accept(std::move(*received), state_, now); !err.empty()) {
+      spdlog::warn("refused trajectory {}: {}", id, err);
+    }
+  }
+}
+
+void SimNode::step(double now, double dt) {
+  takeInbox(now);
+  const core::Velocity cmd = controller_.update(state_, now, dt);
+  const core::State before = state_;
+  state_ = core::integrate(state_, cmd, dt);
+  distance_ += std::hypot(state_.x - before.x, state_.y - before.y);
+  const double clearance = world_.clearance({state_.x, state_.y}, now - simStart_) - limits_.radius;
+  minClearance_ = std::min(minClearance_, clearance);
+  const bool colliding = clearance < 0.0;
+  if (colliding && !inCollision_) {
+    ++collisions_;
+    spdlog::error("COLLISION #{} at ({:.2f}, {:.2f}), penetration {:.3f} m", collisions_, state_.x, state_.y,
+                  -clearance);
+  }
+  inCollision_ = colliding;
+  if (controller_.mode() != lastMode_) {
+    lastMode_ = controller_.mode();
+    spdlog::info("mode: {} ({}) at ({:.2f}, {:.2f}), v {:.2f}", toString(lastMode_), controller_.reason(), state_.x,
+                 state_.y, state_.v);
+  }
+}
+
+void SimNode::publishScan(double now) {
+  msgs::sensor_msgs::LaserScan scan;
+  scan.header.stamp = toStamp(now);
+  scan.header.frame_id = params_.child_frame_id;
+  const double fov = params_.scan_fov_deg * core::kPi / 180.0;
+  const int n = params_.scan_beams;
+  const bool full = params_.scan_fov_deg >= 360.0;
+  scan.angle_min = static_cast<float>(-0.5 * fov);
+  scan.angle_increment = static_cast<float>(fov / (full ? n : std::max(1, n - 1)));
+  scan.angle_max = static_cast<float>(scan.angle_min + scan.angle_increment * (n - 1));
+  scan.scan_time = static_cast<float>(1.0 / params_.scan_rate_hz);
+  scan.range_min = static_cast<float>(params_.scan_range_min);
+  scan.range_max = static_cast<float>(params_.scan_range_max);
+  scan.ranges.resize(n);
+  const double t = now - simStart_;
+  for (int k = 0; k < n; ++k) {
+    const double a = state_.theta + scan.angle_min + k * static_cast<double>(scan.angle_increment);
+    const double r = world_.rayCast({state_.x, state_.y}, a, params_.scan_range_max, t);
+    // A beam that returns nothing reads +inf, as REP 117 asks.
+    scan.ranges[k] = r >= params_.scan_range_max ? std::numeric_limits<float>::infinity() : static_cast<float>(r);
+  }
+  if (auto st = scanPub_->publish(scan); !st) spdlog::warn("scan not sent: {}", st.message());
+}
+
+void SimNode::publishStatus(double now) {
+  msgs::dtrrt_msgs::SimStatus s;
+  s.header.stamp = toStamp(now);
+  s.header.frame_id = params_.frame_id;
+  s.mode = static_cast<std::uint8_t>(controller_.mode());
+  s.reason = controller_.reason();
+  s.trajectory_id = controller_.trajectoryId();
+  s.collisions = static_cast<std::uint32_t>(collisions_);
+  s.in_collision = inCollision_;
+  s.min_clearance = minClearance_;
+  s.distance_travelled = distance_;
+  s.x = state_.x;
+  s.y = state_.y;
+  s.theta = state_.theta;
+  s.v = state_.v;
+  s.omega = state_.omega;
+  if (auto st = statusPub_->publish(s); !st) spdlog::warn("status not sent: {}", st.message());
+}
+
+std::string SimNode::summaryJson() const {
+  return fmt::format(
+      R"({{"collisions": {}, "min_clearance_m": {:.4f}, "distance_m": {:.3f}, "x": {:.3f}, "y": {:.3f}, )"
+      R"("ticks": {}, "jitter_p50_us": {:.1f}, "jitter_p99_us": {:.1f}, "jitter_max_us": {:.1f}}})",
+      collisions_, minClearance_, distance_, state_.x, state_.y, jitterUs_.size(), percentile(jitterUs_, 0.5),
+      percentile(jitterUs_, 0.99), jitterUs_.empty() ? 0.0 : *std::max_element(jitterUs_.begin(), jitterUs_.end()));
+}
+
+int SimNode::run() {
+  using Clock = std::chrono::steady_clock;
+  const double dt = 1.0 / params_.rate_hz;
+  const auto period = std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 * dt));
+  const int odomEvery = std::max(1, static_cast<int>(std::lround(params_.rate_hz / params_.odom_rate_hz)));
+  const int scanEvery = std::max(1, static_cast<int>(std::lround(params_.rate_hz / params_.scan_rate_hz)));
+  const int statusEvery = std::max(1, static_cast<int>(std::lround(params_.rate_hz / params_.status_rate_hz)));
+  simStart_ = wallSeconds();
+  const double clearance = world_.clearance({state_.x, state_.y}, 0.0) - limits_.radius;
+  if (clearance < 0.0) spdlog::warn("the robot starts in collision (clearance {:.3f} m)", clearance);
+  spdlog::info("sim ready: robot at ({:.2f}, {:.2f}, {:.2f}), {} Hz, {} obstacles in the world", state_.x,
+               state_.y, state_.theta, params_.rate_hz, world_.shapes().size());
+  jitterUs_.reserve(1 << 16);
+  auto next = Clock::now();
+  for (long tick = 0; !services::stopRequested(); ++tick) {
+    next += period;
+    if (!services::sleepUntil(next)) break;
+    const double lateUs = 1e-3 * static_cast<double>((Clock::now() - next).count());
+    if (jitterUs_.size() < (1u << 20)) jitterUs_.push_back(std::max(0.0, lateUs));
+    const double now = wallSeconds();
+    step(now, dt);
+    if (tick % odomEvery == 0) {
+      const auto odom = toOdometry(state_, now, params_.frame_id, params_.child_frame_id);
+      (void)odomPub_->publish(odom);
+      (void)truthPub_->publish(odom);
+    }
+    if (tick % scanEvery == 0) publishScan(now);
+    if (tick % statusEvery == 0) publishStatus(now);
+    if (Clock::now() - next > 20 * period) next = Clock::now();  // fell far behind (suspended): do not race
+  }
+  const std::string summary = summaryJson();
+  spdlog::info("sim summary {}", summary);
+  if (!params_.summary_file.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(std::filesystem::path(params_.summary_file).parent_path(), ec);
+    std::ofstream out(params_.summary_file);
+    out << summary << "\n";
+    if (!out) spdlog::error("cannot write summary file {}", params_.summary_file);
+  }
+  return 0;
+}
+
+}  // namespace dtrrt::sim

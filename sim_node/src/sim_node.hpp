@@ -1,0 +1,62 @@
+#pragma once
+// The robot simulator process: integrates the dynamics at a fixed rate in the world, runs the onboard
+// controller on the received trajectory, and publishes odometry, ground truth, a laser scan and its status.
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "dtrrt/core/expected.hpp"
+#include "dtrrt/transport/transport.hpp"
+#include "onboard_controller.hpp"
+#include "sim_params.hpp"
+#include "world.hpp"
+
+namespace dtrrt::sim {
+
+class SimNode {
+ public:
+  static core::Expected<std::unique_ptr<SimNode>> create(const SimParams& params,
+                                                         const transport::TransportOptions& transport);
+  /// Runs until a stop is requested; returns the process exit code.
+  int run();
+
+ private:
+  SimNode(SimParams params, core::RobotLimits limits, World world);
+  std::string connect(const transport::TransportOptions& transport);
+  void step(double now, double dt);
+  void takeInbox(double now);
+  void publishScan(double now);
+  void publishStatus(double now);
+  std::string summaryJson() const;
+
+  SimParams params_;
+  core::RobotLimits limits_;
+  World world_;
+  OnboardController controller_;
+  core::State state_;
+  double simStart_ = 0.0;
+
+  // Filled by DDS callbacks, drained by the loop.
+  std::mutex inboxMutex_;
+  std::optional<TimedTrajectory> inbox_;
+  std::string plannerLostReason_;
+
+  std::unique_ptr<transport::Participant> participant_;
+  std::unique_ptr<transport::Publisher<msgs::nav_msgs::Odometry>> odomPub_;
+  std::unique_ptr<transport::Publisher<msgs::nav_msgs::Odometry>> truthPub_;
+  std::unique_ptr<transport::Publisher<msgs::sensor_msgs::LaserScan>> scanPub_;
+  std::unique_ptr<transport::Publisher<msgs::dtrrt_msgs::SimStatus>> statusPub_;
+  std::unique_ptr<transport::Subscriber<msgs::dtrrt_msgs::Trajectory>> trajSub_;
+
+  // What the tests and the summary count.
+  ControlMode lastMode_ = ControlMode::Idle;
+  int collisions_ = 0;
+  bool inCollision_ = false;
+  double minClearance_ = 1e9;
+  double distance_ = 0.0;
+  std::vector<double> jitterUs_;
+};
+
+}  // namespace dtrrt::sim

@@ -1,0 +1,49 @@
+#pragma once
+// Every parameter of the simulator, with its default, in one struct; the world is described in its own file.
+#include <string>
+#include <vector>
+
+#include "dtrrt/core/expected.hpp"
+#include "dtrrt/services/param_binder.hpp"
+#include "world.hpp"
+
+namespace dtrrt::sim {
+
+struct SimParams {
+  std::string world_file;   // world YAML: map, optional extra_map, obstacles (required)
+  std::string robot_file;   // robot limits (robot.yaml format); empty = the paper's robot
+  double rate_hz = 100.0;   // dynamics and control rate
+  double odom_rate_hz = 50.0;
+  double scan_rate_hz = 10.0;
+  double status_rate_hz = 10.0;
+  double start_x = 1.0;
+  double start_y = 1.0;
+  double start_theta = 0.0;
+  int scan_beams = 360;
+  double scan_fov_deg = 360.0;
+  double scan_range_max = 8.0;
+  double scan_range_min = 0.05;
+  double stale_period_s = 1.0;  // brake when no trajectory arrived for this long (also the DDS deadline)
+  double liveliness_lease_s = 0.5;
+  double max_position_jump = 1.0;  // m: refuse a trajectory that starts this far from the robot
+  double kx = 1.0, ky = 1.5, ktheta = 2.0;
+  std::string frame_id = "map";
+  std::string child_frame_id = "base_link";
+  std::string log_level = "info";
+  std::string summary_file;  // written on exit: collisions, min clearance, distance travelled (JSON)
+};
+
+void bindParams(services::ParamBinder& binder, SimParams& p);
+std::string validate(const SimParams& p);
+
+/// The world file: `map` (map_server YAML, relative to the world file), optional `extra_map` (a second map
+/// whose obstacles are added), and `obstacles`: a list of {name, circle: r | box: [w, h], at: [x, y] or
+/// path: [[x, y], ...], speed}.
+struct WorldDescription {
+  std::string mapPath;
+  std::string extraMapPath;
+  std::vector<Shape> shapes;
+};
+core::Expected<WorldDescription> loadWorldDescription(const std::string& path);
+
+}  // namespace dtrrt::sim

@@ -1,0 +1,196 @@
+"""End-to-end cases: the real node processes on their own DDS domain, judged on what they report.
+
+Run one case: python3 cases.py CASE_NAME. ctest runs each case as its own test (label `integration`).
+"""
+import json
+import os
+import signal
+import sys
+import time
+
+import harness
+from harness import NodeSet, last_json_line, read_scenario, write_world
+
+SCENARIOS = os.path.join(harness.SHARED_DIR, "scenarios")
+ROBOT = os.path.join(SCENARIOS, "robot.yaml")
+
+
+def start_robot_side(ns, world, start, dds=None, localization=True):
+    sim = ns.start("sim", "sim_node", ["--world", world, "--robot", ROBOT, "--start-x", str(start["x"]),
+                                       "--start-y", str(start["y"]), "--start-theta", str(start.get("theta", 0.0)),
+                                       "--summary-file", os.path.join(ns.log_dir, "sim.json")], dds=dds)
+    mapping_map = open(world).read().split("map:")[1].split()[0]
+    mapping = ns.start("mapping", "mapping", ["--map", mapping_map], dds=dds)
+    procs = [sim, mapping]
+    if localization:
+        procs.append(ns.start("localization", "localization",
+                              ["--noise-sigma-xy", "0.005", "--noise-sigma-theta", "0.002",
+                               "--noise-rate-hz", "20"], dds=dds))
+    for p in procs:
+        assert p.wait_for("ready", 30), f"{p.name} did not become ready"
+    return sim
+
+
+def start_planner(ns, dds=None, name="planner"):
+    planner = ns.start(name, "planner_node", ["--robot", ROBOT], dds=dds)
+    assert planner.wait_for("planner ready", 30), "planner did not become ready"
+    return planner
+
+
+def run_mission(ns, goal, timeout_s=120.0, dds=None, extra=(), name="mission"):
+    mission = ns.start(name, "mission", ["--goal-x", str(goal["x"]), "--goal-y", str(goal["y"]),
+                                              "--goal-radius", str(goal.get("radius", 0.5)), "--robot", ROBOT,
+                                              "--timeout-s", str(timeout_s),
+                                              "--svg", os.path.join(ns.log_dir, "mission.svg")] + list(extra),
+                       dds=dds)
+    return mission
+
+
+def wait_exit(proc, timeout_s):
+    try:
+        return proc.popen.wait(timeout=timeout_s)
+    except Exception:
+        raise AssertionError(f"{proc.name} did not finish within {timeout_s} s")
+
+
+def summary_of(mission):
+    summary = last_json_line(mission.output(), "arrived")
+    assert summary is not None, "mission printed no summary"
+    return summary
+
+
+def check_arrival(mission, max_ratio=1.5):
+    code = wait_exit(mission, 200)
+    s = summary_of(mission)
+    print("summary:", json.dumps(s))
+    assert code == 0, f"mission exit code {code}: {s['outcome']}"
+    assert s["arrived"] is True
+    assert s["collisions"] == 0, f"{s['collisions']} collisions"
+    assert s["lower_bound_s"] > 0, "no lower bound computed"
+    assert s["ratio"] <= max_ratio, f"travel {s['travel_time_s']:.2f} s is {s['ratio']:.2f} x the lower bound"
+    return s
+
+
+def scenario_case(name, domain, planner_dds="fastdds", robot_dds="fastdds"):
+    sc = read_scenario(os.path.join(SCENARIOS, f"{name}.scenario.yaml"))
+    with NodeSet(domain, dds=planner_dds) as ns:
+        world = write_world(ns.log_dir, sc["map"])
+        start_robot_side(ns, world, sc["start"], dds=robot_dds)
+        start_planner(ns, dds=planner_dds)
+        check_arrival(run_mission(ns, sc["goal"], dds=planner_dds))
+
+
+def case_open():
+    scenario_case("open", 80)
+
+
+def case_obstacles():
+    scenario_case("obstacles", 81)
+
+
+def case_narrow():
+    scenario_case("narrow", 82)
+
+
+def case_mixed_fast_planner():
+    scenario_case("open", 83, planner_dds="fastdds", robot_dds="cyclonedds")
+
+
+def case_mixed_cyclone_planner():
+    scenario_case("open", 84, planner_dds="cyclonedds", robot_dds="fastdds")
+
+
+def case_unknown_obstacle():
+    """A box the planner's map lacks stands on the straight line from start to goal."""
+    sc = read_scenario(os.path.join(SCENARIOS, "open.scenario.yaml"))
+    box = "  - name: unknown box\n    box: [1.0, 2.0]\n    at: [8.0, 5.0]\n"
+    with NodeSet(85) as ns:
+        world = write_world(ns.log_dir, sc["map"], box)
+        start_robot_side(ns, world, sc["start"])
+        planner = start_planner(ns)
+        check_arrival(run_mission(ns, sc["goal"]), max_ratio=2.0)
+        assert "map update" in planner.output() or "deleted" in planner.output(), \
+            "the planner never heard of the obstacle"
+
+
+def sim_rest_time(sim_log, after_wall):
+    """Wall time (s) of the first 'stopped' line the simulator logged after `after_wall`."""
+    import datetime
+    for line in sim_log.splitlines():
+        if "mode: stopped" not in line:
+            continue
+        stamp = line[1:24]  # [YYYY-mm-dd HH:MM:SS.mmm]
+        t = datetime.datetime.strptime(stamp, "%Y-%m-%d %H:%M:%S.%f").timestamp()
+        if t >= after_wall:
+            return t
+    return None
+
+
+def case_kill_planner():
+    """kill -9 of the planner mid-run: the robot stops within a deadline plus braking, then resumes."""
+    sc = read_scenario(os.path.join(SCENARIOS, "open.scenario.yaml"))
+    with NodeSet(86) as ns:
+        world = write_world(ns.log_dir, sc["map"])
+        sim = start_robot_side(ns, world, sc["start"])
+        planner = start_planner(ns)
+        mission = run_mission(ns, sc["goal"])
+        assert mission.wait_for(r"speed 0\.[5-9]|speed 1\.0", 60), "the robot never got up to speed"
+        killed_at = time.time()
+        os.kill(planner.popen.pid, signal.SIGKILL)
+        planner.popen.wait(timeout=5)
+        deadline_s, braking_s = 1.0, 1.0 / 0.6
+        time.sleep(deadline_s + braking_s + 1.5)
+        rest = sim_rest_time(sim.output(), killed_at)
+        assert rest is not None, "the robot did not come to rest after the planner died"
+        assert rest - killed_at <= deadline_s + braking_s + 0.5, f"at rest only {rest - killed_at:.2f} s after the kill"
+        assert "COLLISION" not in sim.output()
+        start_planner(ns, name="planner-restarted")
+        check_arrival(mission, max_ratio=10.0)
+
+
+def case_bad_goals():
+    """NaN, outside the map, inside an obstacle: each refused with its reason; the robot never moves."""
+    sc = read_scenario(os.path.join(SCENARIOS, "obstacles.scenario.yaml"))
+    with NodeSet(87) as ns:
+        world = write_world(ns.log_dir, sc["map"])
+        start_robot_side(ns, world, sc["start"], localization=False)
+        start_planner(ns)
+        wall = find_occupied_point(sc["map"])
+        for label, goal, reason in [("nan", {"x": "nan", "y": 3.0}, "NaN"),
+                                    ("outside", {"x": 500.0, "y": -40.0}, "outside"),
+                                    ("occupied", {"x": wall[0], "y": wall[1], "radius": 0.2}, "free")]:
+            mission = run_mission(ns, goal, timeout_s=20.0, name=f"mission-{label}")
+            code = wait_exit(mission, 40)
+            out = mission.output()
+            assert code == 3, f"{label} goal: mission exit code {code}, expected a refusal (3)"
+            assert reason.lower() in out.lower(), f"{label} goal: the reason does not mention '{reason}'"
+        sim = ns.procs["sim"]
+        sim.stop()
+        s = json.load(open(os.path.join(ns.log_dir, "sim.json")))
+        assert s["collisions"] == 0
+        assert s["distance_m"] < 0.05, f"the robot moved {s['distance_m']:.2f} m on refused goals"
+
+
+def find_occupied_point(map_yaml):
+    """The centre of an occupied cell well inside an obstacle of a map_server PGM map."""
+    meta = open(map_yaml).read()
+    import re
+    image = re.search(r"image:\s*(\S+)", meta).group(1)
+    res = float(re.search(r"resolution:\s*([0-9.]+)", meta).group(1))
+    origin = [float(v) for v in re.search(r"origin:\s*\[([^\]]*)\]", meta).group(1).split(",")[:2]]
+    data = open(os.path.join(os.path.dirname(map_yaml), image), "rb").read()
+    parts = data.split(maxsplit=4)
+    w, h = int(parts[1]), int(parts[2])
+    pixels = parts[4][-w * h:]
+    r = int(0.6 / res) + 1  # margin: no point of a 0.2 m goal disc is free for a 0.25 m robot
+    for j in range(r, h - r):
+        for i in range(w // 4, w - r):
+            if all(pixels[(j + dj) * w + i + di] < 50 for dj in range(-r, r + 1, 2) for di in range(-r, r + 1, 2)):
+                return origin[0] + (i + 0.5) * res, origin[1] + (h - 1 - j + 0.5) * res
+    raise AssertionError("no obstacle in the map")
+
+
+if __name__ == "__main__":
+    name = sys.argv[1]
+    globals()["case_" + name]()
+    print(f"case {name}: passed")
