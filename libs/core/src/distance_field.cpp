@@ -82,7 +82,10 @@ void DistanceField::rebuild(const OccupancyGrid& grid) {
   for (std::size_t k = 0; k < n; ++k) {
     const double dm = sq[k] >= kFar * 0.5 ? 1e9 : std::sqrt(sq[k]) * res;
     dist_[k] = static_cast<float>(dm);
-    clear_[k] = static_cast<float>(std::max(0.0, dm - margin));
+    // The map border is a wall too: a disc must not leave the map.
+    const int i = static_cast<int>(k % width_), j = static_cast<int>(k / width_);
+    const double border = std::min({i, width_ - 1 - i, j, height_ - 1 - j}) * res;
+    clear_[k] = static_cast<float>(std::max(0.0, std::min(dm - margin, border)));
   }
 }
 

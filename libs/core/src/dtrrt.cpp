@@ -286,10 +286,18 @@ void DtRrtPlanner::tryGoalConnection(int qNew, int xNew) {
   if (bestGoalNode_ >= 0 && lowerBound >= xnodes_[bestGoalNode_].arrival) return;
   for (const NodeType type : {NodeType::Move, NodeType::Stop}) {
     ++edgesSimulated_;
-    if (edges_.generate(xnodes_[xNew].x, goalTarget_, type, checker_.get(), scratch_) !=
-        EdgeOutcome::Reached) {
+    if (edges_.generate(xnodes_[xNew].x, goalTarget_, type, checker_.get(), scratch_) != EdgeOutcome::Reached) {
       continue;
     }
+    // Only a goal node that arrives earlier than the best one is worth keeping.
+    double arrival = kInf;
+    for (std::size_t k = 0; k < scratch_.size(); ++k) {
+      if (goal_.contains(scratch_[k].x, scratch_[k].y)) {
+        arrival = xnodes_[xNew].cost + static_cast<double>(k + 1) * params_.controlCycle;
+        break;
+      }
+    }
+    if (arrival == kInf || (bestGoalNode_ >= 0 && arrival >= xnodes_[bestGoalNode_].arrival - 1e-9)) return;
     const double cost = xnodes_[xNew].cost + static_cast<double>(scratch_.size()) * params_.controlCycle;
     best_.swap(scratch_);
     addNodes(qNew, goalTarget_, type, xNew, cost);
