@@ -17,7 +17,7 @@ namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
 // Fields of /proc/<pid>/stat after the command name: state, then ppid.
-bool read_stat(pid_t pid, char& state, pid_t& ppid) {
+bool readStat(pid_t pid, char& state, pid_t& ppid) {
   std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   const auto close = text.rfind(')');
@@ -26,25 +26,25 @@ bool read_stat(pid_t pid, char& state, pid_t& ppid) {
   return static_cast<bool>(rest >> state >> ppid);
 }
 
-void reap_all() {
+void reapAll() {
   while (::waitpid(-1, nullptr, WNOHANG) > 0) {
   }
 }
 
 }  // namespace
 
-bool process_running(pid_t pid) {
+bool processRunning(pid_t pid) {
   char state = 0;
   pid_t ppid = 0;
-  return read_stat(pid, state, ppid) && state != 'Z' && state != 'X';
+  return readStat(pid, state, ppid) && state != 'Z' && state != 'X';
 }
 
-bool wait_gone(const std::vector<pid_t>& pids, std::chrono::milliseconds timeout) {
+bool waitGone(const std::vector<pid_t>& pids, std::chrono::milliseconds timeout) {
   const auto deadline = Clock::now() + timeout;
   while (true) {
-    reap_all();  // orphans are ours to reap
+    reapAll();  // orphans are ours to reap
     bool any = false;
-    for (pid_t pid : pids) any = any || process_running(pid);
+    for (pid_t pid : pids) any = any || processRunning(pid);
     if (!any) return true;
     if (Clock::now() >= deadline) return false;
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
@@ -65,21 +65,21 @@ void LaunchTest::TearDown() {
   }
   // Whatever the test left behind: the launcher's orphans are our children now.
   for (int round = 0; round < 20; ++round) {
-    const auto children = live_children();
+    const auto children = liveChildren();
     if (children.empty()) break;
     for (pid_t pid : children) {
       ::kill(-pid, SIGKILL);
       ::kill(pid, SIGKILL);
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    reap_all();
+    reapAll();
   }
   if (HasFailure()) std::cerr << "---- launcher output ----\n" << output() << "-------------------------\n";
   std::error_code ec;
   fs::remove_all(dir_, ec);
 }
 
-fs::path LaunchTest::write_file(const std::string& name, const std::string& text, bool executable) {
+fs::path LaunchTest::writeFile(const std::string& name, const std::string& text, bool executable) {
   const fs::path path = dir_ / name;
   std::ofstream(path) << text;
   if (executable)
@@ -123,7 +123,7 @@ int LaunchTest::wait(std::chrono::milliseconds timeout) {
   return 128 + WTERMSIG(status);
 }
 
-bool LaunchTest::wait_for_output(const std::string& text, std::chrono::milliseconds timeout) {
+bool LaunchTest::waitForOutput(const std::string& text, std::chrono::milliseconds timeout) {
   const auto deadline = Clock::now() + timeout;
   while (Clock::now() < deadline) {
     if (output().find(text) != std::string::npos) return true;
@@ -137,21 +137,21 @@ std::string LaunchTest::output() const {
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
-std::vector<std::string> LaunchTest::output_lines() const {
+std::vector<std::string> LaunchTest::outputLines() const {
   std::vector<std::string> lines;
   std::istringstream in(output());
   for (std::string line; std::getline(in, line);) lines.push_back(line);
   return lines;
 }
 
-std::vector<pid_t> LaunchTest::read_pids(const std::string& name) const {
+std::vector<pid_t> LaunchTest::readPids(const std::string& name) const {
   std::vector<pid_t> pids;
   std::ifstream in(dir_ / name);
   for (pid_t pid; in >> pid;) pids.push_back(pid);
   return pids;
 }
 
-std::vector<pid_t> LaunchTest::live_children() const {
+std::vector<pid_t> LaunchTest::liveChildren() const {
   std::vector<pid_t> children;
   for (const auto& entry : fs::directory_iterator("/proc")) {
     const std::string name = entry.path().filename().string();
@@ -159,7 +159,7 @@ std::vector<pid_t> LaunchTest::live_children() const {
     char state = 0;
     pid_t ppid = 0;
     const auto pid = static_cast<pid_t>(std::stoi(name));
-    if (read_stat(pid, state, ppid) && ppid == ::getpid() && state != 'Z' && pid != launcher_) {
+    if (readStat(pid, state, ppid) && ppid == ::getpid() && state != 'Z' && pid != launcher_) {
       children.push_back(pid);
     }
   }

@@ -18,7 +18,7 @@ class LaunchTest : public ::testing::Test {
   void TearDown() override;
 
   // Writes a file into the scratch directory (mode 0755 when executable) and returns its path.
-  std::filesystem::path write_file(const std::string& name, const std::string& text, bool executable = false);
+  std::filesystem::path writeFile(const std::string& name, const std::string& text, bool executable = false);
 
   // Starts the launcher in its own process group, stdout and stderr both appended to one file.
   void start(const std::vector<std::string>& args);
@@ -29,23 +29,23 @@ class LaunchTest : public ::testing::Test {
     return wait();
   }
   // Waits until the output contains `text`; false on timeout or when the launcher exited without it.
-  bool wait_for_output(const std::string& text, std::chrono::milliseconds timeout = std::chrono::seconds(10));
+  bool waitForOutput(const std::string& text, std::chrono::milliseconds timeout = std::chrono::seconds(10));
   std::string output() const;
-  std::vector<std::string> output_lines() const;
+  std::vector<std::string> outputLines() const;
 
   // Pids that nodes wrote into a file in the scratch directory, one a line.
-  std::vector<pid_t> read_pids(const std::string& name) const;
+  std::vector<pid_t> readPids(const std::string& name) const;
   // Processes, other than zombies, whose parent is this test process (orphans end up here).
-  std::vector<pid_t> live_children() const;
+  std::vector<pid_t> liveChildren() const;
 
   std::filesystem::path dir_;
   pid_t launcher_ = -1;
 };
 
 // True when the process exists and is not a zombie.
-bool process_running(pid_t pid);
+bool processRunning(pid_t pid);
 
 // Waits until none of the pids runs; true when they are all gone in time.
-bool wait_gone(const std::vector<pid_t>& pids, std::chrono::milliseconds timeout = std::chrono::seconds(3));
+bool waitGone(const std::vector<pid_t>& pids, std::chrono::milliseconds timeout = std::chrono::seconds(3));
 
 }  // namespace dtrrt::launch::testing

@@ -16,7 +16,7 @@ using ::testing::HasSubstr;
 using ::testing::Not;
 
 // A /bin/sh node without the transport flags; `script` runs with the scratch directory as $D.
-std::string sh_node(const std::string& name, const std::string& script, const std::string& extra = "") {
+std::string shNode(const std::string& name, const std::string& script, const std::string& extra = "") {
   std::string indented;
   std::istringstream in(script);
   for (std::string line; std::getline(in, line);) indented += "        " + line + "\n";
@@ -24,11 +24,11 @@ std::string sh_node(const std::string& name, const std::string& script, const st
          "    args:\n      - -c\n      - |\n" + indented;
 }
 
-std::string node_set(const std::string& nodes, const std::string& head = "domain: 50\ngrace_period_s: 1\n") {
+std::string nodeSet(const std::string& nodes, const std::string& head = "domain: 50\ngrace_period_s: 1\n") {
   return head + "nodes:\n" + nodes;
 }
 
-std::size_t find_line(const std::vector<std::string>& lines, const std::string& text) {
+std::size_t findLine(const std::vector<std::string>& lines, const std::string& text) {
   for (std::size_t i = 0; i < lines.size(); ++i) {
     if (lines[i].find(text) != std::string::npos) return i;
   }
@@ -43,11 +43,11 @@ const std::string kSleeperEnv = "    env: {D: \"${yaml_dir}\"}\n" + kReadyUp;
 
 TEST_F(LaunchTest, PrefixesEveryLineAndNeverSplitsOne) {
   const std::string burst = "i=0; while [ $i -lt 300 ]; do echo \"$0 line $i end\"; i=$((i+1)); done\n";
-  auto yaml = write_file(
-      "set.yaml", node_set(sh_node("a", "printf 'first '; sleep 0.2; echo half\n" + burst, kOptional) +
-                           sh_node("long_name", burst + "echo oops >&2\nprintf 'no newline'", kOptional)));
+  auto yaml = writeFile(
+      "set.yaml", nodeSet(shNode("a", "printf 'first '; sleep 0.2; echo half\n" + burst, kOptional) +
+                          shNode("long_name", burst + "echo oops >&2\nprintf 'no newline'", kOptional)));
   ASSERT_EQ(run({yaml.string()}), 0);
-  const auto lines = output_lines();
+  const auto lines = outputLines();
   const std::regex shape(R"(^\[(a        |long_name|launch   )\] .*$)");
   std::size_t a_lines = 0, long_lines = 0;
   for (const auto& line : lines) {
@@ -60,9 +60,9 @@ TEST_F(LaunchTest, PrefixesEveryLineAndNeverSplitsOne) {
   }
   EXPECT_EQ(a_lines, 300u);
   EXPECT_EQ(long_lines, 300u);
-  EXPECT_LT(find_line(lines, "[a        ] first half"), lines.size()) << "a partial write was not joined";
-  EXPECT_LT(find_line(lines, "[long_name] oops"), lines.size()) << "stderr is not relayed";
-  EXPECT_LT(find_line(lines, "[long_name] no newline"), lines.size()) << "last partial line lost";
+  EXPECT_LT(findLine(lines, "[a        ] first half"), lines.size()) << "a partial write was not joined";
+  EXPECT_LT(findLine(lines, "[long_name] oops"), lines.size()) << "stderr is not relayed";
+  EXPECT_LT(findLine(lines, "[long_name] no newline"), lines.size()) << "last partial line lost";
 }
 
 TEST_F(LaunchTest, StartsDependentsOnlyWhenTheirDependenciesAreReady) {
@@ -73,38 +73,38 @@ TEST_F(LaunchTest, StartsDependentsOnlyWhenTheirDependenciesAreReady) {
       "touch \"$D/client_up\"; echo client ok; exec sleep 30";
   const std::string last = "[ -f \"$D/client_up\" ] && echo saw-client; exit 0";
   const std::string env = "    env: {D: \"${yaml_dir}\"}\n";
-  auto yaml = write_file(
-      "set.yaml", node_set(sh_node("last", last, env + "    after: [client]\n    exit_with: true\n") +
-                           sh_node("client", client, env + "    after: server\n    ready: 'client ok'\n") +
-                           sh_node("server", server, env + "    ready: 'listening on [0-9]+'\n")));
+  auto yaml = writeFile(
+      "set.yaml", nodeSet(shNode("last", last, env + "    after: [client]\n    exit_with: true\n") +
+                          shNode("client", client, env + "    after: server\n    ready: 'client ok'\n") +
+                          shNode("server", server, env + "    ready: 'listening on [0-9]+'\n")));
   ASSERT_EQ(run({yaml.string()}), 0);
-  const auto lines = output_lines();
-  EXPECT_LT(find_line(lines, "[client] saw-server"), lines.size());
-  EXPECT_LT(find_line(lines, "[last  ] saw-client"), lines.size());
-  EXPECT_LT(find_line(lines, "server ready"), find_line(lines, "started client"));
-  EXPECT_LT(find_line(lines, "client ready"), find_line(lines, "started last"));
-  EXPECT_LT(find_line(lines, "all 3 node(s) ready"), lines.size());
+  const auto lines = outputLines();
+  EXPECT_LT(findLine(lines, "[client] saw-server"), lines.size());
+  EXPECT_LT(findLine(lines, "[last  ] saw-client"), lines.size());
+  EXPECT_LT(findLine(lines, "server ready"), findLine(lines, "started client"));
+  EXPECT_LT(findLine(lines, "client ready"), findLine(lines, "started last"));
+  EXPECT_LT(findLine(lines, "all 3 node(s) ready"), lines.size());
 }
 
 TEST_F(LaunchTest, RequiredNodeDeathStopsAllOthersAndLeavesNoOrphan) {
   const std::string pid = "echo $$ >> \"$D/pids\"\n";
   const std::string env = "    env: {D: \"${yaml_dir}\"}\n";
-  auto yaml = write_file(
+  auto yaml = writeFile(
       "set.yaml",
-      node_set(sh_node("plain", pid + "echo up; exec sleep 30", env + kReadyUp) +
-               sh_node("parent", pid + "sleep 30 &\necho $! >> \"$D/pids\"\necho up; wait", env + kReadyUp) +
-               sh_node("deaf", pid + "trap '' INT TERM\necho up\nwhile true; do sleep 0.05; done",
-                       env + kReadyUp) +
-               sh_node("victim", "sleep 0.4; exit 7", "    after: [plain, parent, deaf]\n")));
+      nodeSet(
+          shNode("plain", pid + "echo up; exec sleep 30", env + kReadyUp) +
+          shNode("parent", pid + "sleep 30 &\necho $! >> \"$D/pids\"\necho up; wait", env + kReadyUp) +
+          shNode("deaf", pid + "trap '' INT TERM\necho up\nwhile true; do sleep 0.05; done", env + kReadyUp) +
+          shNode("victim", "sleep 0.4; exit 7", "    after: [plain, parent, deaf]\n")));
   const int code = run({yaml.string(), "--grace", "0.5"});
   EXPECT_NE(code, 0);
   EXPECT_EQ(code, 1);
   EXPECT_THAT(output(), HasSubstr("required node victim died (exit code 7)"));
   EXPECT_THAT(output(), HasSubstr("sending SIGKILL"));  // deaf ignores the stop signal
-  const auto pids = read_pids("pids");
+  const auto pids = readPids("pids");
   EXPECT_EQ(pids.size(), 4u);
-  EXPECT_TRUE(wait_gone(pids, std::chrono::seconds(1))) << "a node outlived the launcher";
-  EXPECT_TRUE(live_children().empty()) << "an orphan was left behind";
+  EXPECT_TRUE(waitGone(pids, std::chrono::seconds(1))) << "a node outlived the launcher";
+  EXPECT_TRUE(liveChildren().empty()) << "an orphan was left behind";
 }
 
 TEST_F(LaunchTest, InterruptStopsAllNodesOnceAndExits130) {
@@ -112,47 +112,47 @@ TEST_F(LaunchTest, InterruptStopsAllNodesOnceAndExits130) {
   const std::string counting =
       "echo $$ >> \"$D/pids\"\nn=0\ntrap 'n=$((n+1)); echo \"interrupt $n\"' INT\n"
       "echo up\nwhile true; do sleep 0.05; done";
-  auto yaml = write_file("set.yaml", node_set(sh_node("counter", counting, env + kReadyUp) +
-                                                  sh_node("sleeper", kSleeper, env + kReadyUp),
-                                              "domain: 51\ngrace_period_s: 0.5\n"));
+  auto yaml = writeFile("set.yaml", nodeSet(shNode("counter", counting, env + kReadyUp) +
+                                                shNode("sleeper", kSleeper, env + kReadyUp),
+                                            "domain: 51\ngrace_period_s: 0.5\n"));
   start({yaml.string()});
-  ASSERT_TRUE(wait_for_output("all 2 node(s) ready"));
+  ASSERT_TRUE(waitForOutput("all 2 node(s) ready"));
   // Like a terminal's Ctrl-C: the signal goes to the launcher's whole process group.
   ASSERT_EQ(::kill(-launcher_, SIGINT), 0);
   EXPECT_EQ(wait(), 130);
   EXPECT_THAT(output(), HasSubstr("[counter] interrupt 1"));
   EXPECT_THAT(output(), Not(HasSubstr("interrupt 2"))) << "SIGINT reached a node twice";
   EXPECT_THAT(output(), HasSubstr("sleeper stopped (signal 2"));
-  EXPECT_TRUE(wait_gone(read_pids("pids"), std::chrono::seconds(1)));
-  EXPECT_TRUE(live_children().empty());
+  EXPECT_TRUE(waitGone(readPids("pids"), std::chrono::seconds(1)));
+  EXPECT_TRUE(liveChildren().empty());
 }
 
 TEST_F(LaunchTest, TerminateStopsAllNodesAndExits143) {
-  auto yaml = write_file("set.yaml", node_set(sh_node("sleeper", kSleeper, kSleeperEnv)));
+  auto yaml = writeFile("set.yaml", nodeSet(shNode("sleeper", kSleeper, kSleeperEnv)));
   start({yaml.string()});
-  ASSERT_TRUE(wait_for_output("all 1 node(s) ready"));
+  ASSERT_TRUE(waitForOutput("all 1 node(s) ready"));
   ASSERT_EQ(::kill(launcher_, SIGTERM), 0);
   EXPECT_EQ(wait(), 143);
-  EXPECT_TRUE(wait_gone(read_pids("pids"), std::chrono::seconds(1)));
+  EXPECT_TRUE(waitGone(readPids("pids"), std::chrono::seconds(1)));
 }
 
 TEST_F(LaunchTest, KilledLauncherTakesItsNodesAlong) {
-  auto yaml = write_file("set.yaml", node_set(sh_node("sleeper", kSleeper, kSleeperEnv)));
+  auto yaml = writeFile("set.yaml", nodeSet(shNode("sleeper", kSleeper, kSleeperEnv)));
   start({yaml.string()});
-  ASSERT_TRUE(wait_for_output("all 1 node(s) ready"));
+  ASSERT_TRUE(waitForOutput("all 1 node(s) ready"));
   ASSERT_EQ(::kill(launcher_, SIGKILL), 0);
   EXPECT_EQ(wait(), 128 + SIGKILL);
-  EXPECT_TRUE(wait_gone(read_pids("pids"))) << "PR_SET_PDEATHSIG did not stop the node";
+  EXPECT_TRUE(waitGone(readPids("pids"))) << "PR_SET_PDEATHSIG did not stop the node";
 }
 
 class ExitWithTest : public LaunchTest, public ::testing::WithParamInterface<int> {};
 
 TEST_P(ExitWithTest, LauncherExitsWithTheNodesExitCode) {
   const int code = GetParam();
-  auto yaml = write_file("set.yaml",
-                         node_set(sh_node("robot", "exec sleep 30") +
-                                  sh_node("monitor", "sleep 0.2; echo reached; exit " + std::to_string(code),
-                                          "    exit_with: true\n    after: [robot]\n")));
+  auto yaml =
+      writeFile("set.yaml", nodeSet(shNode("robot", "exec sleep 30") +
+                                    shNode("monitor", "sleep 0.2; echo reached; exit " + std::to_string(code),
+                                           "    exit_with: true\n    after: [robot]\n")));
   EXPECT_EQ(run({yaml.string()}), code);
   EXPECT_THAT(output(), HasSubstr("[monitor] reached"));
   EXPECT_THAT(output(), HasSubstr("robot stopped"));
@@ -161,29 +161,28 @@ TEST_P(ExitWithTest, LauncherExitsWithTheNodesExitCode) {
 INSTANTIATE_TEST_SUITE_P(Codes, ExitWithTest, ::testing::Values(0, 3, 42));
 
 TEST_F(LaunchTest, ReadyTimeoutStopsTheLaunch) {
-  auto yaml = write_file(
-      "set.yaml",
-      node_set(sh_node("mute", "exec sleep 30", "    ready: 'never printed'\n    ready_timeout_s: 0.3\n") +
-               sh_node("later", "echo started", "    after: [mute]\n")));
+  auto yaml = writeFile("set.yaml", nodeSet(shNode("mute", "exec sleep 30",
+                                                   "    ready: 'never printed'\n    ready_timeout_s: 0.3\n") +
+                                            shNode("later", "echo started", "    after: [mute]\n")));
   EXPECT_EQ(run({yaml.string()}), 1);
   EXPECT_THAT(output(), HasSubstr("mute not ready after"));
   EXPECT_THAT(output(), Not(HasSubstr("started later")));
 }
 
 TEST_F(LaunchTest, SubstitutesVariablesAndPassesTransportSettings) {
-  write_file("show.sh",
-             "#!/bin/sh\necho \"args: $*\"\necho \"env: $DTRRT_DDS $DTRRT_DOMAIN $DTRRT_NAMESPACE $EXTRA\"\n",
-             true);
+  writeFile("show.sh",
+            "#!/bin/sh\necho \"args: $*\"\necho \"env: $DTRRT_DDS $DTRRT_DOMAIN $DTRRT_NAMESPACE $EXTRA\"\n",
+            true);
   auto yaml =
-      write_file("set.yaml",
-                 "domain: 52\nnamespace: robot1\ndds: fastdds\n"
-                 "vars: {goal: '1,2', map: '${yaml_dir}/map.yaml'}\n"
-                 "nodes:\n"
-                 "  - name: a\n    exec: show.sh\n    required: false\n"
-                 "    args: ['--goal=${goal}', '${map}', '${domain}/${namespace}/${dds}', '$${literal}']\n"
-                 "    env: {EXTRA: 'bin=${bin_dir}'}\n"
-                 "  - name: b\n    exec: ./show.sh\n    dds: cyclonedds\n    required: false\n"
-                 "    transport_args: false\n    args: ['${dds}', '${node}']\n");
+      writeFile("set.yaml",
+                "domain: 52\nnamespace: robot1\ndds: fastdds\n"
+                "vars: {goal: '1,2', map: '${yaml_dir}/map.yaml'}\n"
+                "nodes:\n"
+                "  - name: a\n    exec: show.sh\n    required: false\n"
+                "    args: ['--goal=${goal}', '${map}', '${domain}/${namespace}/${dds}', '$${literal}']\n"
+                "    env: {EXTRA: 'bin=${bin_dir}'}\n"
+                "  - name: b\n    exec: ./show.sh\n    dds: cyclonedds\n    required: false\n"
+                "    transport_args: false\n    args: ['${dds}', '${node}']\n");
   ASSERT_EQ(run({"--set", "goal=5,6", yaml.string(), "--domain", "53", "--namespace", "r2"}), 0);
   const std::string dir = dir_.string();
   const std::string bin = std::filesystem::path(DTRRT_LAUNCH_EXE).parent_path().string();
@@ -209,7 +208,7 @@ class BadNodeSetTest : public LaunchTest, public ::testing::WithParamInterface<B
 
 TEST_P(BadNodeSetTest, FailsWithAClearMessageAndStartsNothing) {
   const auto& bad = GetParam();
-  const auto path = bad.yaml.empty() ? dir_ / "missing.yaml" : write_file("set.yaml", bad.yaml);
+  const auto path = bad.yaml.empty() ? dir_ / "missing.yaml" : writeFile("set.yaml", bad.yaml);
   EXPECT_EQ(run({path.string()}), 2);
   EXPECT_THAT(output(), HasSubstr(bad.error));
   EXPECT_THAT(output(), Not(HasSubstr("started")));
@@ -245,7 +244,7 @@ INSTANTIATE_TEST_SUITE_P(
 
 TEST_F(LaunchTest, UnknownKeysAreWarnedAboutButDoNotStopTheLaunch) {
   auto yaml =
-      write_file("set.yaml", "colour: blue\nnodes:\n  - name: a\n    exec: /bin/echo\n    requird: false\n");
+      writeFile("set.yaml", "colour: blue\nnodes:\n  - name: a\n    exec: /bin/echo\n    requird: false\n");
   EXPECT_EQ(run({yaml.string()}), 1);  // a, required, exits: that is a failure, but after it ran
   EXPECT_THAT(output(), HasSubstr("warning: " + yaml.string() + ": line 1: unknown key 'colour'"));
   EXPECT_THAT(output(), HasSubstr("line 5: unknown key 'requird' in node 'a'"));
@@ -253,7 +252,7 @@ TEST_F(LaunchTest, UnknownKeysAreWarnedAboutButDoNotStopTheLaunch) {
 }
 
 TEST_F(LaunchTest, BadCommandLineIsAConfigurationError) {
-  const auto yaml = write_file("set.yaml", node_set(sh_node("a", "exit 0")));
+  const auto yaml = writeFile("set.yaml", nodeSet(shNode("a", "exit 0")));
   EXPECT_EQ(run({yaml.string(), "--domain", "999"}), 2);
   EXPECT_EQ(run({yaml.string(), "--dds", "rti"}), 2);
   EXPECT_EQ(run({yaml.string(), "--set", "novalue"}), 2);
@@ -268,7 +267,7 @@ TEST_F(LaunchTest, ShippedExampleRunsToItsEnd) {
   EXPECT_THAT(output(), HasSubstr("[server ] listening on domain 59"));
   EXPECT_THAT(output(), HasSubstr("[client ] hi from client on cyclonedds"));
   EXPECT_THAT(output(), HasSubstr("[monitor] goal reached"));
-  EXPECT_TRUE(live_children().empty());
+  EXPECT_TRUE(liveChildren().empty());
 }
 
 }  // namespace

@@ -25,18 +25,18 @@ TEST(Substitute, RejectsUnknownAndUnclosed) {
   EXPECT_THAT(substitute("abc ${open", {{"open", "x"}}).error(), HasSubstr("unclosed"));
 }
 
-std::string two_nodes(const std::string& a_extra, const std::string& b_extra) {
+std::string twoNodes(const std::string& a_extra, const std::string& b_extra) {
   return "nodes:\n  - name: a\n    exec: /bin/true\n" + a_extra + "  - name: b\n    exec: /bin/true\n" +
          b_extra;
 }
 
 TEST(NodeSetParse, ReadsEveryField) {
-  auto set = parse_node_set(
-      "domain: 7\nnamespace: r1\ndds: cyclonedds\ngrace_period_s: 0.5\nvars: {x: '1'}\n" +
-          two_nodes("    args: [p, q]\n    env: {K: V}\n    ready: 'up'\n    ready_timeout_s: 2\n"
-                    "    required: false\n    transport_args: false\n    stop_signal: SIGTERM\n",
-                    "    dds: fastdds\n    after: a\n    exit_with: true\n"),
-      "/tmp");
+  auto set =
+      parseNodeSet("domain: 7\nnamespace: r1\ndds: cyclonedds\ngrace_period_s: 0.5\nvars: {x: '1'}\n" +
+                       twoNodes("    args: [p, q]\n    env: {K: V}\n    ready: 'up'\n    ready_timeout_s: 2\n"
+                                "    required: false\n    transport_args: false\n    stop_signal: SIGTERM\n",
+                                "    dds: fastdds\n    after: a\n    exit_with: true\n"),
+                   "/tmp");
   ASSERT_TRUE(set.ok()) << set.error();
   const auto& s = set.value();
   EXPECT_EQ(s.domain, 7);
@@ -57,19 +57,18 @@ TEST(NodeSetParse, ReadsEveryField) {
 }
 
 TEST(NodeSetParse, FindsCyclesThroughLongerChains) {
-  auto set = parse_node_set(
+  auto set = parseNodeSet(
       "nodes:\n"
       "  - {name: a, exec: x, after: [c]}\n  - {name: b, exec: x, after: [a]}\n"
       "  - {name: c, exec: x, after: [b]}\n  - {name: d, exec: x}\n",
       "/tmp");
   ASSERT_FALSE(set.ok());
   EXPECT_THAT(set.error(), HasSubstr("cycle in 'after': a -> c -> b -> a"));
-  EXPECT_THAT(parse_node_set("nodes:\n  - {name: a, exec: x, after: [a]}\n", "/").error(),
-              HasSubstr("a -> a"));
+  EXPECT_THAT(parseNodeSet("nodes:\n  - {name: a, exec: x, after: [a]}\n", "/").error(), HasSubstr("a -> a"));
 }
 
 TEST(NodeSetParse, AcceptsADiamond) {
-  auto set = parse_node_set(
+  auto set = parseNodeSet(
       "nodes:\n  - {name: a, exec: x}\n  - {name: b, exec: x, after: [a]}\n"
       "  - {name: c, exec: x, after: [a]}\n  - {name: d, exec: x, after: [b, c]}\n",
       "/tmp");
@@ -77,27 +76,26 @@ TEST(NodeSetParse, AcceptsADiamond) {
 }
 
 TEST(NodeSetParse, WarnsAboutUnknownKeysWithTheirLine) {
-  auto set = parse_node_set("domian: 3\n" + two_nodes("    requird: true\n", ""), "/tmp");
+  auto set = parseNodeSet("domian: 3\n" + twoNodes("    requird: true\n", ""), "/tmp");
   ASSERT_TRUE(set.ok()) << set.error();
   EXPECT_THAT(set.value().warnings, ElementsAre("line 5: unknown key 'requird' in node 'a'",
                                                 "line 1: unknown key 'domian' in the node set"));
 }
 
 TEST(NodeSetParse, RejectsBadNames) {
-  EXPECT_THAT(parse_node_set("nodes:\n  - {name: 'a b', exec: x}\n", "/").error(),
-              HasSubstr("without spaces"));
-  EXPECT_THAT(parse_node_set("nodes:\n  - {exec: x}\n", "/").error(), HasSubstr("has no 'name'"));
-  EXPECT_THAT(parse_node_set("nodes:\n  - {name: a}\n", "/").error(), HasSubstr("node 'a' has no 'exec'"));
+  EXPECT_THAT(parseNodeSet("nodes:\n  - {name: 'a b', exec: x}\n", "/").error(), HasSubstr("without spaces"));
+  EXPECT_THAT(parseNodeSet("nodes:\n  - {exec: x}\n", "/").error(), HasSubstr("has no 'name'"));
+  EXPECT_THAT(parseNodeSet("nodes:\n  - {name: a}\n", "/").error(), HasSubstr("node 'a' has no 'exec'"));
 }
 
 TEST(NodeSetLoad, NamesTheMissingFile) {
-  auto set = load_node_set("/nonexistent/set.yaml");
+  auto set = loadNodeSet("/nonexistent/set.yaml");
   ASSERT_FALSE(set.ok());
   EXPECT_THAT(set.error(), HasSubstr("'/nonexistent/set.yaml' does not exist"));
 }
 
 NodeSet parsed(const std::string& text) {
-  auto set = parse_node_set(text, "/tmp");
+  auto set = parseNodeSet(text, "/tmp");
   EXPECT_TRUE(set.ok()) << set.error();
   return set.value();
 }
@@ -105,10 +103,10 @@ NodeSet parsed(const std::string& text) {
 TEST(MakePlan, AppendsTransportArgumentsAndEnvironment) {
   const auto set =
       parsed("domain: 9\nnamespace: n\n" +
-             two_nodes("    args: ['${dds}:${node}']\n", "    dds: cyclonedds\n    transport_args: false\n"));
+             twoNodes("    args: ['${dds}:${node}']\n", "    dds: cyclonedds\n    transport_args: false\n"));
   Overrides overrides;
   overrides.dds = "cyclonedds";
-  auto plan = make_plan(set, overrides, "/usr/bin");
+  auto plan = makePlan(set, overrides, "/usr/bin");
   ASSERT_TRUE(plan.ok()) << plan.error();
   const auto& a = plan.value().nodes[0];
   EXPECT_THAT(a.argv, ElementsAre("/bin/true", "cyclonedds:a", "--dds", "cyclonedds", "--domain", "9",
@@ -124,26 +122,26 @@ TEST(MakePlan, SetOverridesVarsAndWarnsAboutUndeclared) {
       parsed("vars: {x: 'file'}\nnodes:\n  - {name: a, exec: /bin/true, args: ['${x}', '${y}']}\n");
   Overrides overrides;
   overrides.sets = {"x=flag", "y=new"};
-  auto plan = make_plan(set, overrides, "/usr/bin");
+  auto plan = makePlan(set, overrides, "/usr/bin");
   ASSERT_TRUE(plan.ok()) << plan.error();
   EXPECT_EQ(plan.value().nodes[0].argv[1], "flag");
   EXPECT_EQ(plan.value().nodes[0].argv[2], "new");
   EXPECT_THAT(plan.value().warnings, ElementsAre(HasSubstr("--set y")));
   overrides.sets = {"novalue"};
-  EXPECT_THAT(make_plan(set, overrides, "/usr/bin").error(), HasSubstr("key=value"));
+  EXPECT_THAT(makePlan(set, overrides, "/usr/bin").error(), HasSubstr("key=value"));
 }
 
 TEST(MakePlan, RejectsRedefiningABuiltIn) {
   const auto set = parsed("vars: {domain: '3'}\nnodes:\n  - {name: a, exec: /bin/true}\n");
-  EXPECT_THAT(make_plan(set, {}, "/usr/bin").error(), HasSubstr("built-in ${domain}"));
+  EXPECT_THAT(makePlan(set, {}, "/usr/bin").error(), HasSubstr("built-in ${domain}"));
 }
 
 TEST(FindExecutable, LooksInBinDirThenPathThenYamlDir) {
-  EXPECT_EQ(find_executable("true", "/bin", "/nowhere").value(), "/bin/true");
-  EXPECT_TRUE(find_executable("sh", "/nowhere", "/nowhere").ok());               // on PATH
-  EXPECT_EQ(find_executable("bin/true", "/nowhere", "/").value(), "/bin/true");  // relative to the YAML
-  EXPECT_THAT(find_executable("./no_such", "/a", "/b").error(), HasSubstr("not found in /a or in /b"));
-  EXPECT_FALSE(find_executable("/etc/passwd", "/", "/").ok());  // exists, not executable
+  EXPECT_EQ(findExecutable("true", "/bin", "/nowhere").value(), "/bin/true");
+  EXPECT_TRUE(findExecutable("sh", "/nowhere", "/nowhere").ok());               // on PATH
+  EXPECT_EQ(findExecutable("bin/true", "/nowhere", "/").value(), "/bin/true");  // relative to the YAML
+  EXPECT_THAT(findExecutable("./no_such", "/a", "/b").error(), HasSubstr("not found in /a or in /b"));
+  EXPECT_FALSE(findExecutable("/etc/passwd", "/", "/").ok());  // exists, not executable
 }
 
 TEST(LineSplitter, JoinsPiecesSplitsLinesAndCapsLength) {
@@ -158,15 +156,15 @@ TEST(LineSplitter, JoinsPiecesSplitsLinesAndCapsLength) {
 }
 
 TEST(DisplayCommand, QuotesWhatAShellWouldSplitAndKeepsOneLine) {
-  EXPECT_EQ(display_command({"/bin/sh", "-c", "echo 'hi' there\nexit 3", "a=b,c"}),
+  EXPECT_EQ(displayCommand({"/bin/sh", "-c", "echo 'hi' there\nexit 3", "a=b,c"}),
             "/bin/sh -c 'echo '\\''hi'\\'' there\\nexit 3' a=b,c");
-  EXPECT_EQ(display_command({"x", ""}), "x ''");
+  EXPECT_EQ(displayCommand({"x", ""}), "x ''");
 }
 
 TEST(Prefix, PadsToTheLongestName) {
-  EXPECT_EQ(prefix_width({"a", "planner_node"}), 12u);
-  EXPECT_EQ(prefix_width({"a"}), 6u);  // "launch"
-  EXPECT_EQ(make_prefix("a", 6), "[a     ]");
+  EXPECT_EQ(prefixWidth({"a", "planner_node"}), 12u);
+  EXPECT_EQ(prefixWidth({"a"}), 6u);  // "launch"
+  EXPECT_EQ(makePrefix("a", 6), "[a     ]");
 }
 
 }  // namespace

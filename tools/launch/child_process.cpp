@@ -19,19 +19,19 @@ struct Pipe {
   int write = -1;
 };
 
-bool open_pipe(Pipe& p) {
+bool openPipe(Pipe& p) {
   int fds[2];
   if (::pipe2(fds, O_CLOEXEC) != 0) return false;
   p = {fds[0], fds[1]};
   return true;
 }
 
-void close_fd(int& fd) {
+void closeFd(int& fd) {
   if (fd >= 0) ::close(fd);
   fd = -1;
 }
 
-std::vector<std::string> child_environment(const PlannedNode& node) {
+std::vector<std::string> childEnvironment(const PlannedNode& node) {
   std::vector<std::string> env;
   for (char** e = environ; e && *e; ++e) {
     const std::string entry(*e);
@@ -41,7 +41,7 @@ std::vector<std::string> child_environment(const PlannedNode& node) {
   return env;
 }
 
-std::vector<char*> c_strings(std::vector<std::string>& strings) {
+std::vector<char*> cStrings(std::vector<std::string>& strings) {
   std::vector<char*> out;
   for (auto& s : strings) out.push_back(s.data());
   out.push_back(nullptr);
@@ -49,8 +49,8 @@ std::vector<char*> c_strings(std::vector<std::string>& strings) {
 }
 
 // Runs in the child between fork and exec: async-signal-safe calls only.
-[[noreturn]] void exec_in_child(const char* path, char* const* argv, char* const* envp, pid_t launcher,
-                                int out, int err, int status) {
+[[noreturn]] void execInChild(const char* path, char* const* argv, char* const* envp, pid_t launcher, int out,
+                              int err, int status) {
   ::setpgid(0, 0);
   ::prctl(PR_SET_PDEATHSIG, SIGKILL);
   if (::getppid() != launcher) ::_exit(127);  // the launcher died before prctl took effect
@@ -70,7 +70,7 @@ std::vector<char*> c_strings(std::vector<std::string>& strings) {
 }
 
 // Blocks until the child has exec'd (status pipe closed by O_CLOEXEC) or reported why it could not.
-int wait_for_exec(int status_fd) {
+int waitForExec(int status_fd) {
   int error = 0;
   ssize_t n;
   do {
@@ -81,32 +81,31 @@ int wait_for_exec(int status_fd) {
 
 }  // namespace
 
-Result<Child> spawn_child(const PlannedNode& node) {
+Result<Child> spawnChild(const PlannedNode& node) {
   std::vector<std::string> args = node.argv;
-  std::vector<std::string> env = child_environment(node);
-  const std::vector<char*> argv = c_strings(args);
-  const std::vector<char*> envp = c_strings(env);
+  std::vector<std::string> env = childEnvironment(node);
+  const std::vector<char*> argv = cStrings(args);
+  const std::vector<char*> envp = cStrings(env);
   Pipe out, err, status;
-  if (!open_pipe(out) || !open_pipe(err) || !open_pipe(status)) {
-    for (int* fd : {&out.read, &out.write, &err.read, &err.write, &status.read, &status.write}) close_fd(*fd);
+  if (!openPipe(out) || !openPipe(err) || !openPipe(status)) {
+    for (int* fd : {&out.read, &out.write, &err.read, &err.write, &status.read, &status.write}) closeFd(*fd);
     return Result<Child>::failure(std::string("cannot create pipes: ") + std::strerror(errno));
   }
   const pid_t launcher = ::getpid();
   const pid_t pid = ::fork();
-  if (pid == 0)
-    exec_in_child(argv[0], argv.data(), envp.data(), launcher, out.write, err.write, status.write);
+  if (pid == 0) execInChild(argv[0], argv.data(), envp.data(), launcher, out.write, err.write, status.write);
   const int fork_errno = errno;
-  for (int* fd : {&out.write, &err.write, &status.write}) close_fd(*fd);
+  for (int* fd : {&out.write, &err.write, &status.write}) closeFd(*fd);
   if (pid < 0) {
-    for (int* fd : {&out.read, &err.read, &status.read}) close_fd(*fd);
+    for (int* fd : {&out.read, &err.read, &status.read}) closeFd(*fd);
     return Result<Child>::failure(std::string("fork failed: ") + std::strerror(fork_errno));
   }
   ::setpgid(pid, pid);  // also here, so that the group exists before we might signal it
-  const int exec_errno = wait_for_exec(status.read);
-  close_fd(status.read);
+  const int exec_errno = waitForExec(status.read);
+  closeFd(status.read);
   if (exec_errno != 0) {
     ::waitpid(pid, nullptr, 0);
-    for (int* fd : {&out.read, &err.read}) close_fd(*fd);
+    for (int* fd : {&out.read, &err.read}) closeFd(*fd);
     return Result<Child>::failure("cannot exec " + node.exec_path.string() + ": " +
                                   std::strerror(exec_errno));
   }
@@ -114,15 +113,15 @@ Result<Child> spawn_child(const PlannedNode& node) {
   return Child{pid, out.read, err.read};
 }
 
-bool signal_group(pid_t pgid, int sig) {
+bool signalGroup(pid_t pgid, int sig) {
   return pgid > 0 && ::kill(-pgid, sig) == 0;
 }
 
-bool group_alive(pid_t pgid) {
+bool groupAlive(pid_t pgid) {
   return pgid > 0 && (::kill(-pgid, 0) == 0 || errno == EPERM);
 }
 
-std::string describe_status(int wait_status) {
+std::string describeStatus(int wait_status) {
   if (WIFEXITED(wait_status)) return "exit code " + std::to_string(WEXITSTATUS(wait_status));
   if (WIFSIGNALED(wait_status)) {
     const int sig = WTERMSIG(wait_status);
@@ -132,7 +131,7 @@ std::string describe_status(int wait_status) {
   return "status " + std::to_string(wait_status);
 }
 
-int exit_code_of(int wait_status) {
+int exitCodeOf(int wait_status) {
   if (WIFEXITED(wait_status)) return WEXITSTATUS(wait_status);
   if (WIFSIGNALED(wait_status)) return 128 + WTERMSIG(wait_status);
   return 1;

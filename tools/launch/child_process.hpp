@@ -16,18 +16,18 @@ struct Child {
 // Starts the node with stdin on /dev/null, the launcher's environment plus node.env, the default disposition
 // for every signal and an empty signal mask. It gets SIGKILL if the launcher dies (PR_SET_PDEATHSIG), as a
 // backstop. Fails, naming the reason, when exec fails (the node never ran).
-Result<Child> spawn_child(const PlannedNode& node);
+Result<Child> spawnChild(const PlannedNode& node);
 
 // Sends sig to the node's whole process group (its children too); false when the group is gone.
-bool signal_group(pid_t pgid, int sig);
+bool signalGroup(pid_t pgid, int sig);
 
 // True while any process of the group still exists.
-bool group_alive(pid_t pgid);
+bool groupAlive(pid_t pgid);
 
 // "exit code 3", "signal 9 (Killed)".
-std::string describe_status(int wait_status);
+std::string describeStatus(int wait_status);
 
 // The launcher's exit code for a node's wait status: its code, or 128 + signal.
-int exit_code_of(int wait_status);
+int exitCodeOf(int wait_status);
 
 }  // namespace dtrrt::launch

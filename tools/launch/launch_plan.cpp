@@ -12,12 +12,12 @@ namespace {
 
 namespace fs = std::filesystem;
 
-bool is_executable_file(const fs::path& path) {
+bool isExecutableFile(const fs::path& path) {
   std::error_code ec;
   return fs::is_regular_file(path, ec) && ::access(path.c_str(), X_OK) == 0;
 }
 
-std::vector<fs::path> path_dirs() {
+std::vector<fs::path> pathDirs() {
   std::vector<fs::path> dirs;
   const char* path = std::getenv("PATH");
   std::stringstream in(path ? path : "");
@@ -26,7 +26,7 @@ std::vector<fs::path> path_dirs() {
 }
 
 // Applies --domain/--namespace/--dds/--grace/--set to a copy of the file's settings.
-Result<NodeSet> apply_overrides(NodeSet set, const Overrides& overrides) {
+Result<NodeSet> applyOverrides(NodeSet set, const Overrides& overrides) {
   if (overrides.domain) set.domain = *overrides.domain;
   if (overrides.ns) set.ns = *overrides.ns;
   if (overrides.dds) set.dds = *overrides.dds;
@@ -35,7 +35,7 @@ Result<NodeSet> apply_overrides(NodeSet set, const Overrides& overrides) {
     return Result<NodeSet>::failure("domain " + std::to_string(set.domain) + " is outside 0.." +
                                     std::to_string(kMaxDomain));
   }
-  if (!is_known_vendor(set.dds)) {
+  if (!isKnownVendor(set.dds)) {
     return Result<NodeSet>::failure("dds must be fastdds or cyclonedds, got '" + set.dds + "'");
   }
   for (const auto& kv : overrides.sets) {
@@ -50,7 +50,7 @@ Result<NodeSet> apply_overrides(NodeSet set, const Overrides& overrides) {
   return set;
 }
 
-Variables builtin_variables(const NodeSet& set, const fs::path& bin_dir) {
+Variables builtinVariables(const NodeSet& set, const fs::path& bin_dir) {
   return {{"domain", std::to_string(set.domain)},
           {"namespace", set.ns},
           {"dds", set.dds},
@@ -59,8 +59,8 @@ Variables builtin_variables(const NodeSet& set, const fs::path& bin_dir) {
 }
 
 // The variables every string of the file may use: the built-ins, then `vars` (each substituted once).
-Result<Variables> global_variables(const NodeSet& set, const fs::path& bin_dir) {
-  const Variables builtins = builtin_variables(set, bin_dir);
+Result<Variables> globalVariables(const NodeSet& set, const fs::path& bin_dir) {
+  const Variables builtins = builtinVariables(set, bin_dir);
   Variables vars = builtins;
   for (const auto& [name, value] : set.vars) {
     if (builtins.count(name))
@@ -73,8 +73,8 @@ Result<Variables> global_variables(const NodeSet& set, const fs::path& bin_dir) 
 }
 
 // Fills one node's argv and env; throws nothing, reports the first problem.
-std::string plan_node(const NodeSpec& spec, const NodeSet& set, Variables vars, const fs::path& bin_dir,
-                      PlannedNode& node) {
+std::string planNode(const NodeSpec& spec, const NodeSet& set, Variables vars, const fs::path& bin_dir,
+                     PlannedNode& node) {
   node.name = spec.name;
   node.dds = spec.dds.value_or(set.dds);
   vars["dds"] = node.dds;
@@ -82,7 +82,7 @@ std::string plan_node(const NodeSpec& spec, const NodeSet& set, Variables vars, 
   const std::string ctx = "node '" + spec.name + "': ";
   auto exec = substitute(spec.exec, vars);
   if (!exec.ok()) return ctx + "exec: " + exec.error();
-  auto path = find_executable(exec.value(), bin_dir, set.yaml_dir);
+  auto path = findExecutable(exec.value(), bin_dir, set.yaml_dir);
   if (!path.ok()) return ctx + path.error();
   node.exec_path = path.value();
   node.argv = {node.exec_path.string()};
@@ -105,7 +105,7 @@ std::string plan_node(const NodeSpec& spec, const NodeSet& set, Variables vars, 
   return "";
 }
 
-std::string plan_readiness(const NodeSpec& spec, PlannedNode& node) {
+std::string planReadiness(const NodeSpec& spec, PlannedNode& node) {
   node.ready_pattern = spec.ready.value_or("");
   try {
     node.ready = std::regex(node.ready_pattern, std::regex::ECMAScript);
@@ -121,38 +121,38 @@ std::string plan_readiness(const NodeSpec& spec, PlannedNode& node) {
 
 }  // namespace
 
-Result<fs::path> find_executable(const std::string& exec, const fs::path& bin_dir, const fs::path& yaml_dir) {
+Result<fs::path> findExecutable(const std::string& exec, const fs::path& bin_dir, const fs::path& yaml_dir) {
   if (exec.empty()) return Result<fs::path>::failure("'exec' is empty");
   const fs::path as_written(exec);
   if (as_written.is_absolute()) {
-    if (is_executable_file(as_written)) return as_written;
+    if (isExecutableFile(as_written)) return as_written;
     return Result<fs::path>::failure("executable '" + exec + "' not found or not executable");
   }
   std::vector<fs::path> candidates{bin_dir / as_written};
   if (exec.find('/') == std::string::npos) {
-    for (const auto& dir : path_dirs()) candidates.push_back(dir / as_written);
+    for (const auto& dir : pathDirs()) candidates.push_back(dir / as_written);
   }
   candidates.push_back(yaml_dir / as_written);
   for (const auto& candidate : candidates) {
-    if (is_executable_file(candidate)) return fs::absolute(candidate).lexically_normal();
+    if (isExecutableFile(candidate)) return fs::absolute(candidate).lexically_normal();
   }
   return Result<fs::path>::failure("executable '" + exec + "' not found in " + bin_dir.string() +
                                    (exec.find('/') == std::string::npos ? ", on PATH" : "") + " or in " +
                                    yaml_dir.string());
 }
 
-fs::path own_bin_dir() {
+fs::path ownBinDir() {
   std::error_code ec;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   return ec ? fs::current_path() : exe.parent_path();
 }
 
-Result<LaunchPlan> make_plan(const NodeSet& file_set, const Overrides& overrides, const fs::path& bin_dir) {
+Result<LaunchPlan> makePlan(const NodeSet& file_set, const Overrides& overrides, const fs::path& bin_dir) {
   NodeSet copy = file_set;
   copy.warnings.clear();  // the caller has the file's warnings already; the plan adds only its own
-  auto set = apply_overrides(std::move(copy), overrides);
+  auto set = applyOverrides(std::move(copy), overrides);
   if (!set.ok()) return Result<LaunchPlan>::failure(set.error());
-  auto vars = global_variables(set.value(), bin_dir);
+  auto vars = globalVariables(set.value(), bin_dir);
   if (!vars.ok()) return Result<LaunchPlan>::failure(vars.error());
   LaunchPlan plan;
   plan.domain = set.value().domain;
@@ -163,8 +163,8 @@ Result<LaunchPlan> make_plan(const NodeSet& file_set, const Overrides& overrides
   for (std::size_t i = 0; i < set.value().nodes.size(); ++i) index[set.value().nodes[i].name] = i;
   for (const auto& spec : set.value().nodes) {
     PlannedNode node;
-    std::string error = plan_node(spec, set.value(), vars.value(), bin_dir, node);
-    if (error.empty()) error = plan_readiness(spec, node);
+    std::string error = planNode(spec, set.value(), vars.value(), bin_dir, node);
+    if (error.empty()) error = planReadiness(spec, node);
     if (!error.empty()) return Result<LaunchPlan>::failure(error);
     for (const auto& dep : spec.after) node.after.push_back(index.at(dep));
     plan.nodes.push_back(std::move(node));

@@ -46,14 +46,14 @@ struct LaunchPlan {
 
 inline constexpr int kMaxDomain = 232;  // the largest id both vendors map to ports
 
-Result<LaunchPlan> make_plan(const NodeSet& set, const Overrides& overrides,
-                             const std::filesystem::path& bin_dir);
+Result<LaunchPlan> makePlan(const NodeSet& set, const Overrides& overrides,
+                            const std::filesystem::path& bin_dir);
 
 // Looks for `exec`: as is when absolute; else in bin_dir, then on PATH (bare names only), then in yaml_dir.
-Result<std::filesystem::path> find_executable(const std::string& exec, const std::filesystem::path& bin_dir,
-                                              const std::filesystem::path& yaml_dir);
+Result<std::filesystem::path> findExecutable(const std::string& exec, const std::filesystem::path& bin_dir,
+                                             const std::filesystem::path& yaml_dir);
 
 // The directory of the running executable (build/bin for the launcher).
-std::filesystem::path own_bin_dir();
+std::filesystem::path ownBinDir();
 
 }  // namespace dtrrt::launch

@@ -19,7 +19,7 @@ struct Options {
   bool dry_run = false;
 };
 
-void add_options(CLI::App& app, Options& options) {
+void addOptions(CLI::App& app, Options& options) {
   app.add_option("nodeset", options.file, "node-set YAML file")->required();
   app.add_option("--domain", options.overrides.domain, "DDS domain id for every node (overrides the file)")
       ->check(CLI::Range(0, kMaxDomain));
@@ -34,16 +34,16 @@ void add_options(CLI::App& app, Options& options) {
   app.add_flag("--dry-run", options.dry_run, "check the node set, print each node's command and exit");
 }
 
-std::vector<std::string> node_names(const NodeSet& set) {
+std::vector<std::string> nodeNames(const NodeSet& set) {
   std::vector<std::string> names;
   for (const auto& node : set.nodes) names.push_back(node.name);
   return names;
 }
 
-void print_plan(const LaunchPlan& plan) {
+void printPlan(const LaunchPlan& plan) {
   for (const auto& node : plan.nodes) {
     spdlog::info("{} ({}{}{}): {}", node.name, node.dds, node.required ? ", required" : "",
-                 node.exit_with ? ", exit_with" : "", display_command(node.argv));
+                 node.exit_with ? ", exit_with" : "", displayCommand(node.argv));
   }
 }
 
@@ -54,7 +54,7 @@ int main(int argc, char** argv) {
       "Starts a node set from a YAML file, prefixes each node's output with its name, waits for the nodes "
       "to be ready, and stops them all on Ctrl-C or when a required node dies."};
   Options options;
-  add_options(app, options);
+  addOptions(app, options);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -62,22 +62,22 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : kExitBadConfig;
   }
 
-  setup_launcher_log(prefix_width({}));
-  auto set = load_node_set(options.file);
+  setupLauncherLog(prefixWidth({}));
+  auto set = loadNodeSet(options.file);
   if (!set.ok()) {
     spdlog::error("{}", set.error());
     return kExitBadConfig;
   }
-  setup_launcher_log(prefix_width(node_names(set.value())));
+  setupLauncherLog(prefixWidth(nodeNames(set.value())));
   for (const auto& warning : set.value().warnings) spdlog::warn("{}: {}", options.file, warning);
-  auto plan = make_plan(set.value(), options.overrides, own_bin_dir());
+  auto plan = makePlan(set.value(), options.overrides, ownBinDir());
   if (!plan.ok()) {
     spdlog::error("{}: {}", options.file, plan.error());
     return kExitBadConfig;
   }
   for (const auto& warning : plan.value().warnings) spdlog::warn("{}", warning);
   if (options.dry_run) {
-    print_plan(plan.value());
+    printPlan(plan.value());
     return 0;
   }
   Supervisor supervisor(plan.value());

@@ -12,7 +12,7 @@
 namespace dtrrt::launch {
 namespace {
 
-// Thrown inside this file only; load_node_set turns it into a Result.
+// Thrown inside this file only; loadNodeSet turns it into a Result.
 struct SpecError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
@@ -37,7 +37,7 @@ T as(const YAML::Node& node, const std::string& key, const char* type_name) {
   }
 }
 
-std::vector<std::string> as_string_list(const YAML::Node& node, const std::string& key) {
+std::vector<std::string> asStringList(const YAML::Node& node, const std::string& key) {
   if (node.IsScalar()) return {node.Scalar()};  // a single item may be written without brackets
   if (!node.IsSequence()) fail(node, "'" + key + "' must be a list of strings");
   std::vector<std::string> items;
@@ -45,7 +45,7 @@ std::vector<std::string> as_string_list(const YAML::Node& node, const std::strin
   return items;
 }
 
-std::map<std::string, std::string> as_string_map(const YAML::Node& node, const std::string& key) {
+std::map<std::string, std::string> asStringMap(const YAML::Node& node, const std::string& key) {
   if (node.IsNull()) return {};
   if (!node.IsMap()) fail(node, "'" + key + "' must be a map of strings");
   std::map<std::string, std::string> map;
@@ -55,34 +55,34 @@ std::map<std::string, std::string> as_string_map(const YAML::Node& node, const s
   return map;
 }
 
-void warn_unknown_keys(const YAML::Node& map, const std::set<std::string>& known, const std::string& context,
-                       std::vector<std::string>& warnings) {
+void warnUnknownKeys(const YAML::Node& map, const std::set<std::string>& known, const std::string& context,
+                     std::vector<std::string>& warnings) {
   for (const auto& kv : map) {
     const std::string key = kv.first.Scalar();
     if (!known.count(key)) warnings.push_back(where(kv.first) + "unknown key '" + key + "' in " + context);
   }
 }
 
-std::string check_vendor(const YAML::Node& node, const std::string& key) {
+std::string checkVendor(const YAML::Node& node, const std::string& key) {
   auto dds = as<std::string>(node, key, "a string");
-  if (!is_known_vendor(dds)) fail(node, "'" + key + "' must be fastdds or cyclonedds, got '" + dds + "'");
+  if (!isKnownVendor(dds)) fail(node, "'" + key + "' must be fastdds or cyclonedds, got '" + dds + "'");
   return dds;
 }
 
-int parse_stop_signal(const YAML::Node& node) {
+int parseStopSignal(const YAML::Node& node) {
   const auto text = as<std::string>(node, "stop_signal", "a string");
   if (text == "SIGINT" || text == "INT") return SIGINT;
   if (text == "SIGTERM" || text == "TERM") return SIGTERM;
   fail(node, "'stop_signal' must be SIGINT or SIGTERM, got '" + text + "'");
 }
 
-double non_negative(const YAML::Node& node, const std::string& key) {
+double nonNegative(const YAML::Node& node, const std::string& key) {
   const auto value = as<double>(node, key, "a number");
   if (!(value >= 0.0)) fail(node, "'" + key + "' must be >= 0");
   return value;
 }
 
-NodeSpec parse_node(const YAML::Node& node, std::vector<std::string>& warnings) {
+NodeSpec parseNode(const YAML::Node& node, std::vector<std::string>& warnings) {
   if (!node.IsMap()) fail(node, "each entry of 'nodes' must be a map");
   if (!node["name"]) fail(node, "a node has no 'name'");
   NodeSpec spec;
@@ -93,27 +93,26 @@ NodeSpec parse_node(const YAML::Node& node, std::vector<std::string>& warnings) 
   const std::string ctx = "node '" + spec.name + "'";
   if (!node["exec"]) fail(node, ctx + " has no 'exec'");
   spec.exec = as<std::string>(node["exec"], "exec", "a string");
-  if (node["args"]) spec.args = as_string_list(node["args"], "args");
-  if (node["dds"]) spec.dds = check_vendor(node["dds"], "dds");
-  if (node["env"]) spec.env = as_string_map(node["env"], "env");
+  if (node["args"]) spec.args = asStringList(node["args"], "args");
+  if (node["dds"]) spec.dds = checkVendor(node["dds"], "dds");
+  if (node["env"]) spec.env = asStringMap(node["env"], "env");
   if (node["ready"]) spec.ready = as<std::string>(node["ready"], "ready", "a string (a regex)");
-  if (node["ready_timeout_s"])
-    spec.ready_timeout_s = non_negative(node["ready_timeout_s"], "ready_timeout_s");
-  if (node["after"]) spec.after = as_string_list(node["after"], "after");
+  if (node["ready_timeout_s"]) spec.ready_timeout_s = nonNegative(node["ready_timeout_s"], "ready_timeout_s");
+  if (node["after"]) spec.after = asStringList(node["after"], "after");
   if (node["required"]) spec.required = as<bool>(node["required"], "required", "true or false");
   if (node["exit_with"]) spec.exit_with = as<bool>(node["exit_with"], "exit_with", "true or false");
   if (node["transport_args"]) {
     spec.transport_args = as<bool>(node["transport_args"], "transport_args", "true or false");
   }
-  if (node["stop_signal"]) spec.stop_signal = parse_stop_signal(node["stop_signal"]);
+  if (node["stop_signal"]) spec.stop_signal = parseStopSignal(node["stop_signal"]);
   static const std::set<std::string> known{
       "name",     "exec",      "args",           "dds",        "env", "ready", "ready_timeout_s", "after",
       "required", "exit_with", "transport_args", "stop_signal"};
-  warn_unknown_keys(node, known, ctx, warnings);
+  warnUnknownKeys(node, known, ctx, warnings);
   return spec;
 }
 
-void check_names(const std::vector<NodeSpec>& nodes) {
+void checkNames(const std::vector<NodeSpec>& nodes) {
   std::set<std::string> names;
   for (const auto& node : nodes) {
     if (!names.insert(node.name).second) throw SpecError("duplicate node name '" + node.name + "'");
@@ -125,37 +124,37 @@ void check_names(const std::vector<NodeSpec>& nodes) {
       }
     }
   }
-  const std::string cycle = find_cycle(nodes);
+  const std::string cycle = findCycle(nodes);
   if (!cycle.empty()) throw SpecError("cycle in 'after': " + cycle);
 }
 
-NodeSet parse_root(const YAML::Node& root, const std::filesystem::path& yaml_dir) {
+NodeSet parseRoot(const YAML::Node& root, const std::filesystem::path& yaml_dir) {
   if (!root.IsMap()) throw SpecError("the node set must be a YAML map with a 'nodes' list");
   NodeSet set;
   set.yaml_dir = yaml_dir;
   if (root["domain"]) set.domain = as<int>(root["domain"], "domain", "an integer");
   if (root["namespace"]) set.ns = as<std::string>(root["namespace"], "namespace", "a string");
-  if (root["dds"]) set.dds = check_vendor(root["dds"], "dds");
-  if (root["grace_period_s"]) set.grace_period_s = non_negative(root["grace_period_s"], "grace_period_s");
-  if (root["vars"]) set.vars = as_string_map(root["vars"], "vars");
+  if (root["dds"]) set.dds = checkVendor(root["dds"], "dds");
+  if (root["grace_period_s"]) set.grace_period_s = nonNegative(root["grace_period_s"], "grace_period_s");
+  if (root["vars"]) set.vars = asStringMap(root["vars"], "vars");
   const YAML::Node nodes = root["nodes"];
   if (!nodes || !nodes.IsSequence() || nodes.size() == 0) {
     throw SpecError("the node set needs a non-empty 'nodes' list");
   }
-  for (const auto& node : nodes) set.nodes.push_back(parse_node(node, set.warnings));
-  warn_unknown_keys(root, {"domain", "namespace", "dds", "grace_period_s", "vars", "nodes"}, "the node set",
-                    set.warnings);
-  check_names(set.nodes);
+  for (const auto& node : nodes) set.nodes.push_back(parseNode(node, set.warnings));
+  warnUnknownKeys(root, {"domain", "namespace", "dds", "grace_period_s", "vars", "nodes"}, "the node set",
+                  set.warnings);
+  checkNames(set.nodes);
   return set;
 }
 
 }  // namespace
 
-bool is_known_vendor(const std::string& dds) {
+bool isKnownVendor(const std::string& dds) {
   return dds == "fastdds" || dds == "cyclonedds";
 }
 
-std::string find_cycle(const std::vector<NodeSpec>& nodes) {
+std::string findCycle(const std::vector<NodeSpec>& nodes) {
   std::map<std::string, const NodeSpec*> by_name;
   for (const auto& node : nodes) by_name[node.name] = &node;
   enum class Mark { kNew, kOnPath, kDone };
@@ -187,9 +186,9 @@ std::string find_cycle(const std::vector<NodeSpec>& nodes) {
   return "";
 }
 
-Result<NodeSet> parse_node_set(const std::string& text, const std::filesystem::path& yaml_dir) {
+Result<NodeSet> parseNodeSet(const std::string& text, const std::filesystem::path& yaml_dir) {
   try {
-    return parse_root(YAML::Load(text), yaml_dir);
+    return parseRoot(YAML::Load(text), yaml_dir);
   } catch (const YAML::Exception& e) {
     std::ostringstream msg;
     msg << "malformed YAML at line " << e.mark.line + 1 << ", column " << e.mark.column + 1 << ": " << e.msg;
@@ -199,7 +198,7 @@ Result<NodeSet> parse_node_set(const std::string& text, const std::filesystem::p
   }
 }
 
-Result<NodeSet> load_node_set(const std::filesystem::path& file) {
+Result<NodeSet> loadNodeSet(const std::filesystem::path& file) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(file, ec)) {
     return Result<NodeSet>::failure("node-set file '" + file.string() + "' does not exist or is not a file");
@@ -208,7 +207,7 @@ Result<NodeSet> load_node_set(const std::filesystem::path& file) {
   if (!in) return Result<NodeSet>::failure("cannot read node-set file '" + file.string() + "'");
   std::stringstream text;
   text << in.rdbuf();
-  auto set = parse_node_set(text.str(), std::filesystem::absolute(file).parent_path());
+  auto set = parseNodeSet(text.str(), std::filesystem::absolute(file).parent_path());
   if (!set.ok()) return Result<NodeSet>::failure(file.string() + ": " + set.error());
   return set;
 }

@@ -37,14 +37,14 @@ struct NodeSet {
 };
 
 // Reads and checks a node-set file: structure, types, duplicate names, `after` naming known nodes, no cycle.
-Result<NodeSet> load_node_set(const std::filesystem::path& file);
+Result<NodeSet> loadNodeSet(const std::filesystem::path& file);
 
 // The same from text (tests); `yaml_dir` stands for the file's directory.
-Result<NodeSet> parse_node_set(const std::string& text, const std::filesystem::path& yaml_dir);
+Result<NodeSet> parseNodeSet(const std::string& text, const std::filesystem::path& yaml_dir);
 
 // Empty when `after` has no cycle, else the names along one cycle, e.g. "a -> b -> a".
-std::string find_cycle(const std::vector<NodeSpec>& nodes);
+std::string findCycle(const std::vector<NodeSpec>& nodes);
 
-bool is_known_vendor(const std::string& dds);
+bool isKnownVendor(const std::string& dds);
 
 }  // namespace dtrrt::launch

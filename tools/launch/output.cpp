@@ -64,7 +64,7 @@ void LineSplitter::finish(const std::function<void(std::string_view)>& on_line) 
   pending_.clear();
 }
 
-void write_prefixed(int fd, const std::string& prefix, std::string_view line) {
+void writePrefixed(int fd, const std::string& prefix, std::string_view line) {
   std::string text;
   text.reserve(prefix.size() + line.size() + 2);
   text.append(prefix).append(" ").append(line).append("\n");
@@ -77,13 +77,13 @@ void write_prefixed(int fd, const std::string& prefix, std::string_view line) {
   }
 }
 
-std::string make_prefix(const std::string& name, std::size_t width) {
+std::string makePrefix(const std::string& name, std::size_t width) {
   std::string prefix = "[" + name;
   prefix.append(width > name.size() ? width - name.size() : 0, ' ');
   return prefix + "]";
 }
 
-std::string display_command(const std::vector<std::string>& argv) {
+std::string displayCommand(const std::vector<std::string>& argv) {
   std::string line;
   for (const auto& arg : argv) {
     if (!line.empty()) line += ' ';
@@ -108,16 +108,16 @@ std::string display_command(const std::vector<std::string>& argv) {
   return line;
 }
 
-std::size_t prefix_width(const std::vector<std::string>& names) {
+std::size_t prefixWidth(const std::vector<std::string>& names) {
   std::size_t width = std::string_view("launch").size();
   for (const auto& name : names) width = std::max(width, name.size());
   return width;
 }
 
-void setup_launcher_log(std::size_t width) {
+void setupLauncherLog(std::size_t width) {
   auto logger = std::make_shared<spdlog::logger>("launch", std::make_shared<spdlog::sinks::stderr_sink_mt>());
   auto formatter = std::make_unique<spdlog::pattern_formatter>();
-  formatter->add_flag<LevelWord>('*').set_pattern(make_prefix("launch", width) + " %*%v");
+  formatter->add_flag<LevelWord>('*').set_pattern(makePrefix("launch", width) + " %*%v");
   logger->set_formatter(std::move(formatter));
   logger->flush_on(spdlog::level::trace);
   spdlog::set_default_logger(std::move(logger));

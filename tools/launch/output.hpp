@@ -22,17 +22,17 @@ class LineSplitter {
 };
 
 // Writes "[name] line\n" to fd in one write(), so that no two lines ever mix.
-void write_prefixed(int fd, const std::string& prefix, std::string_view line);
+void writePrefixed(int fd, const std::string& prefix, std::string_view line);
 
 // "[name   ]" padded to width.
-std::string make_prefix(const std::string& name, std::size_t width);
+std::string makePrefix(const std::string& name, std::size_t width);
 
 // Routes spdlog's default logger to stderr as "[launch  ] text" ("warning: " / "error: " before the text).
-void setup_launcher_log(std::size_t width);
+void setupLauncherLog(std::size_t width);
 
 // argv as one line a shell would split back the same way (newlines shown as \n), for the log.
-std::string display_command(const std::vector<std::string>& argv);
+std::string displayCommand(const std::vector<std::string>& argv);
 
-std::size_t prefix_width(const std::vector<std::string>& names);
+std::size_t prefixWidth(const std::vector<std::string>& names);
 
 }  // namespace dtrrt::launch

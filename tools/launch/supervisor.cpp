@@ -19,20 +19,20 @@ constexpr auto kReminderPeriod = std::chrono::seconds(5);
 constexpr auto kGiveUpAfterKill = std::chrono::seconds(2);
 
 // The signals the loop reads from a signalfd instead of taking them asynchronously.
-sigset_t loop_signals() {
+sigset_t loopSignals() {
   sigset_t set;
   sigemptyset(&set);
   for (int sig : {SIGINT, SIGTERM, SIGHUP, SIGCHLD}) sigaddset(&set, sig);
   return set;
 }
 
-int open_signal_fd() {
-  const sigset_t set = loop_signals();
+int openSignalFd() {
+  const sigset_t set = loopSignals();
   ::sigprocmask(SIG_BLOCK, &set, nullptr);
   return ::signalfd(-1, &set, SFD_CLOEXEC | SFD_NONBLOCK);
 }
 
-std::string regex_hint(const PlannedNode& spec) {
+std::string regexHint(const PlannedNode& spec) {
   return "/" + spec.ready_pattern + "/";
 }
 
@@ -41,10 +41,10 @@ std::string regex_hint(const PlannedNode& spec) {
 Supervisor::Supervisor(const LaunchPlan& plan) : plan_(plan), nodes_(plan.nodes.size()) {
   std::vector<std::string> names;
   for (const auto& spec : plan.nodes) names.push_back(spec.name);
-  const std::size_t width = prefix_width(names);
+  const std::size_t width = prefixWidth(names);
   for (std::size_t i = 0; i < nodes_.size(); ++i) {
     nodes_[i].spec = &plan.nodes[i];
-    nodes_[i].prefix = make_prefix(plan.nodes[i].name, width);
+    nodes_[i].prefix = makePrefix(plan.nodes[i].name, width);
   }
 }
 
@@ -52,13 +52,13 @@ Supervisor::~Supervisor() {
   if (signal_fd_ >= 0) ::close(signal_fd_);
 }
 
-double Supervisor::seconds_since_start() const {
+double Supervisor::secondsSinceStart() const {
   return std::chrono::duration<double>(Clock::now() - start_time_).count();
 }
 
 int Supervisor::run() {
   start_time_ = Clock::now();
-  signal_fd_ = open_signal_fd();
+  signal_fd_ = openSignalFd();
   if (signal_fd_ < 0) {
     spdlog::error("cannot create a signalfd: {}", std::strerror(errno));
     return kExitNodeFailed;
@@ -68,19 +68,19 @@ int Supervisor::run() {
   ::prctl(PR_SET_CHILD_SUBREAPER, 1);
   spdlog::info("starting {} node(s) on domain {}, namespace '{}'", nodes_.size(), plan_.domain, plan_.ns);
   while (true) {
-    if (!stopping_) start_eligible();
+    if (!stopping_) startEligible();
     if (finished()) break;
-    poll_once();
+    pollOnce();
     reap();
-    check_deadlines();
+    checkDeadlines();
   }
-  final_cleanup();
+  finalCleanup();
   return exit_code_;
 }
 
 // Starting a node without a `ready` pattern makes it ready at once, which may free its dependents: go round
 // until nothing more can start.
-void Supervisor::start_eligible() {
+void Supervisor::startEligible() {
   for (bool started_one = true; started_one && !stopping_;) {
     started_one = false;
     for (auto& node : nodes_) {
@@ -98,22 +98,22 @@ void Supervisor::start(Node& node) {
   node.started = true;
   node.started_at = Clock::now();
   node.next_reminder = node.started_at + kReminderPeriod;
-  auto child = spawn_child(*node.spec);
+  auto child = spawnChild(*node.spec);
   if (!child.ok()) {
     node.exited = true;
     spdlog::error("{}: {}", node.spec->name, child.error());
-    if (node.spec->required || node.spec->exit_with || has_dependents(node)) {
-      begin_stop(kExitNodeFailed, "node '" + node.spec->name + "' could not start");
+    if (node.spec->required || node.spec->exit_with || hasDependents(node)) {
+      beginStop(kExitNodeFailed, "node '" + node.spec->name + "' could not start");
     }
     return;
   }
   node.child = child.value();
   spdlog::info("started {} (pid {}, {}): {}", node.spec->name, node.child.pid, node.spec->dds,
-               display_command(node.spec->argv));
-  if (node.spec->ready_pattern.empty()) mark_ready(node, "started");
+               displayCommand(node.spec->argv));
+  if (node.spec->ready_pattern.empty()) markReady(node, "started");
 }
 
-void Supervisor::mark_ready(Node& node, const char* how) {
+void Supervisor::markReady(Node& node, const char* how) {
   if (node.ready) return;
   node.ready = true;
   const double secs = std::chrono::duration<double>(Clock::now() - node.started_at).count();
@@ -121,18 +121,18 @@ void Supervisor::mark_ready(Node& node, const char* how) {
   if (!all_ready_reported_ &&
       std::all_of(nodes_.begin(), nodes_.end(), [](const Node& n) { return n.ready; })) {
     all_ready_reported_ = true;
-    spdlog::info("all {} node(s) ready after {:.2f} s", nodes_.size(), seconds_since_start());
+    spdlog::info("all {} node(s) ready after {:.2f} s", nodes_.size(), secondsSinceStart());
   }
 }
 
-bool Supervisor::has_dependents(const Node& node) const {
+bool Supervisor::hasDependents(const Node& node) const {
   const auto index = static_cast<std::size_t>(&node - nodes_.data());
   return std::any_of(plan_.nodes.begin(), plan_.nodes.end(), [&](const PlannedNode& other) {
     return std::find(other.after.begin(), other.after.end(), index) != other.after.end();
   });
 }
 
-void Supervisor::poll_once() {
+void Supervisor::pollOnce() {
   std::vector<pollfd> fds{{signal_fd_, POLLIN, 0}};
   std::vector<std::pair<Node*, bool>> owners{{nullptr, false}};
   for (auto& node : nodes_) {
@@ -141,21 +141,21 @@ void Supervisor::poll_once() {
     if (node.child.err_fd >= 0)
       fds.push_back({node.child.err_fd, POLLIN, 0}), owners.push_back({&node, true});
   }
-  const int n = ::poll(fds.data(), fds.size(), poll_timeout_ms());
+  const int n = ::poll(fds.data(), fds.size(), pollTimeoutMs());
   if (n <= 0) return;
   for (std::size_t i = 1; i < fds.size(); ++i) {
     if (fds[i].revents == 0) continue;
     auto& [node, is_err] = owners[i];
-    read_pipe(*node, is_err ? node->child.err_fd : node->child.out_fd, is_err);
+    readPipe(*node, is_err ? node->child.err_fd : node->child.out_fd, is_err);
   }
-  if (fds[0].revents & POLLIN) handle_signals();
+  if (fds[0].revents & POLLIN) handleSignals();
 }
 
 // Reads all that is there now; closes the pipe at end of stream.
-void Supervisor::read_pipe(Node& node, int& fd, bool is_err) {
+void Supervisor::readPipe(Node& node, int& fd, bool is_err) {
   if (fd < 0) return;
   LineSplitter& splitter = is_err ? node.err : node.out;
-  const auto on_line = [&](std::string_view line) { print_line(node, is_err, line); };
+  const auto on_line = [&](std::string_view line) { printLine(node, is_err, line); };
   char buffer[8192];
   while (true) {
     const ssize_t n = ::read(fd, buffer, sizeof buffer);
@@ -172,25 +172,25 @@ void Supervisor::read_pipe(Node& node, int& fd, bool is_err) {
   }
 }
 
-void Supervisor::print_line(Node& node, bool is_err, std::string_view line) {
-  write_prefixed(is_err ? STDERR_FILENO : STDOUT_FILENO, node.prefix, line);
+void Supervisor::printLine(Node& node, bool is_err, std::string_view line) {
+  writePrefixed(is_err ? STDERR_FILENO : STDOUT_FILENO, node.prefix, line);
   if (!node.ready && !node.exited && !node.spec->ready_pattern.empty() &&
       std::regex_search(line.begin(), line.end(), node.spec->ready)) {
-    mark_ready(node, "output matched");
+    markReady(node, "output matched");
   }
 }
 
-void Supervisor::handle_signals() {
+void Supervisor::handleSignals() {
   signalfd_siginfo info{};
   while (::read(signal_fd_, &info, sizeof info) == static_cast<ssize_t>(sizeof info)) {
     const int sig = static_cast<int>(info.ssi_signo);
     if (sig == SIGCHLD) continue;  // reap() runs after every poll
     if (stopping_) {
       spdlog::warn("{} again: killing all nodes now", ::strsignal(sig));
-      kill_all(true);
+      killAll(true);
       continue;
     }
-    begin_stop(128 + sig, std::string("received ") + ::strsignal(sig));
+    beginStop(128 + sig, std::string("received ") + ::strsignal(sig));
   }
 }
 
@@ -201,48 +201,48 @@ void Supervisor::reap() {
     auto it = std::find_if(nodes_.begin(), nodes_.end(), [&](const Node& n) { return n.child.pid == pid; });
     if (it == nodes_.end() || it->exited) continue;  // an orphaned grandchild, now reaped
     // Print what the node wrote before it died ahead of the news that it died.
-    read_pipe(*it, it->child.out_fd, false);
-    read_pipe(*it, it->child.err_fd, true);
+    readPipe(*it, it->child.out_fd, false);
+    readPipe(*it, it->child.err_fd, true);
     it->exited = true;
-    on_exit(*it, status);
+    onExit(*it, status);
   }
 }
 
-void Supervisor::on_exit(Node& node, int wait_status) {
+void Supervisor::onExit(Node& node, int wait_status) {
   const std::string& name = node.spec->name;
-  const std::string status = describe_status(wait_status);
+  const std::string status = describeStatus(wait_status);
   if (stopping_) {
     spdlog::info("{} stopped ({})", name, status);
   } else if (node.spec->exit_with) {
     spdlog::info("{} exited ({}); it is exit_with: stopping the others", name, status);
-    begin_stop(exit_code_of(wait_status), name + " finished");
+    beginStop(exitCodeOf(wait_status), name + " finished");
   } else if (node.spec->required) {
     spdlog::error("required node {} died ({})", name, status);
-    begin_stop(kExitNodeFailed, "required node " + name + " died");
+    beginStop(kExitNodeFailed, "required node " + name + " died");
   } else {
-    on_optional_exit(node, wait_status);
+    onOptionalExit(node, wait_status);
   }
 }
 
 // A node that is not required may finish; one that finishes cleanly before it is ready counts as ready.
-void Supervisor::on_optional_exit(Node& node, int wait_status) {
+void Supervisor::onOptionalExit(Node& node, int wait_status) {
   const std::string& name = node.spec->name;
   const bool clean = WIFEXITED(wait_status) && WEXITSTATUS(wait_status) == 0;
   if (clean) {
-    spdlog::info("{} finished ({})", name, describe_status(wait_status));
-    mark_ready(node, "finished");
+    spdlog::info("{} finished ({})", name, describeStatus(wait_status));
+    markReady(node, "finished");
     return;
   }
-  spdlog::warn("{} (not required) exited ({})", name, describe_status(wait_status));
-  if (!node.ready && has_dependents(node)) {
-    begin_stop(kExitNodeFailed, name + " failed before it was ready, and other nodes wait for it");
+  spdlog::warn("{} (not required) exited ({})", name, describeStatus(wait_status));
+  if (!node.ready && hasDependents(node)) {
+    beginStop(kExitNodeFailed, name + " failed before it was ready, and other nodes wait for it");
   }
 }
 
-void Supervisor::check_deadlines() {
+void Supervisor::checkDeadlines() {
   const auto now = Clock::now();
   if (stopping_) {
-    if (!killed_ && now >= kill_deadline_) kill_all(true);
+    if (!killed_ && now >= kill_deadline_) killAll(true);
     return;
   }
   for (auto& node : nodes_) {
@@ -250,19 +250,19 @@ void Supervisor::check_deadlines() {
     const double waited = std::chrono::duration<double>(now - node.started_at).count();
     if (node.spec->ready_timeout_s > 0.0 && waited >= node.spec->ready_timeout_s) {
       spdlog::error("{} not ready after {:.1f} s (no output line matched {})", node.spec->name, waited,
-                    regex_hint(*node.spec));
-      begin_stop(kExitNodeFailed, node.spec->name + " was not ready in time");
+                    regexHint(*node.spec));
+      beginStop(kExitNodeFailed, node.spec->name + " was not ready in time");
       return;
     }
     if (now >= node.next_reminder) {
       node.next_reminder = now + kReminderPeriod;
       spdlog::info("still waiting for {} to print a line matching {} ({:.0f} s)", node.spec->name,
-                   regex_hint(*node.spec), waited);
+                   regexHint(*node.spec), waited);
     }
   }
 }
 
-void Supervisor::begin_stop(int exit_code, const std::string& why) {
+void Supervisor::beginStop(int exit_code, const std::string& why) {
   if (stopping_) return;
   stopping_ = true;
   exit_code_ = exit_code;
@@ -270,32 +270,32 @@ void Supervisor::begin_stop(int exit_code, const std::string& why) {
                                       std::chrono::duration<double>(plan_.grace_period_s));
   spdlog::info("{}: stopping all nodes (grace {:.1f} s)", why, plan_.grace_period_s);
   for (auto& node : nodes_) {
-    if (node.started) signal_group(node.child.pid, node.spec->stop_signal);
+    if (node.started) signalGroup(node.child.pid, node.spec->stop_signal);
   }
 }
 
-void Supervisor::kill_all(bool verbose) {
+void Supervisor::killAll(bool verbose) {
   if (!killed_) give_up_deadline_ = Clock::now() + kGiveUpAfterKill;
   killed_ = true;
   for (auto& node : nodes_) {
-    if (!node.started || !group_alive(node.child.pid)) continue;
+    if (!node.started || !groupAlive(node.child.pid)) continue;
     if (verbose) {
       spdlog::warn("{} still running after the grace period: sending SIGKILL to its process group",
                    node.exited ? "processes started by " + node.spec->name : node.spec->name);
     }
-    signal_group(node.child.pid, SIGKILL);
+    signalGroup(node.child.pid, SIGKILL);
   }
 }
 
 bool Supervisor::finished() const {
   const bool all_gone = std::all_of(nodes_.begin(), nodes_.end(), [](const Node& n) {
-    return !n.started || (n.exited && !group_alive(n.child.pid));
+    return !n.started || (n.exited && !groupAlive(n.child.pid));
   });
   if (!stopping_) return all_gone;
   return all_gone || (killed_ && Clock::now() >= give_up_deadline_);
 }
 
-int Supervisor::poll_timeout_ms() const {
+int Supervisor::pollTimeoutMs() const {
   // While stopping, a node's leader may be gone while its children linger; look again soon.
   if (stopping_) return 50;
   auto next = Clock::now() + std::chrono::seconds(1);
@@ -311,17 +311,17 @@ int Supervisor::poll_timeout_ms() const {
   return static_cast<int>(std::clamp<long long>(ms + 1, 0, 1000));
 }
 
-void Supervisor::final_cleanup() {
-  kill_all(false);  // nothing of ours outlives the launcher, whatever ended the run
+void Supervisor::finalCleanup() {
+  killAll(false);  // nothing of ours outlives the launcher, whatever ended the run
   for (auto& node : nodes_) {
-    read_pipe(node, node.child.out_fd, false);
-    read_pipe(node, node.child.err_fd, true);
+    readPipe(node, node.child.out_fd, false);
+    readPipe(node, node.child.err_fd, true);
     for (int* fd : {&node.child.out_fd, &node.child.err_fd}) {
       if (*fd >= 0) ::close(*fd);
       *fd = -1;
     }
-    node.out.finish([&](std::string_view l) { print_line(node, false, l); });
-    node.err.finish([&](std::string_view l) { print_line(node, true, l); });
+    node.out.finish([&](std::string_view l) { printLine(node, false, l); });
+    node.err.finish([&](std::string_view l) { printLine(node, true, l); });
   }
   const auto deadline = Clock::now() + kGiveUpAfterKill;
   while (Clock::now() < deadline) {
