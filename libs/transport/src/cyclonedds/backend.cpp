@@ -40,9 +40,10 @@ std::string domainConfig(const TransportOptions& o) {
     x += "</Peers></Discovery>";
   }
   // Large samples (maps) arrive in bursts of fragments; a bigger socket buffer avoids loss and repair.
-  // A writer holding more unacknowledged data than WhcHigh blocks; a map is bigger than the 500 kB default.
+  // A writer holding more unacknowledged data than the high watermark blocks until acked; the adaptive
+  // default starts at 30 KiB, far below one map, so every map would wait for an ACK of the one before.
   x += "<Internal><SocketReceiveBufferSize min=\"default\" max=\"4MB\"/>"
-       "<Watermarks><WhcHigh>16MB</WhcHigh></Watermarks></Internal>";
+       "<Watermarks><WhcHigh>16MB</WhcHigh><WhcHighInit>16MB</WhcHighInit></Watermarks></Internal>";
   // Expert override for tuning or tracing, appended last so that it wins.
   if (const char* extra = std::getenv("DTRRT_CYCLONEDDS_XML")) x += extra;
   return x;
@@ -212,6 +213,8 @@ class CycloneBackend final : public detail::Backend {
   Status open(const TransportOptions& o) {
     const std::string config = domainConfig(o);
     domain_ = dds_create_domain(static_cast<dds_domainid_t>(o.domain), config.c_str());
+    // A second participant in this process on the same domain shares the domain (and its config).
+    if (domain_ == DDS_RETCODE_PRECONDITION_NOT_MET) domain_ = 0;
     if (domain_ < 0) return Error{err(("creating the domain (config " + config + ")").c_str(), domain_)};
     participant_ = dds_create_participant(static_cast<dds_domainid_t>(o.domain), nullptr, nullptr);
     if (participant_ < 0) return Error{err("creating the participant", participant_)};
