@@ -147,7 +147,7 @@ std::vector<std::string> LaunchTest::outputLines() const {
 std::vector<pid_t> LaunchTest::readPids(const std::string& name) const {
   std::vector<pid_t> pids;
   std::ifstream in(dir_ / name);
-  for (pid_t pid; in >> pid;) pids.push_back(pid);
+  for (pid_t pid = 0; in >> pid;) pids.push_back(pid);
   return pids;
 }
 

@@ -9,8 +9,6 @@
 #include <csignal>
 #include <cstring>
 
-extern char** environ;
-
 namespace dtrrt::launch {
 namespace {
 
@@ -72,7 +70,7 @@ std::vector<char*> cStrings(std::vector<std::string>& strings) {
 // Blocks until the child has exec'd (status pipe closed by O_CLOEXEC) or reported why it could not.
 int waitForExec(int status_fd) {
   int error = 0;
-  ssize_t n;
+  ssize_t n = 0;
   do {
     n = ::read(status_fd, &error, sizeof error);
   } while (n < 0 && errno == EINTR);

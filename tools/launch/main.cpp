@@ -47,9 +47,7 @@ void printPlan(const LaunchPlan& plan) {
   }
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   CLI::App app{
       "Starts a node set from a YAML file, prefixes each node's output with its name, waits for the nodes "
       "to be ready, and stops them all on Ctrl-C or when a required node dies."};
@@ -82,4 +80,15 @@ int main(int argc, char** argv) {
   }
   Supervisor supervisor(plan.value());
   return supervisor.run();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return kExitNodeFailed;
+  }
 }

@@ -36,6 +36,16 @@ std::string regexHint(const PlannedNode& spec) {
   return "/" + spec.ready_pattern + "/";
 }
 
+// std::regex can throw on a pathological pattern and input (error_complexity, error_stack): that is no match.
+bool matchesReady(const PlannedNode& spec, std::string_view line) {
+  try {
+    return std::regex_search(line.begin(), line.end(), spec.ready);
+  } catch (const std::regex_error& e) {
+    spdlog::warn("{}: matching {} failed on a line ({})", spec.name, regexHint(spec), e.what());
+    return false;
+  }
+}
+
 }  // namespace
 
 Supervisor::Supervisor(const LaunchPlan& plan) : plan_(plan), nodes_(plan.nodes.size()) {
@@ -67,12 +77,18 @@ int Supervisor::run() {
   // Orphaned grandchildren come to us, so that they can be reaped rather than linger.
   ::prctl(PR_SET_CHILD_SUBREAPER, 1);
   spdlog::info("starting {} node(s) on domain {}, namespace '{}'", nodes_.size(), plan_.domain, plan_.ns);
-  while (true) {
-    if (!stopping_) startEligible();
-    if (finished()) break;
-    pollOnce();
-    reap();
-    checkDeadlines();
+  try {
+    while (true) {
+      if (!stopping_) startEligible();
+      if (finished()) break;
+      pollOnce();
+      reap();
+      checkDeadlines();
+    }
+  } catch (const std::exception& e) {
+    spdlog::error("launcher failure: {}; killing all nodes", e.what());  // the nodes must not outlive us
+    stopping_ = true;
+    exit_code_ = kExitNodeFailed;
   }
   finalCleanup();
   return exit_code_;
@@ -174,8 +190,7 @@ void Supervisor::readPipe(Node& node, int& fd, bool is_err) {
 
 void Supervisor::printLine(Node& node, bool is_err, std::string_view line) {
   writePrefixed(is_err ? STDERR_FILENO : STDOUT_FILENO, node.prefix, line);
-  if (!node.ready && !node.exited && !node.spec->ready_pattern.empty() &&
-      std::regex_search(line.begin(), line.end(), node.spec->ready)) {
+  if (!node.ready && !node.exited && !node.spec->ready_pattern.empty() && matchesReady(*node.spec, line)) {
     markReady(node, "output matched");
   }
 }
@@ -196,7 +211,7 @@ void Supervisor::handleSignals() {
 
 void Supervisor::reap() {
   int status = 0;
-  pid_t pid;
+  pid_t pid = 0;
   while ((pid = ::waitpid(-1, &status, WNOHANG)) > 0) {
     auto it = std::find_if(nodes_.begin(), nodes_.end(), [&](const Node& n) { return n.child.pid == pid; });
     if (it == nodes_.end() || it->exited) continue;  // an orphaned grandchild, now reaped
