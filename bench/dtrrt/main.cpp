@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 
 #include "bench_options.hpp"
 #include "bench_scenario.hpp"
@@ -26,18 +27,28 @@ std::string setupLine(const PreparedScenario& s, const BenchOptions& o) {
   return buf;
 }
 
-void writePicture(const PreparedScenario& s, const eval::RunRecord& run, const BenchOptions& o) {
+std::vector<core::Point2> pathOf(const core::Trajectory& t) {
+  std::vector<core::Point2> path;
+  for (std::size_t k = 0; k < t.points.size(); k += 2) path.push_back({t.points[k].x, t.points[k].y});
+  if (!t.points.empty()) path.push_back({t.points.back().x, t.points.back().y});
+  return path;
+}
+
+/// Seed 0's trees and trajectory over the trajectories of all runs (the paper's Figs. 8, 10, 12).
+void writePicture(const PreparedScenario& s, const eval::RunRecord& run,
+                  std::vector<std::vector<core::Point2>> allPaths, const BenchOptions& o) {
   eval::SvgScene scene;
   scene.grid = &s.loaded.grid;
   if (run.trees) scene.trees = &*run.trees;
   scene.trajectory = &run.trajectory;
+  scene.runPaths = std::move(allPaths);
   scene.lowerBoundPath = s.lowerBound.path;
   scene.start = s.loaded.scenario.start;
   scene.goal = s.loaded.scenario.goal;
   scene.robotRadius = s.problem.limits.radius;
   char title[256];
-  std::snprintf(title, sizeof title, "%s / %s / seed %llu: %s, travel %.2f s, plan %.3f s",
-                s.loaded.scenario.name.c_str(), run.planner.c_str(),
+  std::snprintf(title, sizeof title, "%s / %s: %zu runs; trees of seed %llu (%s, travel %.2f s, plan %.3f s)",
+                s.loaded.scenario.name.c_str(), run.planner.c_str(), scene.runPaths.size(),
                 static_cast<unsigned long long>(run.seed), run.solved ? "solved" : "NOT solved",
                 run.travelTimeS, run.planTimeS);
   scene.title = title;
@@ -49,15 +60,18 @@ void writePicture(const PreparedScenario& s, const eval::RunRecord& run, const B
 std::vector<eval::RunRecord> runPlanner(const PreparedScenario& s, core::PlannerKind kind,
                                         const BenchOptions& o, std::ofstream* csv) {
   std::vector<eval::RunRecord> runs;
+  std::vector<std::vector<core::Point2>> paths;
+  std::optional<eval::RunRecord> pictured;
   ProgressBar bar(s.loaded.scenario.name + " " + eval::plannerName(kind), o.seeds, o.progress);
   int solved = 0;
   for (int seed = 0; seed < o.seeds; ++seed) {
-    eval::RunConfig cfg{kind, static_cast<std::uint64_t>(seed), o.mode, o.budgetS,
-                        seed == 0 && !o.svgDir.empty()};
+    const bool picture = seed == 0 && !o.svgDir.empty();
+    eval::RunConfig cfg{kind, static_cast<std::uint64_t>(seed), o.mode, o.budgetS, picture};
     eval::RunRecord run = eval::runOnce(s.problem, cfg);
     if (!run.error.empty())
       std::cerr << "\n" << s.loaded.scenario.path << " seed " << seed << ": " << run.error << "\n";
-    if (cfg.keepTrees) writePicture(s, run, o);
+    if (!o.svgDir.empty() && run.solved) paths.push_back(pathOf(run.trajectory));
+    if (picture) pictured = run;
     run.trees.reset();
     run.trajectory = {};
     solved += run.solved ? 1 : 0;
@@ -65,6 +79,7 @@ std::vector<eval::RunRecord> runPlanner(const PreparedScenario& s, core::Planner
     runs.push_back(std::move(run));
     bar.update(seed + 1, solved);
   }
+  if (pictured) writePicture(s, *pictured, std::move(paths), o);
   return runs;
 }
 

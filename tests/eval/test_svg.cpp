@@ -67,6 +67,7 @@ TEST(Svg, WellFormedWithEveryLayer) {
   scene.trees = &trees;
   scene.trajectory = &traj;
   scene.executed = {{0.5, 0.5}, {1.0, 1.0}};
+  scene.runPaths = {{{0.5, 0.5}, {1.0, 0.5}}, {{0.5, 0.5}, {0.5, 1.0}}};
   scene.lowerBoundPath = {{0.5, 0.5}, {1.9, 1.9}};
   scene.start = core::Pose2{0.5, 0.5, 0.0};
   scene.goal = core::Goal{1.75, 1.75, 0.2};
@@ -75,7 +76,7 @@ TEST(Svg, WellFormedWithEveryLayer) {
   std::string why;
   EXPECT_TRUE(balancedTags(svg, why)) << why;
   for (const char* id : {"map-occupied", "map-unknown", "workspace-tree", "state-tree", "trajectory",
-                         "executed", "lower-bound", "markers"}) {
+                         "executed", "lower-bound", "markers", "runs"}) {
     EXPECT_NE(svg.find(std::string("id=\"") + id + "\""), std::string::npos) << id;
   }
   EXPECT_NE(svg.find("a &lt;test&gt; &amp; more"), std::string::npos);

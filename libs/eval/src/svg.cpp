@@ -100,6 +100,9 @@ Frame frameOf(const SvgScene& s) {
     for (const auto& p : s.trajectory->points) b.add({p.x, p.y});
   }
   for (const auto& p : s.executed) b.add(p);
+  for (const auto& path : s.runPaths) {
+    for (const auto& p : path) b.add(p);
+  }
   for (const auto& p : s.lowerBoundPath) b.add(p);
   if (s.start) b.add({s.start->x, s.start->y});
   if (s.goal) {
@@ -187,6 +190,19 @@ void drawPolyline(Out& out, const char* id, const std::vector<Point2>& pts, cons
   out.raw("\"/>\n");
 }
 
+void drawRunPaths(Out& out, const std::vector<std::vector<Point2>>& paths) {
+  if (paths.empty()) return;
+  out.raw(
+      "<path id=\"runs\" fill=\"none\" stroke=\"#e00000\" stroke-opacity=\"0.35\" stroke-width=\"0.02\" "
+      "d=\"");
+  for (const auto& path : paths) {
+    if (path.size() < 2) continue;
+    out.moveTo(path.front());
+    for (std::size_t k = 1; k < path.size(); ++k) out.lineTo(path[k]);
+  }
+  out.raw("\"/>\n");
+}
+
 void drawMarkers(Out& out, const SvgScene& s) {
   out.raw("<g id=\"markers\">\n");
   if (s.start) {
@@ -227,6 +243,7 @@ std::string renderSvg(const SvgScene& s, const SvgOptions& o) {
     drawWorkspaceTree(out, *s.trees, o);
     drawStateTree(out, *s.trees, o);
   }
+  drawRunPaths(out, s.runPaths);
   drawPolyline(out, "lower-bound", s.lowerBoundPath,
                "stroke=\"#707070\" stroke-width=\"0.04\" stroke-dasharray=\"0.15 0.1\"");
   drawPolyline(out, "executed", s.executed, "stroke=\"#ff9900\" stroke-width=\"0.05\"");

@@ -17,12 +17,15 @@ struct SvgScene {
   const core::OccupancyGrid* grid = nullptr;     ///< occupied cells dark, unknown cells light grey
   const core::TreeView* trees = nullptr;         ///< workspace tree (blue) and state tree edges (green)
   const core::Trajectory* trajectory = nullptr;  ///< the chosen trajectory (red)
-  std::vector<core::Point2> executed;            ///< an executed path (orange), e.g. from the simulator
-  std::vector<core::Point2> lowerBoundPath;      ///< dashed grey
-  std::optional<core::Pose2> start;              ///< square marker with a heading tick
-  std::optional<core::Goal> goal;                ///< the goal disc
-  double robotRadius = 0.25;                     ///< m, size of the start marker
-  std::string title;                             ///< drawn at the top left and in <title>
+  /// The trajectories of many runs, drawn thin and translucent like the 100 runs of the paper's Figs. 8,
+  /// 10, 12.
+  std::vector<std::vector<core::Point2>> runPaths;
+  std::vector<core::Point2> executed;        ///< an executed path (orange), e.g. from the simulator
+  std::vector<core::Point2> lowerBoundPath;  ///< dashed grey
+  std::optional<core::Pose2> start;          ///< square marker with a heading tick
+  std::optional<core::Goal> goal;            ///< the goal disc
+  double robotRadius = 0.25;                 ///< m, size of the start marker
+  std::string title;                         ///< drawn at the top left and in <title>
 };
 
 struct SvgOptions {
