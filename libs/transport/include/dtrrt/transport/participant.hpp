@@ -2,10 +2,12 @@
 // TransportOptions; application code only sees the types in messages.hpp.
 #pragma once
 
+#include <chrono>
 #include <functional>
 #include <memory>
 #include <string>
 #include <string_view>
+#include <thread>
 #include <utility>
 
 #include "dtrrt/transport/events.hpp"
@@ -48,6 +50,17 @@ class Backend {
                                                          ReaderEvents events) = 0;
 };
 
+// Polls until `count` remote endpoints are matched; false after the timeout.
+template <class Endpoint>
+bool waitForMatch(const Endpoint& e, std::chrono::milliseconds timeout, int count) {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  while (e.matchedCount() < count) {
+    if (std::chrono::steady_clock::now() >= end) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return true;
+}
+
 }  // namespace detail
 
 template <msgs::Message T>
@@ -60,6 +73,10 @@ class Publisher {
   // Refuses (with a message naming the field and its bound) a message that does not fit the IDL bounds.
   Status publish(const T& msg) { return writer_->write(&msg); }
   int matchedCount() const { return writer_->matchedCount(); }
+  // Matched on this side only: the remote reader may not have matched yet (see DDS-NOTES).
+  bool waitForMatch(std::chrono::milliseconds timeout, int count = 1) const {
+    return detail::waitForMatch(*this, timeout, count);
+  }
   const std::string& topic() const { return topic_; }
 
  private:
@@ -76,6 +93,9 @@ class Subscriber {
       : backend_(std::move(backend)), reader_(std::move(reader)), topic_(std::move(topic)) {}
 
   int matchedCount() const { return reader_->matchedCount(); }
+  bool waitForMatch(std::chrono::milliseconds timeout, int count = 1) const {
+    return detail::waitForMatch(*this, timeout, count);
+  }
   const std::string& topic() const { return topic_; }
 
  private:
