@@ -251,6 +251,29 @@ TEST_F(LaunchTest, UnknownKeysAreWarnedAboutButDoNotStopTheLaunch) {
   EXPECT_THAT(output(), HasSubstr("started a"));
 }
 
+TEST_F(LaunchTest, ExecFailureIsReportedAndStopsTheLaunch) {
+  writeFile("broken.sh", "#!/nonexistent/interpreter\n", true);
+  const auto yaml =
+      writeFile("set.yaml", nodeSet(shNode("sleeper", kSleeper, kSleeperEnv) +
+                                    "  - name: broken\n    exec: broken.sh\n    after: [sleeper]\n"));
+  EXPECT_EQ(run({yaml.string()}), 1);
+  EXPECT_THAT(output(), HasSubstr("broken: cannot exec " + (dir_ / "broken.sh").string()));
+  EXPECT_THAT(output(), HasSubstr("sleeper stopped"));
+  EXPECT_TRUE(waitGone(readPids("pids")));
+}
+
+TEST_F(LaunchTest, OneShotStepThatSucceedsCountsAsReady) {
+  const auto yaml = writeFile(
+      "set.yaml",
+      nodeSet(shNode("prepare", "sleep 0.2; echo data > \"$D/prepared\"",
+                     "    env: {D: \"${yaml_dir}\"}\n    required: false\n    ready: 'never'\n") +
+              shNode("user", "cat \"$D/prepared\"",
+                     "    env: {D: \"${yaml_dir}\"}\n    after: [prepare]\n    exit_with: true\n")));
+  EXPECT_EQ(run({yaml.string()}), 0);
+  EXPECT_THAT(output(), HasSubstr("prepare ready (finished"));
+  EXPECT_THAT(output(), HasSubstr("[user   ] data"));
+}
+
 TEST_F(LaunchTest, BadCommandLineIsAConfigurationError) {
   const auto yaml = writeFile("set.yaml", nodeSet(shNode("a", "exit 0")));
   EXPECT_EQ(run({yaml.string(), "--domain", "999"}), 2);

@@ -83,6 +83,7 @@ int Supervisor::run() {
       if (finished()) break;
       pollOnce();
       reap();
+      noteEmptyGroups();
       checkDeadlines();
     }
   } catch (const std::exception& e) {
@@ -117,6 +118,7 @@ void Supervisor::start(Node& node) {
   auto child = spawnChild(*node.spec);
   if (!child.ok()) {
     node.exited = true;
+    node.group_gone = true;
     spdlog::error("{}: {}", node.spec->name, child.error());
     if (node.spec->required || node.spec->exit_with || hasDependents(node)) {
       beginStop(kExitNodeFailed, "node '" + node.spec->name + "' could not start");
@@ -285,7 +287,7 @@ void Supervisor::beginStop(int exit_code, const std::string& why) {
                                       std::chrono::duration<double>(plan_.grace_period_s));
   spdlog::info("{}: stopping all nodes (grace {:.1f} s)", why, plan_.grace_period_s);
   for (auto& node : nodes_) {
-    if (node.started) signalGroup(node.child.pid, node.spec->stop_signal);
+    if (groupMayLive(node)) signalGroup(node.child.pid, node.spec->stop_signal);
   }
 }
 
@@ -293,7 +295,7 @@ void Supervisor::killAll(bool verbose) {
   if (!killed_) give_up_deadline_ = Clock::now() + kGiveUpAfterKill;
   killed_ = true;
   for (auto& node : nodes_) {
-    if (!node.started || !groupAlive(node.child.pid)) continue;
+    if (!groupMayLive(node) || !groupAlive(node.child.pid)) continue;
     if (verbose) {
       spdlog::warn("{} still running after the grace period: sending SIGKILL to its process group",
                    node.exited ? "processes started by " + node.spec->name : node.spec->name);
@@ -302,10 +304,21 @@ void Supervisor::killAll(bool verbose) {
   }
 }
 
+// Called often (every poll, at most 1 s apart), so that a group id is never used after the group is gone.
+void Supervisor::noteEmptyGroups() {
+  for (auto& node : nodes_) {
+    if (node.exited && !node.group_gone && !groupAlive(node.child.pid)) node.group_gone = true;
+  }
+}
+
+// A node's group id is ours while its leader is unreaped or, after that, until the group is seen empty.
+bool Supervisor::groupMayLive(const Node& node) const {
+  return node.started && node.child.pid > 0 && !node.group_gone;
+}
+
 bool Supervisor::finished() const {
-  const bool all_gone = std::all_of(nodes_.begin(), nodes_.end(), [](const Node& n) {
-    return !n.started || (n.exited && !groupAlive(n.child.pid));
-  });
+  const bool all_gone = std::all_of(nodes_.begin(), nodes_.end(),
+                                    [](const Node& n) { return !n.started || (n.exited && n.group_gone); });
   if (!stopping_) return all_gone;
   return all_gone || (killed_ && Clock::now() >= give_up_deadline_);
 }

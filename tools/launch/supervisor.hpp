@@ -34,6 +34,8 @@ class Supervisor {
     bool started = false;
     bool ready = false;
     bool exited = false;
+    // Latched once the exited leader's group is empty: from then on its id may belong to a stranger.
+    bool group_gone = false;
     LineSplitter out, err;
     Clock::time_point started_at, next_reminder;
   };
@@ -51,6 +53,8 @@ class Supervisor {
   void checkDeadlines();
   void beginStop(int exit_code, const std::string& why);
   void killAll(bool verbose);
+  void noteEmptyGroups();
+  bool groupMayLive(const Node& node) const;
   bool finished() const;
   int pollTimeoutMs() const;
   void finalCleanup();
