@@ -56,6 +56,17 @@ TEST(NodeSetParse, ReadsEveryField) {
   EXPECT_TRUE(s.warnings.empty());
 }
 
+TEST(NodeSetParse, HintsAtQuotingForAnUnquotedVariableInAFlowList) {
+  auto set = parseNodeSet("nodes:\n  - name: a\n    exec: x\n    args: [--map, ${yaml_dir}/m.yaml]\n", "/");
+  ASSERT_FALSE(set.ok());
+  EXPECT_THAT(set.error(), HasSubstr("malformed YAML at line 4"));
+  EXPECT_THAT(set.error(), HasSubstr("must be quoted"));
+  auto quoted =
+      parseNodeSet("nodes:\n  - name: a\n    exec: x\n    args: [--map, \"${yaml_dir}/m.yaml\"]\n", "/");
+  ASSERT_TRUE(quoted.ok()) << quoted.error();
+  EXPECT_EQ(quoted.value().nodes[0].args[1], "${yaml_dir}/m.yaml");
+}
+
 TEST(NodeSetParse, FindsCyclesThroughLongerChains) {
   auto set = parseNodeSet(
       "nodes:\n"

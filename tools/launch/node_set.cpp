@@ -148,6 +148,26 @@ NodeSet parseRoot(const YAML::Node& root, const std::filesystem::path& yaml_dir)
   return set;
 }
 
+std::string lineOf(const std::string& text, int line) {
+  std::istringstream in(text);
+  std::string current;
+  for (int i = 0; i <= line && std::getline(in, current); ++i) {
+  }
+  return current;
+}
+
+// In a flow list or map, '{' opens a map: an unquoted ${var} there is the usual cause of a parse error.
+std::string describeYamlError(const YAML::Exception& e, const std::string& text) {
+  std::ostringstream msg;
+  msg << "malformed YAML";
+  if (e.mark.line >= 0) msg << " at line " << e.mark.line + 1 << ", column " << e.mark.column + 1;
+  msg << ": " << e.msg;
+  if (e.mark.line >= 0 && lineOf(text, e.mark.line).find("${") != std::string::npos) {
+    msg << " (inside [ ] or { }, a value with ${...} must be quoted: \"${yaml_dir}/x\")";
+  }
+  return msg.str();
+}
+
 }  // namespace
 
 bool isKnownVendor(const std::string& dds) {
@@ -190,9 +210,7 @@ Result<NodeSet> parseNodeSet(const std::string& text, const std::filesystem::pat
   try {
     return parseRoot(YAML::Load(text), yaml_dir);
   } catch (const YAML::Exception& e) {
-    std::ostringstream msg;
-    msg << "malformed YAML at line " << e.mark.line + 1 << ", column " << e.mark.column + 1 << ": " << e.msg;
-    return Result<NodeSet>::failure(msg.str());
+    return Result<NodeSet>::failure(describeYamlError(e, text));
   } catch (const SpecError& e) {
     return Result<NodeSet>::failure(e.what());
   }
