@@ -91,12 +91,20 @@ bool benchScenario(const std::string& path, const BenchOptions& o, std::ofstream
     return false;
   }
   const PreparedScenario& s = *prepared;
-  eval::ScenarioReport report{s.loaded.scenario.name, setupLine(s, o), s.lowerBound, {}};
+  eval::ScenarioReport report{s.loaded.scenario.name, setupLine(s, o), {}, s.lowerBound, {}};
+  // A budget shorter than the time limit cuts runs before the limit: over-time then means "unsolved in
+  // budget".
+  double limit = s.problem.timeLimitS;
+  if (o.mode == eval::RunMode::Budget && o.budgetS < limit) {
+    limit = o.budgetS;
+    report.overTimeNote = "runs unsolved within the " + std::to_string(o.budgetS).substr(0, 5) +
+                          " s budget (shorter than time_limit_s)";
+  }
   bool ok = true;
   for (core::PlannerKind kind : o.planners) {
     const auto runs = runPlanner(s, kind, o, csv);
     for (const auto& r : runs) ok = ok && r.error.empty();
-    report.planners.push_back(eval::summarizeRuns(runs, s.problem.timeLimitS));
+    report.planners.push_back(eval::summarizeRuns(runs, limit));
   }
   std::cout << eval::formatReport(report) << "\n" << std::flush;
   return ok;

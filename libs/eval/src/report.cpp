@@ -124,6 +124,7 @@ std::string formatReport(const ScenarioReport& r) {
                 "std", "median", "p95", "min", "max", "over-time");
   out += head;
   for (const PlannerSummary& p : r.planners) out += plannerBlock(p);
+  if (!r.overTimeNote.empty()) out += "over-time: " + r.overTimeNote + "\n";
   return out + ratioLines(r);
 }
 

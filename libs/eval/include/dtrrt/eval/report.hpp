@@ -32,6 +32,9 @@ PlannerSummary summarizeRuns(const std::vector<RunRecord>& runs, double timeLimi
 struct ScenarioReport {
   std::string scenario;
   std::string setup;  ///< one line: seeds, mode, robot
+  /// What "over-time" means here, printed under the table (e.g. when a budget shorter than the time limit
+  /// cut the runs: then it counts runs unsolved within the budget). Empty: the scenario's time limit.
+  std::string overTimeNote;
   LowerBound lowerBound;
   std::vector<PlannerSummary> planners;
 };
