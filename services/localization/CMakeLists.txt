@@ -25,16 +25,16 @@ target_link_libraries(dtrrt_localization_logic PRIVATE dtrrt_pose_log_proto dtrr
 # The process needs the transport layer; it joins once that is in the build.
 if(TARGET dtrrt::transport)
   find_package(CLI11 REQUIRED)
-  add_library(dtrrt_localization_adapter src/localization_adapter.cpp)
-  add_library(dtrrt::localization_adapter ALIAS dtrrt_localization_adapter)
-  target_include_directories(dtrrt_localization_adapter PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-  target_link_libraries(dtrrt_localization_adapter PUBLIC dtrrt::localization_logic dtrrt::services_common
-    PRIVATE dtrrt::warnings)
-  add_executable(localization
-    src/main.cpp
+  # Everything but main(), so that tests can use the parameters and the adapter.
+  add_library(dtrrt_localization_node
     src/live_localization.cpp
+    src/localization_adapter.cpp
     src/localization_params.cpp
     src/replay.cpp)
-  target_link_libraries(localization PRIVATE dtrrt_localization_adapter dtrrt::localization_logic
-    dtrrt::services_common dtrrt::transport CLI11::CLI11 dtrrt::warnings)
+  add_library(dtrrt::localization_node ALIAS dtrrt_localization_node)
+  target_include_directories(dtrrt_localization_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  target_link_libraries(dtrrt_localization_node PUBLIC dtrrt::localization_logic dtrrt::services_common
+    dtrrt::transport PRIVATE dtrrt_pose_log_proto dtrrt::warnings)
+  add_executable(localization src/main.cpp)
+  target_link_libraries(localization PRIVATE dtrrt::localization_node CLI11::CLI11 dtrrt::warnings)
 endif()

@@ -10,11 +10,15 @@ target_link_libraries(dtrrt_mapping_logic PRIVATE dtrrt::warnings)
 # The process needs the transport layer and the core's map loader; it joins once both are in the build.
 if(TARGET dtrrt::transport AND TARGET dtrrt::core)
   find_package(CLI11 REQUIRED)
-  add_executable(mapping
-    src/main.cpp
+  # Everything but main(), so that tests can use the parameters and the adapter.
+  add_library(dtrrt_mapping_node
     src/mapping_adapter.cpp
     src/mapping_node.cpp
     src/mapping_params.cpp)
-  target_link_libraries(mapping PRIVATE dtrrt::mapping_logic dtrrt::services_common dtrrt::core dtrrt::transport
-    CLI11::CLI11 dtrrt::warnings)
+  add_library(dtrrt::mapping_node ALIAS dtrrt_mapping_node)
+  target_include_directories(dtrrt_mapping_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  target_link_libraries(dtrrt_mapping_node PUBLIC dtrrt::mapping_logic dtrrt::services_common dtrrt::core
+    dtrrt::transport PRIVATE dtrrt::warnings)
+  add_executable(mapping src/main.cpp)
+  target_link_libraries(mapping PRIVATE dtrrt::mapping_node CLI11::CLI11 dtrrt::warnings)
 endif()

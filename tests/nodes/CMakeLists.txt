@@ -14,7 +14,7 @@ gtest_discover_tests(test_localization_logic PROPERTIES LABELS nodes DISCOVERY_T
 # Multi-process DDS tests: the real node binaries, started and stopped by the test, each file on its own domain.
 if(TARGET localization)
   add_executable(test_localization_replay test_localization_replay.cpp)
-  target_link_libraries(test_localization_replay PRIVATE dtrrt::localization_adapter dtrrt::transport
+  target_link_libraries(test_localization_replay PRIVATE dtrrt::localization_node dtrrt::transport
     dtrrt::warnings GTest::gtest_main)
   target_compile_definitions(test_localization_replay PRIVATE DTRRT_LOCALIZATION_BIN="$<TARGET_FILE:localization>")
   add_dependencies(test_localization_replay localization)
@@ -31,4 +31,14 @@ if(TARGET mapping)
   add_dependencies(test_mapping_node mapping)
   add_test(NAME mapping_node COMMAND test_mapping_node)
   set_tests_properties(mapping_node PROPERTIES LABELS "nodes;integration" TIMEOUT 180)
+endif()
+
+if(TARGET dtrrt::mapping_node AND TARGET dtrrt::localization_node)
+  add_executable(test_service_params test_params.cpp)
+  target_link_libraries(test_service_params PRIVATE dtrrt::mapping_node dtrrt::localization_node dtrrt::warnings
+    GTest::gtest_main)
+  target_compile_definitions(test_service_params PRIVATE
+    DTRRT_MAPPING_CONFIG="${CMAKE_CURRENT_SOURCE_DIR}/../../services/mapping/config/mapping.yaml"
+    DTRRT_LOCALIZATION_CONFIG="${CMAKE_CURRENT_SOURCE_DIR}/../../services/localization/config/localization.yaml")
+  gtest_discover_tests(test_service_params PROPERTIES LABELS nodes DISCOVERY_TIMEOUT 30)
 endif()
