@@ -146,6 +146,21 @@ Point2 DtRrtPlanner::randomSample() {
               0.5 * (a.y + goalTarget_.y) + std::sin(th) * ex + std::cos(th) * ey};
     }
   }
+  if (solved && u > 1.0 - params_.bridgeBias - params_.pathBias) {
+    // Near the best trajectory: local refinement of the current solution.
+    const XNode* n = &xnodes_[bestGoalNode_];
+    std::vector<int>& chain = cascade_;  // reuse a buffer: not in use outside reconnectTrees
+    chain.clear();
+    for (int x = bestGoalNode_; x >= 0; x = xnodes_[x].parent) chain.push_back(x);
+    n = &xnodes_[chain[std::uniform_int_distribution<std::size_t>(0, chain.size() - 1)(rng_)]];
+    const State& s = n->edge.empty() ? n->x : n->edge[std::uniform_int_distribution<std::size_t>(0, n->edge.size() - 1)(rng_)];
+    std::normal_distribution<double> gauss(0.0, params_.pathSigma);
+    return {s.x + gauss(rng_), s.y + gauss(rng_)};
+  }
+  if (u > 1.0 - params_.bridgeBias) {
+    Point2 m;
+    if (bridgeSample(m)) return m;
+  }
   Point2 p;
   for (int tries = 0; tries < 20; ++tries) {
     p = {sampleMinX_ + u01(rng_) * (sampleMaxX_ - sampleMinX_),
@@ -153,6 +168,22 @@ Point2 DtRrtPlanner::randomSample() {
     if (field_->discFree(p.x, p.y, limits_.radius)) break;
   }
   return p;
+}
+
+// Bridge test (Hsu et al.): two nearby blocked points whose midpoint is free mark a narrow passage.
+bool DtRrtPlanner::bridgeSample(Point2& m) {
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  std::normal_distribution<double> gauss(0.0, params_.bridgeSigma);
+  for (int tries = 0; tries < 10; ++tries) {
+    const Point2 a{sampleMinX_ + u01(rng_) * (sampleMaxX_ - sampleMinX_),
+                   sampleMinY_ + u01(rng_) * (sampleMaxY_ - sampleMinY_)};
+    if (field_->discFree(a.x, a.y, limits_.radius)) continue;
+    const Point2 b{a.x + gauss(rng_), a.y + gauss(rng_)};
+    if (field_->discFree(b.x, b.y, limits_.radius)) continue;
+    m = {0.5 * (a.x + b.x), 0.5 * (a.y + b.y)};
+    if (field_->discFree(m.x, m.y, limits_.radius)) return true;
+  }
+  return false;
 }
 
 bool DtRrtPlanner::extendWorkspace(Point2 qRand, int& qNear, Point2& qNew, NodeType& type) {
@@ -170,6 +201,7 @@ bool DtRrtPlanner::extendWorkspace(Point2 qRand, int& qNear, Point2& qNew, NodeT
   while (t < len) {
     const double c = field_->clearance(a.x + ux * t, a.y + uy * t) - limits_.radius;
     if (c < 0.01) {
+      if (!params_.extendToObstacle) return false;
       freeLen = t - 0.05;
       break;
     }
@@ -210,6 +242,7 @@ int DtRrtPlanner::findParentState(int qNear, Point2 qNew, NodeType type, double&
 }
 
 int DtRrtPlanner::addNodes(int wParent, Point2 qNew, NodeType type, int xParent, double cost) {
+  if (params_.snapWorkspaceToState) qNew = {best_.back().x, best_.back().y};
   const int w = newWorkspaceNode(qNew, wParent, type);
   const int x = newStateNode(xParent, std::vector<State>(best_), cost, w);
   wnodes_[w].state = x;
@@ -231,7 +264,7 @@ void DtRrtPlanner::reconnectTrees(int qNew, int xNew) {
 }
 
 void DtRrtPlanner::reconnectNeighbours(int q, int x, bool mayCascade) {
-  index_->within(wnodes_[q].q, params_.reconnectRadius, neighbours_);
+  index_->within(wnodes_[q].q, params_.reconnectRadius, neighbours_, params_.maxReconnectNeighbours);
   // q's workspace ancestors (its parent included) are never reconnected to it: that would make a cycle.
   ++stamp_;
   wStamp_.resize(wnodes_.size(), 0);

@@ -55,6 +55,11 @@ std::string PlannerParams::validate() const {
   if (!(goalBias >= 0.0 && goalBias <= 1.0)) return "goal_bias must be in [0, 1]";
   if (!(goalFocusBias >= 0.0 && goalFocusBias + goalBias <= 1.0))
     return "goal_focus_bias + goal_bias must be <= 1";
+  if (!(bridgeBias >= 0.0 && pathBias >= 0.0 && bridgeBias + pathBias + goalBias + goalFocusBias <= 1.0)) {
+    return "goal_bias + goal_focus_bias + bridge_bias + path_bias must be <= 1";
+  }
+  if (!positive(pathSigma)) return "path_sigma must be > 0";
+  if (!positive(bridgeSigma)) return "bridge_sigma must be > 0";
   if (!(stopNodeProbability >= 0.0 && stopNodeProbability <= 1.0))
     return "stop_node_probability must be in [0, 1]";
   if (!(std::isfinite(tightClearance) && tightClearance >= 0.0)) return "tight_clearance must be >= 0";
@@ -114,6 +119,10 @@ Expected<PlannerParams> loadPlannerParams(const std::string& yamlPath) {
                                  readKey(root, "reconnect_cascade", p.reconnectCascade),
                                  readKey(root, "turn_in_place_above", p.turnInPlaceAbove),
                                  readKey(root, "prune_tolerance", p.pruneTolerance),
+        readKey(root, "extend_to_obstacle", p.extendToObstacle), readKey(root, "bridge_bias", p.bridgeBias),
+        readKey(root, "bridge_sigma", p.bridgeSigma), readKey(root, "path_bias", p.pathBias),
+        readKey(root, "path_sigma", p.pathSigma), readKey(root, "snap_workspace_to_state", p.snapWorkspaceToState),
+        readKey(root, "max_reconnect_neighbours", p.maxReconnectNeighbours),
                                  readKey(root, "k1", g.k1),
                                  readKey(root, "k2", g.k2),
                                  readKey(root, "k3", g.k3),

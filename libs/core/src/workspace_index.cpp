@@ -1,6 +1,11 @@
 #include "dtrrt/core/workspace_index.hpp"
 
+#include <algorithm>
+
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include <nanoflann.hpp>
+#pragma GCC diagnostic pop
 
 namespace dtrrt::core {
 namespace {
@@ -25,6 +30,9 @@ using Tree = nanoflann::KDTreeSingleIndexDynamicAdaptor<nanoflann::L2_Simple_Ada
 struct WorkspaceIndex::Impl {
   Cloud cloud;
   Tree tree;
+  std::vector<std::pair<std::uint32_t, double>> matches;  // reused between queries
+  std::vector<std::uint32_t> knnIds;
+  std::vector<double> knnDist;
   explicit Impl(const std::vector<Point2>* pts)
       : cloud{pts}, tree(2, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16), 1U << 24) {}
 };
@@ -61,14 +69,29 @@ bool WorkspaceIndex::nearest(Point2 p, std::size_t& id) const {
   return true;
 }
 
-void WorkspaceIndex::within(Point2 p, double radius, std::vector<std::size_t>& ids) const {
-  std::vector<std::pair<std::uint32_t, double>> matches;
-  nanoflann::RadiusResultSet<double, std::uint32_t> result(radius * radius, matches);
+void WorkspaceIndex::within(Point2 p, double radius, std::vector<std::size_t>& ids, std::size_t maxCount) const {
   const double q[2] = {p.x, p.y};
+  ids.clear();
+  auto& matches = impl_->matches;
+  if (maxCount < 64) {
+    // k nearest, then keep those inside the radius
+    impl_->knnIds.resize(maxCount);
+    impl_->knnDist.resize(maxCount);
+    nanoflann::KNNResultSet<double, std::uint32_t> result(maxCount);
+    result.init(impl_->knnIds.data(), impl_->knnDist.data());
+    impl_->tree.findNeighbors(result, q, nanoflann::SearchParams());
+    for (std::size_t k = 0; k < result.size(); ++k) {
+      if (impl_->knnDist[k] <= radius * radius) ids.push_back(impl_->knnIds[k]);
+    }
+    return;
+  }
+  nanoflann::RadiusResultSet<double, std::uint32_t> result(radius * radius, matches);
   impl_->tree.findNeighbors(result, q, nanoflann::SearchParams());
   std::sort(matches.begin(), matches.end(), [](const auto& a, const auto& b) { return a.second < b.second; });
-  ids.clear();
-  for (const auto& m : matches) ids.push_back(m.first);
+  for (const auto& m : matches) {
+    if (ids.size() >= maxCount) break;
+    ids.push_back(m.first);
+  }
 }
 
 }  // namespace dtrrt::core

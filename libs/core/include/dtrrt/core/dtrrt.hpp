@@ -88,6 +88,7 @@ class DtRrtPlanner final : public Planner {
   // Algorithm I
   void iterate();
   Point2 randomSample();
+  bool bridgeSample(Point2& m);
   bool extendWorkspace(Point2 qRand, int& qNear, Point2& qNew, NodeType& type);
   int findParentState(int qNear, Point2 qNew, NodeType type, double& bestCost);
   int addNodes(int wParent, Point2 qNew, NodeType type, int xParent, double cost);

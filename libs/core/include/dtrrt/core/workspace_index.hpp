@@ -1,6 +1,7 @@
 #pragma once
 // Nearest-neighbour seam over 2-D points: nanoflann's dynamic k-d tree (incremental adds, lazy removal).
 #include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <vector>
 
@@ -22,8 +23,8 @@ class WorkspaceIndex {
   std::size_t size() const { return points_.size(); }
   /// Nearest live point; returns false when empty.
   bool nearest(Point2 p, std::size_t& id) const;
-  /// Live points within radius (Euclidean), sorted by distance.
-  void within(Point2 p, double radius, std::vector<std::size_t>& ids) const;
+  /// Live points within radius (Euclidean), sorted by distance, at most maxCount of them (the nearest).
+  void within(Point2 p, double radius, std::vector<std::size_t>& ids, std::size_t maxCount = SIZE_MAX) const;
 
  private:
   struct Impl;
