@@ -4,6 +4,7 @@ add_executable(dtrrt_eval_tests
   test_statistics.cpp
   test_svg.cpp
   test_report.cpp
+  test_run.cpp
 )
 target_link_libraries(dtrrt_eval_tests PRIVATE dtrrt::eval dtrrt::core dtrrt::warnings GTest::gtest GTest::gtest_main)
 include(GoogleTest)
