@@ -49,15 +49,16 @@ TEST(Dynamics, IntegrateMatchesContinuousDynamics) {
   }
 }
 
-// The paper prints the factor sin(g)/g; De Luca et al. have sin(g)cos(g)/g. Under the acceleration limits both
-// are run from a ring of start poses; the default (De Luca's) must converge from all of them.
+// The paper prints the factor sin(g)/g; De Luca et al. have sin(g)cos(g)/g. Under the acceleration limits
+// both are run from a ring of start poses; the default (De Luca's) must converge from all of them.
 TEST(Controllers, AicardiConvergesUnderAccelerationLimits) {
   const RobotLimits l;
   int convergedSinCos = 0, convergedSin = 0, total = 0;
   for (double bearing = -kPi; bearing < kPi; bearing += kPi / 6) {
     for (double heading : {-2.0, -1.0, 0.0, 1.0, 2.0}) {
       for (double dist : {0.5, 1.5, 3.0}) {
-        const State s{dist * std::cos(bearing), dist * std::sin(bearing), bearing + kPi + heading * 0.3, 0, 0};
+        const State s{dist * std::cos(bearing), dist * std::sin(bearing), bearing + kPi + heading * 0.3, 0,
+                      0};
         const double approach = std::atan2(-s.y, -s.x);
         ControllerGains g;
         g.aicardiFactor = AicardiFactor::SinCosOverGamma;
@@ -70,8 +71,8 @@ TEST(Controllers, AicardiConvergesUnderAccelerationLimits) {
   }
   RecordProperty("sin_cos_over_gamma_converged", convergedSinCos);
   RecordProperty("sin_over_gamma_converged", convergedSin);
-  std::printf("Aicardi converged: sin*cos/gamma %d/%d, sin/gamma %d/%d\n", convergedSinCos, total, convergedSin,
-              total);
+  std::printf("Aicardi converged: sin*cos/gamma %d/%d, sin/gamma %d/%d\n", convergedSinCos, total,
+              convergedSin, total);
   EXPECT_GE(convergedSinCos, total * 95 / 100);
 }
 

@@ -75,7 +75,9 @@ struct Fixture {
 };
 
 using Key = std::tuple<double, double, double, double, double>;
-Key keyOf(const State& s) { return {s.x, s.y, s.theta, s.v, s.omega}; }
+Key keyOf(const State& s) {
+  return {s.x, s.y, s.theta, s.v, s.omega};
+}
 
 }  // namespace
 
@@ -169,9 +171,11 @@ TEST(DtRrt, ReconnectionNeverRaisesCostAndKeepsChildren) {
       const int wk = xBefore[k].wnode;
       ASSERT_NE(w[wk].state, static_cast<int>(k));
       ASSERT_LT(x[w[wk].state].cost, xBefore[k].cost) << "state " << k << " vanished without reconnection";
-      for (const int c : xBefore[k].children) {  // children live on unchanged (or were reconnected themselves)
+      for (const int c :
+           xBefore[k].children) {   // children live on unchanged (or were reconnected themselves)
         if (!x[c].alive) continue;  // checked as retired above/below
-        ASSERT_EQ(keyOf(x[c].x), keyOf(xBefore[c].x)) << "child " << c << " of reconnected " << k << " changed";
+        ASSERT_EQ(keyOf(x[c].x), keyOf(xBefore[c].x))
+            << "child " << c << " of reconnected " << k << " changed";
         ASSERT_EQ(x[c].cost, xBefore[c].cost);
       }
     }
@@ -241,7 +245,7 @@ TEST(DtRrt, BranchingKeepsExactlyWhatStemsFromTheNewRoot) {
   int target = p->bestGoalNode();
   const auto& raw = p->stateNodes();
   int child = target;
-  while (raw[child].parent != p->rootState()) child = raw[child].parent;
+  while (raw[child].parent != p->rootIndex()) child = raw[child].parent;
   std::multiset<Key> branch;  // end states of the branch's nodes
   std::vector<int> stack{child};
   while (!stack.empty()) {
@@ -253,7 +257,7 @@ TEST(DtRrt, BranchingKeepsExactlyWhatStemsFromTheNewRoot) {
   std::set<Key> childEdge;
   for (const State& s : raw[child].edge) childEdge.insert(keyOf(s));
   const std::size_t branchNodes = branch.size();
-  const State current = raw[p->rootState()].x;
+  const State current = raw[p->rootIndex()].x;
   const TargetUpdate u = p->updateTargetTrajectory(current);
   ASSERT_EQ(u.status, PlanStatus::Solved);
   EXPECT_TRUE(u.reachesGoal);
@@ -273,7 +277,8 @@ TEST(DtRrt, BranchingKeepsExactlyWhatStemsFromTheNewRoot) {
   EXPECT_EQ(f.check(*p), "");
   // The new root is where the committed part ends.
   const State& root = after.states[after.root].x;
-  EXPECT_DOUBLE_EQ(root.x, u.trajectory.points[static_cast<std::size_t>(std::lround(u.committedUntil / 0.1))].x);
+  EXPECT_DOUBLE_EQ(root.x,
+                   u.trajectory.points[static_cast<std::size_t>(std::lround(u.committedUntil / 0.1))].x);
   EXPECT_LT(after.states.size(), before.states.size());
   // Planning continues from the new root.
   EXPECT_EQ(p->solve(nullptr, {500, false}).status, PlanStatus::Solved);
@@ -281,7 +286,8 @@ TEST(DtRrt, BranchingKeepsExactlyWhatStemsFromTheNewRoot) {
 }
 
 TEST(DtRrt, ReplanningLoopReachesTheGoal) {
-  // The planner node's cycle: plan a little, update the target trajectory, "drive" the committed part exactly.
+  // The planner node's cycle: plan a little, update the target trajectory, "drive" the committed part
+  // exactly.
   Fixture f;
   auto p = f.make(31);
   State robot = f.request.start;

@@ -1,5 +1,5 @@
-// The four edge types: reach their targets, respect the limits (independent replay), stop safely, and the swept
-// check agrees with an exact check at a finer step.
+// The four edge types: reach their targets, respect the limits (independent replay), stop safely, and the
+// swept check agrees with an exact check at a finer step.
 #include <gtest/gtest.h>
 
 #include <random>
@@ -43,8 +43,8 @@ TEST(Edges, AllFourTypesReachTheirTarget) {
     for (NodeType end : {NodeType::Stop, NodeType::Move}) {
       for (Point2 target : {Point2{4.5, 5.0}, Point2{4.6, 5.4}, Point2{4.8, 4.4}}) {
         const EdgeOutcome r = gen.generate(from, target, end, &checker, out);
-        ASSERT_EQ(r, EdgeOutcome::Reached) << static_cast<int>(edgeType(from, end)) << " to " << target.x << ","
-                                           << target.y;
+        ASSERT_EQ(r, EdgeOutcome::Reached)
+            << static_cast<int>(edgeType(from, end)) << " to " << target.x << "," << target.y;
         expectAdmissible(from, out, l, p.controlCycle);
         EXPECT_LE(std::hypot(out.back().x - target.x, out.back().y - target.y), p.extendRadius);
         if (end == NodeType::Stop) EXPECT_TRUE(isStopped(out.back()));
@@ -87,11 +87,13 @@ TEST(Edges, BlockedEdgesAreRejected) {
   EXPECT_EQ(gen.generate({0.5, 1.0, 0.0, 0.0, 0.0}, {1.6, 1.0}, NodeType::Move, &checker, out),
             EdgeOutcome::Collision);
   // Moving fast toward the wall: the edge may end before it but cannot stop in time.
-  EXPECT_NE(gen.generate({0.3, 1.0, 0.0, 1.0, 0.0}, {0.6, 1.0}, NodeType::Move, &checker, out), EdgeOutcome::Reached);
+  EXPECT_NE(gen.generate({0.3, 1.0, 0.0, 1.0, 0.0}, {0.6, 1.0}, NodeType::Move, &checker, out),
+            EdgeOutcome::Reached);
 }
 
 TEST(Collision, SweptCheckIsNeverOptimisticAgainstAnExactFineCheck) {
-  // Random clutter and random edges: whenever the planner's swept check says free, the exact check at 1 cm agrees.
+  // Random clutter and random edges: whenever the planner's swept check says free, the exact check at 1 cm
+  // agrees.
   std::mt19937 rng(11);
   const RobotLimits l;
   const PlannerParams p;

@@ -25,7 +25,8 @@ void runScenario(const std::string& name) {
   for (int seed = 1; seed <= kSeeds; ++seed) {
     DtRrtPlanner planner(*robot, params, static_cast<std::uint64_t>(seed));
     planner.setMap(field);
-    ASSERT_EQ(planner.setProblem({{s.start.x, s.start.y, s.start.theta, 0.0, 0.0}, s.goal}), PlanStatus::Solved);
+    ASSERT_EQ(planner.setProblem({{s.start.x, s.start.y, s.start.theta, 0.0, 0.0}, s.goal}),
+              PlanStatus::Solved);
     const PlanResult r = planner.solve(nullptr, {kIterationBudget, true});
     if (r.status != PlanStatus::Solved) {
       ADD_FAILURE() << name << " seed " << seed << " not solved in " << kIterationBudget << " iterations";
@@ -41,9 +42,15 @@ void runScenario(const std::string& name) {
 
 }  // namespace
 
-TEST(Scenarios, OpenSolvedForEverySeed) { runScenario("open"); }
-TEST(Scenarios, ObstaclesSolvedForEverySeed) { runScenario("obstacles"); }
-TEST(Scenarios, NarrowSolvedForEverySeed) { runScenario("narrow"); }
+TEST(Scenarios, OpenSolvedForEverySeed) {
+  runScenario("open");
+}
+TEST(Scenarios, ObstaclesSolvedForEverySeed) {
+  runScenario("obstacles");
+}
+TEST(Scenarios, NarrowSolvedForEverySeed) {
+  runScenario("narrow");
+}
 
 TEST(Scenarios, TreesStayValidOnARealMap) {
   auto loaded = loadScenarioWithMap(std::string(DTRRT_SCENARIO_DIR) + "/obstacles.scenario.yaml");
@@ -53,7 +60,8 @@ TEST(Scenarios, TreesStayValidOnARealMap) {
   DtRrtPlanner planner(robot, params, 99);
   ASSERT_TRUE(planner.setMap(loaded->grid).empty());
   const Scenario& s = loaded->scenario;
-  ASSERT_EQ(planner.setProblem({{s.start.x, s.start.y, s.start.theta, 0.0, 0.0}, s.goal}), PlanStatus::Solved);
+  ASSERT_EQ(planner.setProblem({{s.start.x, s.start.y, s.start.theta, 0.0, 0.0}, s.goal}),
+            PlanStatus::Solved);
   const PlanResult r = planner.solve(nullptr, {1500, false});
   EXPECT_EQ(r.status, PlanStatus::Solved);
   dtrrt::test::TreeCheckOptions o;

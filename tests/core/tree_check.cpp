@@ -73,7 +73,9 @@ void rk4(State& s, double u1, double u2, double dt, int substeps) {
   }
 }
 
-double angleDiff(double a, double b) { return std::abs(std::remainder(a - b, 2.0 * M_PI)); }
+double angleDiff(double a, double b) {
+  return std::abs(std::remainder(a - b, 2.0 * M_PI));
+}
 
 }  // namespace
 
@@ -88,7 +90,8 @@ std::string checkStep(const State& from, const State& to, const RobotLimits& l, 
   State s = from;
   rk4(s, u1, u2, dt, 16);
   if (std::hypot(s.x - to.x, s.y - to.y) > 1e-4 || angleDiff(s.theta, to.theta) > 1e-6) {
-    err << "pose does not follow the dynamics (replay off by " << std::hypot(s.x - to.x, s.y - to.y) << " m); ";
+    err << "pose does not follow the dynamics (replay off by " << std::hypot(s.x - to.x, s.y - to.y)
+        << " m); ";
   }
   return err.str();
 }
@@ -160,7 +163,8 @@ std::string checkTree(const TreeView& v, const OccupancyGrid& grid, const RobotL
     if (std::abs(p.cost + dt * static_cast<double>(n.edge.size()) - n.cost) > 1e-6) {
       err << "state " << k << " cost is not parent cost + edge time; ";
     }
-    if (o.collisions && sweptCollidesExact(grid, p.x, n.edge, l.radius)) err << "state " << k << " edge collides; ";
+    if (o.collisions && sweptCollidesExact(grid, p.x, n.edge, l.radius))
+      err << "state " << k << " edge collides; ";
     if (o.collisions && !canStopExact(grid, n.x, l, dt)) err << "state " << k << " cannot stop safely; ";
   }
   // State tree acyclic and rooted.

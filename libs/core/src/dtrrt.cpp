@@ -153,7 +153,9 @@ Point2 DtRrtPlanner::randomSample() {
     chain.clear();
     for (int x = bestGoalNode_; x >= 0; x = xnodes_[x].parent) chain.push_back(x);
     n = &xnodes_[chain[std::uniform_int_distribution<std::size_t>(0, chain.size() - 1)(rng_)]];
-    const State& s = n->edge.empty() ? n->x : n->edge[std::uniform_int_distribution<std::size_t>(0, n->edge.size() - 1)(rng_)];
+    const State& s = n->edge.empty()
+                         ? n->x
+                         : n->edge[std::uniform_int_distribution<std::size_t>(0, n->edge.size() - 1)(rng_)];
     std::normal_distribution<double> gauss(0.0, params_.pathSigma);
     return {s.x + gauss(rng_), s.y + gauss(rng_)};
   }
@@ -319,7 +321,8 @@ void DtRrtPlanner::tryGoalConnection(int qNew, int xNew) {
   if (bestGoalNode_ >= 0 && lowerBound >= xnodes_[bestGoalNode_].arrival) return;
   for (const NodeType type : {NodeType::Move, NodeType::Stop}) {
     ++edgesSimulated_;
-    if (edges_.generate(xnodes_[xNew].x, goalTarget_, type, checker_.get(), scratch_) != EdgeOutcome::Reached) {
+    if (edges_.generate(xnodes_[xNew].x, goalTarget_, type, checker_.get(), scratch_) !=
+        EdgeOutcome::Reached) {
       continue;
     }
     // Only a goal node that arrives earlier than the best one is worth keeping.

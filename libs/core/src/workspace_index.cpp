@@ -69,7 +69,8 @@ bool WorkspaceIndex::nearest(Point2 p, std::size_t& id) const {
   return true;
 }
 
-void WorkspaceIndex::within(Point2 p, double radius, std::vector<std::size_t>& ids, std::size_t maxCount) const {
+void WorkspaceIndex::within(Point2 p, double radius, std::vector<std::size_t>& ids,
+                            std::size_t maxCount) const {
   const double q[2] = {p.x, p.y};
   ids.clear();
   auto& matches = impl_->matches;

@@ -81,7 +81,10 @@ class DtRrtPlanner final : public Planner {
   /// Raw node arrays (dead nodes have alive = false) for white-box tests.
   const std::vector<WNode>& workspaceNodes() const { return wnodes_; }
   const std::vector<XNode>& stateNodes() const { return xnodes_; }
-  int rootState() const { return root_; }
+  int rootIndex() const { return root_; }
+  /// The state the trees grow from (after updateTargetTrajectory: the end of the committed part).
+  State root() const { return root_ >= 0 ? xnodes_[root_].x : State{}; }
+  const Goal& goal() const { return goal_; }
   int bestGoalNode() const { return bestGoalNode_; }
 
  private:

@@ -40,15 +40,16 @@ struct PlannerParams {
   int maxParentCandidates = 64;   ///< FindParentState: ancestors tried at most (depth cap)
   bool stopFallback = true;       ///< FindParentState: retry a failed move extension as a stop node
   std::size_t reconnectCascade =
-      16;                       ///< ReConnectTrees: improved neighbours that reconnect their own (0 = paper)
+      16;                    ///< ReConnectTrees: improved neighbours that reconnect their own (0 = paper)
   double bridgeBias = 0.1;   ///< probability of a bridge-test sample (narrow passages)
   double bridgeSigma = 0.6;  ///< m, spread of the bridge test's second point
-  std::size_t maxReconnectNeighbours = 24;  ///< ReConnectTrees tries at most this many nearest nodes within B_r
+  std::size_t maxReconnectNeighbours =
+      24;                            ///< ReConnectTrees tries at most this many nearest nodes within B_r
   bool snapWorkspaceToState = true;  ///< put Q_new where its state edge ended (nearest search sees the robot)
-  double pathBias = 0.4;   ///< after a solution: probability of sampling near the best trajectory
-  double pathSigma = 1.0;  ///< m, spread of those samples
+  double pathBias = 0.4;             ///< after a solution: probability of sampling near the best trajectory
+  double pathSigma = 1.0;            ///< m, spread of those samples
   bool extendToObstacle = true;  ///< ExtendWorkspace keeps the free part of a blocked step (else rejects it)
-  double pruneTolerance = 0.1;  ///< m: edge pruning assumes an edge ends at most this short of its target
+  double pruneTolerance = 0.1;   ///< m: edge pruning assumes an edge ends at most this short of its target
   double turnInPlaceAbove =
       0.5;  ///< rad: a stop start turns on the spot until the heading error is below this
   ControllerGains gains;
