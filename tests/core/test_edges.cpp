@@ -47,8 +47,11 @@ TEST(Edges, AllFourTypesReachTheirTarget) {
             << static_cast<int>(edgeType(from, end)) << " to " << target.x << "," << target.y;
         expectAdmissible(from, out, l, p.controlCycle);
         EXPECT_LE(std::hypot(out.back().x - target.x, out.back().y - target.y), p.extendRadius);
-        if (end == NodeType::Stop) EXPECT_TRUE(isStopped(out.back()));
-        if (end == NodeType::Move) EXPECT_GT(out.back().v, 0.0);
+        if (end == NodeType::Stop) {
+          EXPECT_TRUE(isStopped(out.back()));
+        } else {
+          EXPECT_GT(out.back().v, 0.0);
+        }
         EXPECT_TRUE(dtrrt::test::canStopExact(grid, out.back(), l, p.controlCycle));
       }
     }

@@ -260,7 +260,7 @@ void DtRrtPlanner::reconnectTrees(int qNew, int xNew) {
   cascade_.push_back(qNew);
   for (std::size_t head = 0; head < cascade_.size(); ++head) {
     const int q = cascade_[head];
-    reconnectNeighbours(q, wnodes_[q].state, true);
+    reconnectNeighbours(q, head == 0 ? xNew : wnodes_[q].state, true);
     if (head > 0) tryGoalConnection(q, wnodes_[q].state);  // an improved node may reach the goal sooner
   }
 }

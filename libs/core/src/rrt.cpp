@@ -3,7 +3,10 @@
 
 #include <cmath>
 #include <limits>
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include <nanoflann.hpp>
+#pragma GCC diagnostic pop
 
 namespace dtrrt::core {
 namespace {
