@@ -1,6 +1,9 @@
 // Topic names and options: no DDS involved.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+
+#include "dtrrt/transport/cli.hpp"
 #include "dtrrt/transport/message_fields.hpp"
 #include "dtrrt/transport/options.hpp"
 #include "dtrrt/transport/qos.hpp"
@@ -45,6 +48,31 @@ TEST(Qos, ProfilesByPurpose) {
   EXPECT_TRUE(qos(QosProfile::kTrajectory).deadline.has_value());
   EXPECT_EQ(qos(QosProfile::kSensor).reliability, Reliability::kBestEffort);
   EXPECT_EQ(qos(QosProfile::kGoal).reliability, Reliability::kReliable);
+}
+
+TEST(Cli, FlagsWinOverEnvironmentWhichWinsOverDefaults) {
+  setenv("DTRRT_DDS", "cyclonedds", 1);
+  setenv("DTRRT_NAMESPACE", "robot7", 1);
+  CLI::App app;
+  TransportOptions o;
+  addTransportOptions(app, o);
+  const char* argv[] = {"x", "--domain", "12", "--namespace", "robot1", "--dds-peer", "127.0.0.1"};
+  app.parse(7, const_cast<char**>(argv));
+  unsetenv("DTRRT_DDS");
+  unsetenv("DTRRT_NAMESPACE");
+  EXPECT_EQ(o.vendor, Vendor::kCycloneDds);
+  EXPECT_EQ(o.domain, 12);
+  EXPECT_EQ(o.ns, "robot1");
+  ASSERT_EQ(o.peers.size(), 1U);
+  EXPECT_TRUE(o.interfaces.empty());  // loopback only unless asked
+}
+
+TEST(Cli, RejectsAnUnknownVendor) {
+  CLI::App app;
+  TransportOptions o;
+  addTransportOptions(app, o);
+  const char* argv[] = {"x", "--dds", "opendds"};
+  EXPECT_THROW(app.parse(3, const_cast<char**>(argv)), CLI::ValidationError);
 }
 
 }  // namespace

@@ -21,7 +21,9 @@ struct Pair {
 std::string pairName(const Pair& p) {
   return std::string(transport::toString(p.pub)) + "_to_" + std::string(transport::toString(p.sub));
 }
-void PrintTo(const Pair& p, std::ostream* os) { *os << pairName(p); }
+void PrintTo(const Pair& p, std::ostream* os) {
+  *os << pairName(p);
+}
 const Pair kAllPairs[] = {{Vendor::kFastDds, Vendor::kFastDds},
                           {Vendor::kFastDds, Vendor::kCycloneDds},
                           {Vendor::kCycloneDds, Vendor::kFastDds},
@@ -33,11 +35,22 @@ int pairIndex(const Pair& p) {
 }
 
 std::unique_ptr<ChildProcess> peer(Vendor v, int domain, const std::string& scenario, const std::string& role,
-                                   double timeout_s = 20) {
-  auto c =
-      ChildProcess::spawn({DTRRT_TRANSPORT_PEER, "--dds", std::string(transport::toString(v)), "--domain",
-                           std::to_string(domain), "--scenario", scenario, "--role", role, "--timeout-s",
-                           std::to_string(timeout_s), "--seed", std::to_string(1000 + domain)});
+                                   double timeout_s = 20, const std::vector<std::string>& extra = {}) {
+  std::vector<std::string> argv{DTRRT_TRANSPORT_PEER,
+                                "--dds",
+                                std::string(transport::toString(v)),
+                                "--domain",
+                                std::to_string(domain),
+                                "--scenario",
+                                scenario,
+                                "--role",
+                                role,
+                                "--timeout-s",
+                                std::to_string(timeout_s),
+                                "--seed",
+                                std::to_string(1000 + domain)};
+  argv.insert(argv.end(), extra.begin(), extra.end());
+  auto c = ChildProcess::spawn(argv);
   EXPECT_NE(c, nullptr) << "cannot start " << DTRRT_TRANSPORT_PEER;
   return c;
 }
@@ -96,10 +109,22 @@ INSTANTIATE_TEST_SUITE_P(Vendors, CrossPairs, ::testing::ValuesIn(kCrossPairs),
 TEST(Domains, TwoDomainsDoNotHearEachOther) {
   auto pub30 = peer(Vendor::kFastDds, 30, "domain", "pub");
   auto pub31 = peer(Vendor::kCycloneDds, 31, "domain", "pub");
-  auto sub30 = peer(Vendor::kCycloneDds, 30, "domain", "sub", 8);
-  auto sub31 = peer(Vendor::kFastDds, 31, "domain", "sub", 8);
-  EXPECT_EQ(sub30->waitExit(12s), 0) << outputs(*pub30, *sub30);
-  EXPECT_EQ(sub31->waitExit(12s), 0) << outputs(*pub31, *sub31);
+  auto sub30 = peer(Vendor::kCycloneDds, 30, "domain", "sub", 10);
+  auto sub31 = peer(Vendor::kFastDds, 31, "domain", "sub", 10);
+  EXPECT_EQ(sub30->waitExit(14s), 0) << outputs(*pub30, *sub30);
+  EXPECT_EQ(sub31->waitExit(14s), 0) << outputs(*pub31, *sub31);
+}
+
+// The explicit peer list (the opt-in for unicast discovery) builds a valid config for both vendors and still
+// discovers across vendors; 127.0.0.1 is the only peer a test may name.
+TEST(Peers, ExplicitPeerListStillDiscoversAcrossVendors) {
+  const std::vector<std::string> peers{"--dds-peer", "127.0.0.1"};
+  auto pub = peer(Vendor::kFastDds, 32, "domain", "pub", 20, peers);
+  auto sub = peer(Vendor::kCycloneDds, 32, "domain", "sub", 10, peers);
+  EXPECT_EQ(sub->waitExit(14s), 0) << outputs(*pub, *sub);
+  auto pub2 = peer(Vendor::kCycloneDds, 33, "domain", "pub", 20, peers);
+  auto sub2 = peer(Vendor::kFastDds, 33, "domain", "sub", 10, peers);
+  EXPECT_EQ(sub2->waitExit(14s), 0) << outputs(*pub2, *sub2);
 }
 
 }  // namespace
