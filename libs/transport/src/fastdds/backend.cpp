@@ -150,7 +150,7 @@ class Reader final : public detail::ReaderBase, public fdds::DataReaderListener 
     while (reader->take_next_sample(&sample_, &info) == RC::RETCODE_OK) {
       if (!info.valid_data) continue;
       A app;
-      fromF(sample_, app);
+      moveF(sample_, app);
       try {
         on_sample_(&app);
       } catch (const std::exception& e) {

@@ -103,6 +103,37 @@ DTRRT_MESSAGE_TYPES(DTRRT_DEFINE_F_)
 #undef DTRRT_TO_F_FIELD_
 #undef DTRRT_FROM_F_FIELD_
 
+// ---- Fast -> app, moving: the reader's sample is refilled on the next take, so its buffers can be stolen
+// (saves a copy and an allocation per received map).
+#define DTRRT_MOVE_F_DECL_(pkg, T) inline void moveF(DTRRT_F_TYPE(pkg, T) & f, msgs::pkg::T & a);
+DTRRT_MESSAGE_TYPES(DTRRT_MOVE_F_DECL_)
+#undef DTRRT_MOVE_F_DECL_
+template <class F, class A>
+void moveF(F& f, A& a) {
+  if constexpr (std::is_same_v<F, std::vector<A>> || std::is_same_v<F, A>) {
+    a = std::move(f);
+  } else {
+    fromF(f, a);
+  }
+}
+template <class F, class A>
+void moveF(std::vector<F>& f, std::vector<A>& a) {
+  if constexpr (std::is_same_v<F, A>) {
+    a = std::move(f);
+  } else {
+    a.resize(f.size());
+    for (std::size_t i = 0; i < f.size(); ++i) moveF(f[i], a[i]);
+  }
+}
+#define DTRRT_MOVE_F_FIELD_(name, bound) moveF(f.name(), a.name);
+#define DTRRT_MOVE_F_DEF_(pkg, T)                                 \
+  inline void moveF(DTRRT_F_TYPE(pkg, T) & f, msgs::pkg::T & a) { \
+    DTRRT_FIELDS_##pkg##_##T(DTRRT_MOVE_F_FIELD_)                 \
+  }
+DTRRT_MESSAGE_TYPES(DTRRT_MOVE_F_DEF_)
+#undef DTRRT_MOVE_F_DEF_
+#undef DTRRT_MOVE_F_FIELD_
+
 // The generated type and its type support for each app type.
 template <class A>
 struct FType;
