@@ -31,6 +31,11 @@ std::optional<BenchOptions> parseOptions(int argc, char** argv, int& exitCode) {
       ->check(CLI::ExistingFile);
   app.add_option("--csv", o.csvFile, "write one row per run to this CSV file");
   app.add_option("--svg-dir", o.svgDir, "write SCENARIO_PLANNER.svg pictures (seed 0) into this directory");
+  std::string clock = "wall";
+  app.add_option("--clock", clock,
+                 "wall, or cpu: time limits and marks on the planning thread's CPU clock (shared machines)")
+      ->check(CLI::IsMember({"wall", "cpu"}))
+      ->capture_default_str();
   app.add_flag("--no-progress{false}", o.progress, "no progress bar on stderr");
   app.add_option("scenarios", o.scenarios, "SCENARIO.scenario.yaml files")->required();
   try {
@@ -41,6 +46,7 @@ std::optional<BenchOptions> parseOptions(int argc, char** argv, int& exitCode) {
     return std::nullopt;
   }
   if (*budget) o.mode = eval::RunMode::Budget;
+  o.cpuClock = clock == "cpu";
   if (planner == "dtrrt") o.planners = {core::PlannerKind::DtRrt};
   if (planner == "rrt") o.planners = {core::PlannerKind::Rrt};
   exitCode = 0;

@@ -19,6 +19,7 @@ struct BenchOptions {
   std::string csvFile;
   std::string svgDir;
   bool progress = true;
+  bool cpuClock = false;  ///< --clock cpu: limits and marks on the planning thread's CPU clock
   std::vector<std::string> scenarios;
 };
 

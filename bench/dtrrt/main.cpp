@@ -22,8 +22,10 @@ std::string setupLine(const PreparedScenario& s, const BenchOptions& o) {
   const std::string mode = o.mode == eval::RunMode::FirstSolution
                                ? "--first (cap " + std::to_string(s.problem.timeLimitS).substr(0, 5) + " s)"
                                : "--budget-s " + std::to_string(o.budgetS).substr(0, 6);
-  std::snprintf(buf, sizeof buf, "%d seeds, %s, robot %s (r %.2f m, v %.2f m/s, a %.2f m/s^2) from %s",
-                o.seeds, mode.c_str(), l.name.c_str(), l.radius, l.maxV, l.maxAccel, s.robotSource.c_str());
+  std::snprintf(buf, sizeof buf,
+                "%d seeds, %s, %s clock, robot %s (r %.2f m, v %.2f m/s, a %.2f m/s^2) from %s", o.seeds,
+                mode.c_str(), o.cpuClock ? "CPU" : "wall", l.name.c_str(), l.radius, l.maxV, l.maxAccel,
+                s.robotSource.c_str());
   return buf;
 }
 
@@ -66,7 +68,7 @@ std::vector<eval::RunRecord> runPlanner(const PreparedScenario& s, core::Planner
   int solved = 0;
   for (int seed = 0; seed < o.seeds; ++seed) {
     const bool picture = seed == 0 && !o.svgDir.empty();
-    eval::RunConfig cfg{kind, static_cast<std::uint64_t>(seed), o.mode, o.budgetS, picture};
+    eval::RunConfig cfg{kind, static_cast<std::uint64_t>(seed), o.mode, o.budgetS, picture, o.cpuClock};
     eval::RunRecord run = eval::runOnce(s.problem, cfg);
     if (!run.error.empty())
       std::cerr << "\n" << s.loaded.scenario.path << " seed " << seed << ": " << run.error << "\n";
@@ -104,7 +106,7 @@ bool benchScenario(const std::string& path, const BenchOptions& o, std::ofstream
   for (core::PlannerKind kind : o.planners) {
     const auto runs = runPlanner(s, kind, o, csv);
     for (const auto& r : runs) ok = ok && r.error.empty();
-    report.planners.push_back(eval::summarizeRuns(runs, limit));
+    report.planners.push_back(eval::summarizeRuns(runs, limit, o.cpuClock));
   }
   std::cout << eval::formatReport(report) << "\n" << std::flush;
   return ok;

@@ -122,7 +122,7 @@ TEST(BenchCli, BudgetModeRecordsTheMarks) {
   TempDir dir;
   writeTinyScenario(dir, "tiny", "{x: 3.4, y: 1.0, radius: 0.3}");
   const std::string csv = (dir.path / "runs.csv").string();
-  ASSERT_EQ(runBench(dir, "--planner dtrrt --seeds 1 --budget-s 0.2 --csv " + csv + " " +
+  ASSERT_EQ(runBench(dir, "--planner dtrrt --seeds 1 --budget-s 0.2 --clock cpu --csv " + csv + " " +
                               (dir.path / "tiny.scenario.yaml").string()),
             0)
       << dir.read("err.txt");
@@ -133,6 +133,7 @@ TEST(BenchCli, BudgetModeRecordsTheMarks) {
   EXPECT_NE(f[6], "");  // the 100 ms mark applies
   EXPECT_EQ(f[7], "");  // a 0.2 s budget never reaches the 1 s mark
   EXPECT_NE(dir.read("out.txt").find("travel@100ms (s)"), std::string::npos);
+  EXPECT_NE(dir.read("out.txt").find("CPU clock"), std::string::npos);
 }
 
 TEST(BenchCli, BadScenariosAreReportedAndTheOthersStillRun) {
@@ -162,5 +163,6 @@ TEST(BenchCli, BadCommandLinesExitWithUsageErrors) {
   EXPECT_EQ(runBench(dir, "--first --budget-s 1 x.scenario.yaml"), 2);
   EXPECT_EQ(runBench(dir, "--planner astar x.scenario.yaml"), 2);
   EXPECT_EQ(runBench(dir, "--seeds 0 x.scenario.yaml"), 2);
+  EXPECT_EQ(runBench(dir, "--clock sundial x.scenario.yaml"), 2);
   EXPECT_EQ(runBench(dir, ""), 2);
 }

@@ -15,6 +15,7 @@ RunRecord solvedRun(const char* planner, std::uint64_t seed, double plan, double
   r.seed = seed;
   r.solved = true;
   r.planTimeS = plan;
+  r.planCpuS = plan;
   r.travelTimeS = travel;
   r.iterations = 10 + seed;
   r.workspaceNodes = 5;
@@ -82,6 +83,7 @@ TEST(Report, TablesShowTheLowerBoundRatiosAndBothPlanners) {
   EXPECT_NE(text.find("lower bound: path 10.000 m -> 10.000 s"), std::string::npos);
   EXPECT_NE(text.find("dtrrt: travel  1.45   @100ms  1.55   @1s  1.45"), std::string::npos) << text;
   EXPECT_NE(text.find("rrt: travel  2.90   @100ms   inf"), std::string::npos) << text;
-  EXPECT_NE(text.find("plan time  0.50   travel  0.50"), std::string::npos) << text;
+  EXPECT_NE(text.find("plan time  0.50   plan CPU time  0.50   travel  0.50"), std::string::npos) << text;
   EXPECT_NE(text.find("travel@100ms (s)"), std::string::npos);
+  EXPECT_NE(text.find("plan CPU time (s)"), std::string::npos);
 }

@@ -52,6 +52,7 @@ std::string ratio(double num, double den) {
 std::string plannerBlock(const PlannerSummary& p) {
   const std::string over = std::to_string(p.overTime) + " of " + std::to_string(p.runs);
   std::string out = row(p.planner, "plan time (s)", p.planTime, over);
+  out += row("", "plan CPU time (s)", p.planCpu, "");
   out += row("", "travel (s)", p.travel, "");
   if (p.travelAt100ms)
     out += row("", "travel@100ms (s)", *p.travelAt100ms, std::to_string(p.solvedAt100ms) + " solved");
@@ -80,6 +81,7 @@ std::string ratioLines(const ScenarioReport& r) {
   if (dt == nullptr || rrt == nullptr || dt == rrt) return out;
   out += "DT-RRT / RRT (medians over solved runs): plan time " +
          ratio(dt->planTime.median, rrt->planTime.median);
+  out += "   plan CPU time " + ratio(dt->planCpu.median, rrt->planCpu.median);
   out += "   travel " + ratio(dt->travel.median, rrt->travel.median);
   out += "   (all runs, unsolved = inf: travel " + ratio(dt->medianTravelAll, rrt->medianTravelAll) + ")\n";
   return out;
@@ -87,21 +89,23 @@ std::string ratioLines(const ScenarioReport& r) {
 
 }  // namespace
 
-PlannerSummary summarizeRuns(const std::vector<RunRecord>& runs, double timeLimitS) {
+PlannerSummary summarizeRuns(const std::vector<RunRecord>& runs, double timeLimitS, bool cpuClock) {
   PlannerSummary s;
   if (!runs.empty()) s.planner = runs.front().planner;
   s.runs = runs.size();
-  std::vector<double> plan, travel, at100, at1, travelAll, at100All, at1All;
+  std::vector<double> plan, cpu, travel, at100, at1, travelAll, at100All, at1All;
   bool has100 = false, has1 = false;
   for (const RunRecord& r : runs) {
     s.solved += r.solved ? 1 : 0;
     plan.push_back(r.solved ? r.planTimeS : kInf);
+    cpu.push_back(r.solved ? r.planCpuS : kInf);
     travel.push_back(r.solved ? r.travelTimeS : kInf);
     if (r.travelAt100ms) has100 = true, at100.push_back(orInf(*r.travelAt100ms));
     if (r.travelAt1s) has1 = true, at1.push_back(orInf(*r.travelAt1s));
   }
-  s.overTime = countOverTime(plan, timeLimitS);
+  s.overTime = countOverTime(cpuClock ? cpu : plan, timeLimitS);
   s.planTime = summarize(plan);
+  s.planCpu = summarize(cpu);
   s.travel = summarize(travel);
   s.medianTravelAll = percentile(travel, 50.0);
   if (has100) {

@@ -1,5 +1,7 @@
 #include "dtrrt/eval/run.hpp"
 
+#include <time.h>
+
 #include <algorithm>
 #include <chrono>
 #include <vector>
@@ -7,10 +9,12 @@
 namespace dtrrt::eval {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-double secondsSince(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
+/// Seconds on the wall clock or on this thread's CPU clock (immune to other processes on a shared machine).
+double now(bool cpu) {
+  if (!cpu) return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
 /// Statuses of a planner that can plan (as opposed to a rejected map or request).
@@ -22,24 +26,31 @@ bool isPlanningStatus(core::PlanStatus s) {
 /// Drives one planner through the time marks, keeping the first-solution time.
 class TimedRun {
  public:
-  TimedRun(core::Planner& planner, RunRecord& record) : planner_(planner), rec_(record) {}
+  TimedRun(core::Planner& planner, RunRecord& record, bool cpuClock)
+      : planner_(planner), rec_(record), cpu_(cpuClock) {}
 
-  void start() { t0_ = Clock::now(); }
+  void start() {
+    t0_ = now(cpu_);
+    wall0_ = now(false);
+    cpu0_ = now(true);
+  }
+  double elapsed() const { return now(cpu_) - t0_; }
 
   /// Plans until `markS` after start(); while unsolved, each solve call stops at the first solution so that
   /// its time is known to within one iteration.
   void planUntil(double markS, bool stopAtFirst) {
-    const auto stop = [this, markS] { return secondsSince(t0_) >= markS; };
-    while (!rec_.solved && secondsSince(t0_) < markS) {
+    const auto stop = [this, markS] { return elapsed() >= markS; };
+    while (!rec_.solved && elapsed() < markS) {
       absorb(planner_.solve(stop, core::SolveLimits{.stopAtFirstSolution = true}));
       if (last_.status == core::PlanStatus::Solved) {
         rec_.solved = true;
-        rec_.planTimeS = secondsSince(t0_);
+        rec_.planTimeS = now(false) - wall0_;
+        rec_.planCpuS = now(true) - cpu0_;
       } else if (isFailure(last_.status)) {
         return;
       }
     }
-    if (!stopAtFirst && rec_.solved && secondsSince(t0_) < markS) absorb(planner_.solve(stop));
+    if (!stopAtFirst && rec_.solved && elapsed() < markS) absorb(planner_.solve(stop));
   }
 
   double bestTravel() const { return rec_.solved ? last_.travelTime : RunRecord::kNaN; }
@@ -63,7 +74,8 @@ class TimedRun {
   core::Planner& planner_;
   RunRecord& rec_;
   core::PlanResult last_;
-  Clock::time_point t0_;
+  bool cpu_;
+  double t0_ = 0.0, wall0_ = 0.0, cpu0_ = 0.0;
 };
 
 void fillCounts(RunRecord& rec, const core::PlanResult& r) {
@@ -92,7 +104,7 @@ RunRecord runOnce(const BenchProblem& problem, const RunConfig& config) {
   }
   rec.planner = planner->name();
   planner->setMap(problem.field);
-  TimedRun run(*planner, rec);
+  TimedRun run(*planner, rec, config.cpuClock);
   run.start();
   const core::PlanStatus set = planner->setProblem(problem.request);
   if (!isPlanningStatus(set)) {

@@ -16,6 +16,7 @@ struct PlannerSummary {
   std::size_t solved = 0;
   std::size_t overTime = 0;  ///< unsolved, or solved after the scenario's time limit
   Summary planTime;          ///< over solved runs (the paper leaves over-time runs out)
+  Summary planCpu;           ///< the same on the planning thread's CPU clock
   Summary travel;
   std::optional<Summary> travelAt100ms;  ///< only when the mark applies
   std::optional<Summary> travelAt1s;
@@ -27,7 +28,8 @@ struct PlannerSummary {
   std::size_t solvedAt1s = 0;
 };
 
-PlannerSummary summarizeRuns(const std::vector<RunRecord>& runs, double timeLimitS);
+/// overTime uses the plan time on the clock the runs were limited by (cpuClock: RunConfig::cpuClock).
+PlannerSummary summarizeRuns(const std::vector<RunRecord>& runs, double timeLimitS, bool cpuClock = false);
 
 struct ScenarioReport {
   std::string scenario;

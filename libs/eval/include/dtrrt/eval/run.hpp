@@ -31,6 +31,9 @@ struct RunConfig {
   RunMode mode = RunMode::FirstSolution;
   double budgetS = 1.0;    ///< Budget mode only
   bool keepTrees = false;  ///< copy the final trees into RunRecord::trees (for pictures)
+  /// Time limits and marks on this thread's CPU clock instead of the wall clock: figures that do not depend
+  /// on what else runs on a shared machine. Plan times are recorded on both clocks either way.
+  bool cpuClock = false;
 };
 
 struct RunRecord {
@@ -39,6 +42,7 @@ struct RunRecord {
   std::uint64_t seed = 0;
   bool solved = false;        ///< a trajectory reached the goal within the run
   double planTimeS = kNaN;    ///< wall time from setProblem to the first solution (NaN when unsolved)
+  double planCpuS = kNaN;     ///< the same on the planning thread's CPU clock
   double travelTimeS = kNaN;  ///< first solution (FirstSolution) or best at the end of the budget (Budget)
   /// Best travel time at the 100 ms / 1 s marks. nullopt: the mark does not apply (FirstSolution mode, or a
   /// budget shorter than the mark); NaN: no solution by then.
