@@ -44,10 +44,6 @@ std::string domainConfig(const TransportOptions& o) {
   // default starts at 30 KiB, far below one map, so every map would wait for an ACK of the one before.
   x += "<Internal><SocketReceiveBufferSize min=\"default\" max=\"4MB\"/>"
        "<Watermarks><WhcHigh>16MB</WhcHigh><WhcHighInit>16MB</WhcHighInit></Watermarks></Internal>";
-  // Received fragments are reassembled in receive buffers of this size; at the 1 MiB default every map needs
-  // fresh buffers (measured: cyclone reader of 1 MB samples 5 ms p50 instead of 0.6 ms).
-  x += "<Sizing><ReceiveBufferSize>16MB</ReceiveBufferSize><ReceiveBufferChunkSize>1MB</"
-       "ReceiveBufferChunkSize></Sizing>";
   // Expert override for tuning or tracing, appended last so that it wins.
   if (const char* extra = std::getenv("DTRRT_CYCLONEDDS_XML")) x += extra;
   return x;
