@@ -70,6 +70,9 @@ int runReplay(const LocalizationParams& params, transport::Participant& particip
     ++sent;
   }
   spdlog::info("replay done: {} of {} samples published", sent, log.samples.size());
+  // Linger before the writer goes: a reader may process the writer's removal (metatraffic) before the last
+  // samples (user traffic, another socket) and would then drop them.
+  services::sleepUntil(Clock::now() + std::chrono::milliseconds(500));
   if (!params.replay_exit_when_done) {
     while (services::sleepUntil(Clock::now() + std::chrono::seconds(3600))) {
     }
