@@ -30,7 +30,7 @@ struct PlannerParams {
   double reconnectRadius = 1.5;  ///< B_r (m): ReConnectTrees neighbourhood (paper 0.5; larger = better paths)
   double stepLength = 1.5;       ///< ExtendWorkspace step (m)
   double goalBias = 0.05;        ///< probability that RandomSample returns the goal
-  double goalFocusBias = 0.3;    ///< after a solution: probability of sampling the informed ellipse
+  double goalFocusBias = 0.1;    ///< after a solution: probability of sampling the informed ellipse
   double stopNodeProbability = 0.1;  ///< ExtendWorkspace: chance of a stop node where there is room
   double tightClearance = 0.25;  ///< m beyond the radius under which new nodes are stop nodes (tight spots)
   double goalConnectRadius =
@@ -46,7 +46,7 @@ struct PlannerParams {
   std::size_t maxReconnectNeighbours =
       24;                            ///< ReConnectTrees tries at most this many nearest nodes within B_r
   bool snapWorkspaceToState = true;  ///< put Q_new where its state edge ended (nearest search sees the robot)
-  double pathBias = 0.4;             ///< after a solution: probability of sampling near the best trajectory
+  double pathBias = 0.6;             ///< after a solution: probability of sampling near the best trajectory
   double pathSigma = 1.0;            ///< m, spread of those samples
   bool extendToObstacle = true;  ///< ExtendWorkspace keeps the free part of a blocked step (else rejects it)
   double pruneTolerance = 0.1;   ///< m: edge pruning assumes an edge ends at most this short of its target
