@@ -5,7 +5,7 @@ domain: 7
 namespace: demo
 dds: fastdds
 vars:
-  out_dir: ${yaml_dir}/../build/demo
+  out_dir: "${yaml_dir}/../build/demo"
   goal_x: "14.5"
   goal_y: "8.5"
   start_x: "1.5"
@@ -14,32 +14,32 @@ nodes:
   - name: sim
     exec: sim_node
     dds: fastdds
-    args: [--world, ${yaml_dir}/worlds/demo.world.yaml, --robot, ${yaml_dir}/config/robot.yaml,
-           --start-x, ${start_x}, --start-y, ${start_y}, --summary-file, ${out_dir}/sim_summary.json]
+    args: [--world, "${yaml_dir}/worlds/demo.world.yaml", --robot, "${yaml_dir}/config/robot.yaml",
+           --start-x, "${start_x}", --start-y, "${start_y}", --summary-file, "${out_dir}/sim_summary.json"]
     ready: "sim ready"
     ready_timeout_s: 20
   - name: mapping
     exec: mapping
     dds: fastdds
-    args: [--map, ${yaml_dir}/maps/demo.map.yaml]
-    ready: "ready"
+    args: [--map, "${yaml_dir}/maps/demo.map.yaml"]
+    ready: "ready: "
     ready_timeout_s: 20
   - name: localization
     exec: localization
     dds: fastdds
     args: [--noise-sigma-xy, "0.01", --noise-sigma-theta, "0.005", --noise-latency-s, "0.02", --noise-rate-hz, "20"]
-    ready: "ready"
+    ready: "ready: "
     ready_timeout_s: 20
   - name: planner
     exec: planner_node
     dds: fastdds
-    args: [--robot, ${yaml_dir}/config/robot.yaml]
+    args: [--robot, "${yaml_dir}/config/robot.yaml"]
     ready: "planner ready"
     ready_timeout_s: 20
   - name: mission
     exec: mission
     dds: fastdds
     after: [sim, mapping, localization, planner]
-    args: [--goal-x, ${goal_x}, --goal-y, ${goal_y}, --robot, ${yaml_dir}/config/robot.yaml,
-           --svg, ${out_dir}/demo.svg, --summary, ${out_dir}/summary.json, --timeout-s, "150"]
+    args: [--goal-x, "${goal_x}", --goal-y, "${goal_y}", --robot, "${yaml_dir}/config/robot.yaml",
+           --svg, "${out_dir}/demo.svg", --summary, "${out_dir}/summary.json", --timeout-s, "150"]
     exit_with: true

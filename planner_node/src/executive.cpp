@@ -43,6 +43,14 @@ core::State stateNear(const core::Trajectory& traj, double t) {
 
 }  // namespace
 
+core::RobotLimits planningLimits(const core::RobotLimits& robot, const ExecutiveParams& exec) {
+  core::RobotLimits l = robot;
+  l.maxOmega *= exec.turn_margin;
+  l.maxAlpha *= exec.turn_margin;
+  l.maxAccel *= exec.accel_margin;
+  return l;
+}
+
 const char* toString(Phase phase) {
   switch (phase) {
     case Phase::Idle: return "idle";
@@ -56,10 +64,10 @@ const char* toString(Phase phase) {
 
 Executive::Executive(const core::RobotLimits& limits, const core::PlannerParams& params, ExecutiveParams exec,
                      std::uint64_t seed)
-    : limits_(limits),
+    : limits_(planningLimits(limits, exec)),
       params_(params),
       exec_(exec),
-      planner_(std::make_unique<core::DtRrtPlanner>(limits, params, seed)) {}
+      planner_(std::make_unique<core::DtRrtPlanner>(limits_, params, seed)) {}
 
 std::string Executive::setMap(const core::OccupancyGrid& grid) {
   std::string err = planner_->setMap(grid);
@@ -253,10 +261,15 @@ void Executive::execute(double now, const std::optional<RobotFeedback>& robot,
     status_.reason = "the robot is in the goal region";
     return;
   }
-  if (now >= rootTime_ - exec_.lookahead_s) {
-    branch(now, pose);
-  } else {
+  if (now < rootTime_ - exec_.lookahead_s) {
     adoptBest();
+    return;
+  }
+  // Root segments can be shorter than a cycle: branch until the commitment is ahead of the robot again, so
+  // that the robot never tracks the part of the plan that may still change.
+  branch(now, pose);
+  for (int k = 0; k < 50 && phase_ == Phase::Executing && now >= rootTime_ - exec_.lookahead_s; ++k) {
+    branch(now, std::nullopt);
   }
 }
 

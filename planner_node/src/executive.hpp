@@ -24,7 +24,14 @@ struct ExecutiveParams {
   double translate_threshold_m = 0.02;
   double at_rest_v = 0.02;         // m/s and rad/s under which the robot counts as at rest
   double goal_radius = 0.5;
+  // The planner plans with these shares of the robot's turn-rate, angular and linear acceleration limits, so
+  // that the onboard tracker keeps some authority to correct errors (a plan at the limits cannot be tracked).
+  double turn_margin = 0.8;
+  double accel_margin = 0.9;
 };
+
+/// The limits the planner plans with: the robot's, less the tracking margins.
+core::RobotLimits planningLimits(const core::RobotLimits& robot, const ExecutiveParams& exec);
 
 enum class Phase { Idle, WaitingForRest, Planning, Executing, Arrived };
 const char* toString(Phase phase);
@@ -74,6 +81,8 @@ class Executive {
 
   const ExecutiveStatus& status() const { return status_; }
   Phase phase() const { return phase_; }
+  /// Absolute time up to which the published trajectory is committed (the tree root's time).
+  double committedUntil() const { return rootTime_; }
   bool hasMap() const { return hasMap_; }
   core::TreeView trees() const { return planner_->treeView(); }
   std::uint64_t seed() const { return planner_->seed(); }

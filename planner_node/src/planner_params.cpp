@@ -22,6 +22,8 @@ void bindParams(services::ParamBinder& b, PlannerNodeParams& p) {
   b.add("exec.translate_threshold_m", p.exec.translate_threshold_m, "Localization error that moves the trees (m)");
   b.add("exec.at_rest_v", p.exec.at_rest_v, "Speed under which the robot counts as at rest");
   b.add("exec.goal_radius", p.exec.goal_radius, "Goal region radius (m)", "--goal-radius");
+  b.add("exec.turn_margin", p.exec.turn_margin, "Share of the turn-rate and angular acceleration limits planned with");
+  b.add("exec.accel_margin", p.exec.accel_margin, "Share of the linear acceleration limit planned with");
   b.add("log_level", p.log_level, "trace, debug, info, warn or error");
 }
 
@@ -38,6 +40,8 @@ std::string validate(const PlannerNodeParams& p) {
   need(p.liveliness_lease_s > 0.0, "liveliness_lease_s must be > 0");
   need(p.exec.lookahead_s > 0.0, "exec.lookahead_s must be > 0");
   need(p.exec.goal_radius > 0.0, "exec.goal_radius must be > 0");
+  need(p.exec.turn_margin > 0.1 && p.exec.turn_margin <= 1.0, "exec.turn_margin must be in (0.1, 1]");
+  need(p.exec.accel_margin > 0.1 && p.exec.accel_margin <= 1.0, "exec.accel_margin must be in (0.1, 1]");
   need(p.exec.start_delay_s >= 0.0, "exec.start_delay_s must be >= 0");
   return out;
 }

@@ -83,8 +83,32 @@ double Shape::rayHit(core::Point2 o, core::Point2 d, double t) const {
   return std::max(tmin, 0.0);
 }
 
+double World::gridClearance(core::Point2 p) const {
+  const double conservative = field_->clearance(p.x, p.y);
+  const core::OccupancyGrid& g = field_->grid();
+  int ci = 0, cj = 0;
+  g.worldToCell(p.x, p.y, ci, cj);
+  if (!g.inBounds(ci, cj)) return 0.0;
+  // The conservative field is at most two half-diagonals short of the truth: beyond a metre that is close enough.
+  if (conservative > 1.0) return conservative;
+  const double reach = conservative + 2.0 * g.resolution * std::sqrt(2.0) + g.resolution;
+  const int n = static_cast<int>(std::ceil(reach / g.resolution));
+  double best = reach;
+  for (int j = cj - n; j <= cj + n; ++j) {
+    for (int i = ci - n; i <= ci + n; ++i) {
+      if (g.inBounds(i, j) && !field_->isObstacle(i, j)) continue;
+      const double x0 = g.origin.x + i * g.resolution;
+      const double y0 = g.origin.y + j * g.resolution;
+      const double dx = std::max({x0 - p.x, 0.0, p.x - (x0 + g.resolution)});
+      const double dy = std::max({y0 - p.y, 0.0, p.y - (y0 + g.resolution)});
+      best = std::min(best, std::hypot(dx, dy));
+    }
+  }
+  return best;
+}
+
 double World::clearance(core::Point2 p, double t) const {
-  double c = field_->clearance(p.x, p.y);
+  double c = gridClearance(p);
   for (const Shape& s : shapes_) c = std::min(c, s.distance(p, t));
   return c;
 }

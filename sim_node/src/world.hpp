@@ -32,7 +32,9 @@ class World {
   World(std::shared_ptr<const core::DistanceField> field, std::vector<Shape> shapes)
       : field_(std::move(field)), shapes_(std::move(shapes)) {}
 
-  /// Distance from p to the nearest obstacle at time t (0 outside the map, which counts as a wall).
+  /// Distance from p to the nearest obstacle at time t (0 outside the map, which counts as a wall). Near
+  /// obstacles it is exact (to the squares of the occupied cells), unlike the planner's conservative field,
+  /// so that a collision reported here is a real contact.
   double clearance(core::Point2 p, double t) const;
   /// Range of the first obstacle along the ray from o with heading `angle`, capped at maxRange.
   double rayCast(core::Point2 o, double angle, double maxRange, double t) const;
@@ -42,6 +44,7 @@ class World {
 
  private:
   double gridRay(core::Point2 o, core::Point2 d, double maxRange) const;
+  double gridClearance(core::Point2 p) const;
 
   std::shared_ptr<const core::DistanceField> field_;
   std::vector<Shape> shapes_;
