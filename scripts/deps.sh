@@ -8,7 +8,7 @@ packages=(
   libgtest-dev libgmock-dev
   libyaml-cpp-dev libcli11-dev libspdlog-dev libfmt-dev libnanoflann-dev
   libwebsocketpp-dev libasio-dev nlohmann-json3-dev libpng-dev
-  iproute2 procps
+  iproute2 procps python3
 )
 missing=()
 for p in "${packages[@]}"; do

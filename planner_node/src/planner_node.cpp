@@ -143,7 +143,7 @@ void PlannerNode::drainInbox(double now) {
     if (!err.empty()) {
       badInput_.warn("update", "map update refused: " + err);
     } else {
-      spdlog::debug("map update {}x{} at ({}, {})", u.width, u.height, u.x, u.y);
+      spdlog::info("map update {}x{} at ({}, {})", u.width, u.height, u.x, u.y);
     }
   }
   if (in.goal) {

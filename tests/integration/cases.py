@@ -109,8 +109,7 @@ def case_unknown_obstacle():
         start_robot_side(ns, world, sc["start"])
         planner = start_planner(ns)
         check_arrival(run_mission(ns, sc["goal"]), max_ratio=2.0)
-        assert "map update" in planner.output() or "deleted" in planner.output(), \
-            "the planner never heard of the obstacle"
+        assert "map update" in planner.output(), "the planner never heard of the obstacle"
 
 
 def sim_rest_time(sim_log, after_wall):
