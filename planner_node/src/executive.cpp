@@ -1,6 +1,7 @@
 #include "executive.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
 namespace dtrrt::planner {
@@ -144,7 +145,7 @@ void Executive::noteResult(const core::PlanResult& r, double now) {
   status_.elapsed = now - goalTime_;
   status_.goalReached = r.status == core::PlanStatus::Solved;
   status_.bestCost = r.status == core::PlanStatus::Solved ? r.travelTime : -1.0;
-  if (status_.goalReached && status_.planTime < 0.0) status_.planTime = now - goalTime_;
+  if (status_.goalReached && status_.planTime < 0.0) status_.planTime = now - goalTime_ + lastSolveS_;
   if (status_.code == Code::GoalReached) return;
   if (r.status == core::PlanStatus::Solved) {
     status_.code = Code::PathFound;
@@ -161,8 +162,16 @@ void Executive::noteResult(const core::PlanResult& r, double now) {
   }
 }
 
+core::PlanResult Executive::timedSolve(const core::StopPredicate& stop) {
+  // Only for the reported plan time: the cycle's `now` is taken before planning starts.
+  const auto t0 = std::chrono::steady_clock::now();
+  core::PlanResult r = planner_->solve(stop);
+  lastSolveS_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+
 void Executive::planFromRest(double now, const core::StopPredicate& stop) {
-  const core::PlanResult r = planner_->solve(stop);
+  const core::PlanResult r = timedSolve(stop);
   noteResult(r, now);
   const bool good = r.status == core::PlanStatus::Solved;
   const bool goodEnough = r.status == core::PlanStatus::Approximate && status_.elapsed >= exec_.initial_budget_s;
@@ -254,7 +263,7 @@ void Executive::execute(double now, const std::optional<RobotFeedback>& robot,
     brakeNow(now, "an obstacle appeared on the committed trajectory: braking");
     return;
   }
-  noteResult(planner_->solve(stop), now);
+  noteResult(timedSolve(stop), now);
   if (robot && goal_.contains(robot->state.x, robot->state.y)) {
     phase_ = Phase::Arrived;
     status_.code = Code::GoalReached;

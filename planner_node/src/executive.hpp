@@ -98,6 +98,7 @@ class Executive {
   bool committedPartIsFree(double now) const;
   void brakeNow(double now, const std::string& reason);
   void noteResult(const core::PlanResult& r, double now);
+  core::PlanResult timedSolve(const core::StopPredicate& stop);
   core::State stateAt(double t) const;
 
   core::RobotLimits limits_;
@@ -113,7 +114,7 @@ class Executive {
   Phase phase_ = Phase::Idle;
   core::Trajectory plan_;  // absolute times
   double rootTime_ = 0.0;
-  bool published_ = false;
+  double lastSolveS_ = 0.0;
   ExecutiveStatus status_;
 };
 

@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
 
 #include "dtrrt/core/params.hpp"
@@ -12,6 +13,14 @@ namespace dtrrt::planner {
 namespace {
 
 double wallSeconds() { return 1e-9 * static_cast<double>(services::toNs(services::wallNow())); }
+double steadySeconds() { return 1e-9 * static_cast<double>(services::steadyNowNs()); }
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return -1.0;
+  const auto k = static_cast<std::size_t>(q * static_cast<double>(v.size() - 1));
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
+  return v[k];
+}
 
 /// Moves a created endpoint into `out`, or returns why it could not be created.
 template <typename T>
@@ -111,6 +120,7 @@ std::string PlannerNode::connect(const transport::TransportOptions& transport) {
                          }
                          std::lock_guard<std::mutex> lock(inboxMutex_);
                          inbox_.pose = *e;
+                         if (inbox_.firstPoseArrival < 0.0) inbox_.firstPoseArrival = steadySeconds();
                        }),
                    poseSub_, "pose");
   }
@@ -124,6 +134,7 @@ void PlannerNode::drainInbox(double now) {
     std::swap(in, inbox_);
   }
   if (in.feedback) feedback_ = in.feedback;
+  if (in.firstPoseArrival >= 0.0 && pendingPoseArrival_ < 0.0) pendingPoseArrival_ = in.firstPoseArrival;
   if (in.pose) pose_ = in.pose;
   if (in.map) {
     auto grid = gridFromMsg(*in.map);
@@ -163,7 +174,12 @@ void PlannerNode::drainInbox(double now) {
 void PlannerNode::publish(double now, const std::optional<core::Trajectory>& traj) {
   if (traj) {
     const auto msg = trajectoryToMsg(*traj, ++trajectoryId_, planId_, params_.frame_id);
-    if (auto st = trajPub_->publish(msg); !st) spdlog::error("trajectory not sent: {}", st.message());
+    if (auto st = trajPub_->publish(msg); !st) {
+      spdlog::error("trajectory not sent: {}", st.message());
+    } else if (pendingPoseArrival_ >= 0.0) {
+      poseToTrajectoryMs_.push_back(1e3 * (steadySeconds() - pendingPoseArrival_));
+      pendingPoseArrival_ = -1.0;
+    }
     if (auto st = pathPub_->publish(pathToMsg(*traj, params_.frame_id)); !st) {
       badInput_.warn("path", "path not sent: " + st.message());
     }
@@ -208,6 +224,9 @@ int PlannerNode::run() {
     if (Clock::now() > next + 5 * period) next = Clock::now();
     if (!services::sleepUntil(next)) break;
   }
+  spdlog::info("planner summary {{\"pose_to_trajectory_p50_ms\": {:.2f}, \"pose_to_trajectory_p99_ms\": {:.2f}, "
+               "\"samples\": {}}}",
+               percentile(poseToTrajectoryMs_, 0.5), percentile(poseToTrajectoryMs_, 0.99), poseToTrajectoryMs_.size());
   spdlog::info("planner stopping");
   return 0;
 }

@@ -28,6 +28,7 @@ class PlannerNode {
     std::optional<msgs::geometry_msgs::PoseStamped> goal;
     std::optional<RobotFeedback> feedback;
     std::optional<PoseEstimate> pose;
+    double firstPoseArrival = -1.0;  // steady seconds of the first pose since the last drain
   };
 
   PlannerNode(PlannerNodeParams params, core::RobotLimits limits, core::PlannerParams plannerParams);
@@ -44,6 +45,8 @@ class PlannerNode {
   std::uint64_t planId_ = 0;
   msgs::builtin_interfaces::Time goalStamp_;
   std::uint64_t trajectoryId_ = 0;
+  double pendingPoseArrival_ = -1.0;
+  std::vector<double> poseToTrajectoryMs_;  // latency from a pose's arrival to the next trajectory sent
   services::ThrottledLog badInput_;
 
   std::unique_ptr<transport::Participant> participant_;

@@ -118,8 +118,8 @@ def sim_rest_time(sim_log, after_wall):
     for line in sim_log.splitlines():
         if "mode: stopped" not in line:
             continue
-        stamp = line[1:24]  # [YYYY-mm-dd HH:MM:SS.mmm]
-        t = datetime.datetime.strptime(stamp, "%Y-%m-%d %H:%M:%S.%f").timestamp()
+        clock = datetime.datetime.strptime(line[1:13], "%H:%M:%S.%f").time()  # [HH:MM:SS.mmm], local time
+        t = datetime.datetime.combine(datetime.date.today(), clock).timestamp()
         if t >= after_wall:
             return t
     return None
@@ -141,6 +141,7 @@ def case_kill_planner():
         time.sleep(deadline_s + braking_s + 1.5)
         rest = sim_rest_time(sim.output(), killed_at)
         assert rest is not None, "the robot did not come to rest after the planner died"
+        print(f"the robot was at rest {rest - killed_at:.2f} s after the planner was killed")
         assert rest - killed_at <= deadline_s + braking_s + 0.5, f"at rest only {rest - killed_at:.2f} s after the kill"
         assert "COLLISION" not in sim.output()
         start_planner(ns, name="planner-restarted")
