@@ -306,6 +306,16 @@ TEST(DtRrt, ReplanningLoopReachesTheGoal) {
   EXPECT_TRUE(arrived);
 }
 
+TEST(DtRrt, GoalAtTheRobotIsSolvedWithoutMotion) {
+  Fixture f;
+  auto p = f.make(2);
+  ASSERT_EQ(p->setGoal({1.1, 1.0, 0.3}), PlanStatus::Solved);
+  const TargetUpdate u = p->updateTargetTrajectory(f.request.start);
+  EXPECT_EQ(u.status, PlanStatus::Solved);
+  EXPECT_TRUE(u.reachesGoal);
+  EXPECT_EQ(u.trajectory.points.size(), 1U);
+}
+
 TEST(DtRrt, TranslateTreeMovesEverythingRigidly) {
   Fixture f;
   auto p = f.make(4);

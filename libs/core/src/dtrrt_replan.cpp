@@ -188,7 +188,9 @@ TargetUpdate DtRrtPlanner::updateTargetTrajectory(const State& current) {
   const int target = findTrajectory();
   out.deletedNodes = before - aliveX_;
   if (target < 0 || target == root_) {
-    out.status = PlanStatus::NoSolution;
+    // Nothing to branch: either the robot is already inside the goal, or no node gets closer than the root.
+    out.reachesGoal = root_ >= 0 && xnodes_[root_].arrival < kInf;
+    out.status = out.reachesGoal ? PlanStatus::Solved : PlanStatus::NoSolution;
     out.trajectory = getTrajectory(root_, root_, 0.0);
     return out;
   }
