@@ -16,6 +16,7 @@ add_library(dtrrt_core
   src/workspace_index.cpp
   src/planner_common.cpp
   src/dtrrt.cpp
+  src/dtrrt_sampling.cpp
   src/dtrrt_tree.cpp
   src/dtrrt_replan.cpp
   src/rrt.cpp
