@@ -214,9 +214,21 @@ int MissionNode::finish(double now, const std::string& outcome, int code) {
 int MissionNode::run() {
   using Clock = std::chrono::steady_clock;
   startTime_ = wallSeconds();
-  const auto goalMsg = goalToMsg(params_.goal_x, params_.goal_y, params_.goal_theta, params_.frame_id);
+  // The goal goes out once the robot is heard, so that the start pose, the lower bound and the travel time
+  // are measured from where the robot really starts.
+  spdlog::info("mission ready: goal ({:.2f}, {:.2f}) radius {:.2f}; waiting for odometry", goal_.x, goal_.y,
+               goal_.radius);
+  auto goalMsg = goalToMsg(params_.goal_x, params_.goal_y, params_.goal_theta, params_.frame_id);
+  for (auto waitUntil = Clock::now() + std::chrono::seconds(15); !services::stopRequested();) {
+    absorb(wallSeconds());
+    if (latest_.odom || Clock::now() > waitUntil) break;
+    services::sleepUntil(Clock::now() + std::chrono::milliseconds(20));
+  }
+  if (!latest_.odom) spdlog::warn("no odometry after 15 s: sending the goal anyway");
+  goalMsg.header.stamp = services::wallNow();
+  startTime_ = wallSeconds();
   if (auto st = goalPub_->publish(goalMsg); !st) spdlog::error("goal not sent: {}", st.message());
-  spdlog::info("mission ready: goal ({:.2f}, {:.2f}) radius {:.2f}", goal_.x, goal_.y, goal_.radius);
+  spdlog::info("goal sent");
   double nextProgress = startTime_ + params_.progress_period_s;
   double nextGoal = params_.goal_repeat_s > 0 ? startTime_ + params_.goal_repeat_s : 1e300;
   auto next = Clock::now();
