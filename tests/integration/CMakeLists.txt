@@ -8,6 +8,6 @@ foreach(case ${cases})
     LABELS integration
     TIMEOUT 300
     ENVIRONMENT "DTRRT_BIN_DIR=${CMAKE_BINARY_DIR}/bin;DTRRT_SHARED_DIR=${DTRRT_SHARED_DIR};PYTHONDONTWRITEBYTECODE=1"
-    # One node set at a time: two at once on two cores would starve the 100 Hz loop and blur the figures.
-    RESOURCE_LOCK node_set_cpu)
+    # Alone: a node set and another test at once on two cores would starve the 100 Hz loop.
+    RUN_SERIAL TRUE)
 endforeach()
