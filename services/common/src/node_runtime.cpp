@@ -73,7 +73,9 @@ void wakeSleepers() {
 
 bool setupLogging(const std::string& node_name, const std::string& level) {
   // Called again once the configured level is known; the logger is made only once.
-  if (!spdlog::get(node_name)) spdlog::set_default_logger(spdlog::stdout_logger_mt(node_name));
+  if (!spdlog::get(node_name)) {
+    spdlog::set_default_logger(spdlog::stdout_logger_mt(node_name));
+  }
   spdlog::set_pattern("[%H:%M:%S.%e] [%n] [%l] %v");
   spdlog::flush_on(spdlog::level::trace);
   const auto parsed = spdlog::level::from_str(level);
@@ -97,7 +99,9 @@ std::int64_t toNs(const msgs::builtin_interfaces::Time& t) {
 }
 
 msgs::builtin_interfaces::Time fromNs(std::int64_t ns) {
-  if (ns < 0) return {};
+  if (ns < 0) {
+    return {};
+  }
   msgs::builtin_interfaces::Time t;
   t.sec = static_cast<std::int32_t>(ns / 1'000'000'000LL);
   t.nanosec = static_cast<std::uint32_t>(ns % 1'000'000'000LL);
@@ -112,7 +116,9 @@ msgs::builtin_interfaces::Time wallNow() {
 
 double yawOf(const msgs::geometry_msgs::Quaternion& q) {
   const double norm2 = q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w;
-  if (!std::isfinite(norm2) || norm2 < 1e-12) return std::numeric_limits<double>::quiet_NaN();
+  if (!std::isfinite(norm2) || norm2 < 1e-12) {
+    return std::numeric_limits<double>::quiet_NaN();
+  }
   // This form needs no normalisation: both arguments scale with the squared norm.
   return std::atan2(2.0 * (q.w * q.z + q.x * q.y), q.w * q.w + q.x * q.x - q.y * q.y - q.z * q.z);
 }

@@ -9,11 +9,15 @@ namespace {
 // Walks a dotted path through const nodes (operator[] on a const node never inserts, and no Node is
 // assigned to, because yaml-cpp's assignment writes into the tree instead of rebinding).
 YAML::Node lookupFrom(const YAML::Node& node, const std::string& key, std::size_t start) {
-  if (!node.IsMap()) return YAML::Node();
+  if (!node.IsMap()) {
+    return YAML::Node();
+  }
   const std::size_t dot = key.find('.', start);
   const std::string part = key.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
   const YAML::Node child = node[part];
-  if (!child.IsDefined() || dot == std::string::npos) return child;
+  if (!child.IsDefined() || dot == std::string::npos) {
+    return child;
+  }
   return lookupFrom(child, key, dot + 1);
 }
 
@@ -44,32 +48,46 @@ void ParamBinder::collectLeaves(const YAML::Node& node, const std::string& prefi
 }
 
 std::string ParamBinder::applyYaml(const std::string& path) {
-  if (path.empty()) return {};
+  if (path.empty()) {
+    return {};
+  }
   YAML::Node root;
   try {
     root = YAML::LoadFile(path);
   } catch (const YAML::Exception& e) {
     return "cannot read config " + path + ": " + e.what();
   }
-  if (root.IsNull()) return {};  // an empty file keeps the defaults
-  if (!root.IsMap()) return "config " + path + " is not a YAML mapping";
+  if (root.IsNull()) {
+    return {};  // an empty file keeps the defaults
+  }
+  if (!root.IsMap()) {
+    return "config " + path + " is not a YAML mapping";
+  }
   std::vector<std::string> leaves;
   collectLeaves(root, "", leaves);
   for (const auto& leaf : leaves) {
-    if (keys_.count(leaf) == 0) return "config " + path + ": unknown key '" + leaf + "'";
+    if (keys_.count(leaf) == 0) {
+      return "config " + path + ": unknown key '" + leaf + "'";
+    }
   }
   for (const auto& b : bindings_) {
     const YAML::Node node = lookup(root, b.key);
-    if (!node.IsDefined() || node.IsNull()) continue;
+    if (!node.IsDefined() || node.IsNull()) {
+      continue;
+    }
     std::string error;
     b.from_yaml(node, error);
-    if (!error.empty()) return "config " + path + ": " + error;
+    if (!error.empty()) {
+      return "config " + path + ": " + error;
+    }
   }
   return {};
 }
 
 void ParamBinder::applyFlags() {
-  for (const auto& b : bindings_) b.from_flag();
+  for (const auto& b : bindings_) {
+    b.from_flag();
+  }
 }
 
 }  // namespace dtrrt::services

@@ -32,15 +32,21 @@ LiveLocalization::LiveLocalization(LocalizationParams params,
 std::string LiveLocalization::start() {
   if (!params_.record_file.empty()) {
     recorder_ = std::make_unique<PoseLogWriter>(params_.record_file, describe(params_.noise));
-    if (!recorder_->ok()) return "cannot record: " + recorder_->error();
+    if (!recorder_->ok()) {
+      return "cannot record: " + recorder_->error();
+    }
   }
   auto pub = participant_->createPublisher<msgs::geometry_msgs::PoseWithCovarianceStamped>(
       params_.pose_topic, transport::QosProfile::kSensor);
-  if (!pub) return "cannot create pose publisher: " + pub.message();
+  if (!pub) {
+    return "cannot create pose publisher: " + pub.message();
+  }
   pose_pub_ = std::move(pub.value());
   auto sub = participant_->createSubscriber<msgs::nav_msgs::Odometry>(
       params_.truth_topic, transport::QosProfile::kSensor, [this](const auto& msg) { onTruth(msg); });
-  if (!sub) return "cannot create ground-truth subscriber: " + sub.message();
+  if (!sub) {
+    return "cannot create ground-truth subscriber: " + sub.message();
+  }
   truth_sub_ = std::move(sub.value());
   spdlog::info("ready: live, {} -> {} ({}){}", truth_sub_->topic(), pose_pub_->topic(),
                describe(params_.noise), recorder_ ? ", recording to " + params_.record_file : "");
@@ -80,13 +86,17 @@ void LiveLocalization::run() {
       std::lock_guard<std::mutex> lock(mutex_);
       due = estimator_.nextDue();
     }
-    if (!services::sleepUntil(steadyAt(due.value_or(services::steadyNowNs() + kIdleNs)))) break;
+    if (!services::sleepUntil(steadyAt(due.value_or(services::steadyNowNs() + kIdleNs)))) {
+      break;
+    }
     std::vector<PoseSample> ready;
     {
       std::lock_guard<std::mutex> lock(mutex_);
       ready = estimator_.popDue(services::steadyNowNs());
     }
-    for (const auto& sample : ready) publish(sample);
+    for (const auto& sample : ready) {
+      publish(sample);
+    }
     if (std::chrono::steady_clock::now() >= next_stats) {
       next_stats += std::chrono::seconds(10);
       spdlog::info("poses published {}{}", published_,

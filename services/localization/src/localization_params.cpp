@@ -30,12 +30,22 @@ void bindParams(services::ParamBinder& b, LocalizationParams& p) {
 std::string validate(const LocalizationParams& p) {
   std::ostringstream os;
   os << validate(p.noise);
-  if (!p.record_file.empty() && !p.replay_file.empty()) os << "--record and --replay exclude each other; ";
-  if (const auto why = validateRate(p.replay_rate); !why.empty()) os << why << "; ";
-  if (p.replay_min_subscribers < 0) os << "replay_min_subscribers must be >= 0; ";
+  if (!p.record_file.empty() && !p.replay_file.empty()) {
+    os << "--record and --replay exclude each other; ";
+  }
+  if (const auto why = validateRate(p.replay_rate); !why.empty()) {
+    os << why << "; ";
+  }
+  if (p.replay_min_subscribers < 0) {
+    os << "replay_min_subscribers must be >= 0; ";
+  }
   auto seconds_ok = [](double s) { return std::isfinite(s) && s >= 0.0 && s <= 3600.0; };
-  if (!seconds_ok(p.replay_wait_s)) os << "replay_wait_s must be in [0, 3600]; ";
-  if (!seconds_ok(p.replay_settle_s)) os << "replay_settle_s must be in [0, 3600]; ";
+  if (!seconds_ok(p.replay_wait_s)) {
+    os << "replay_wait_s must be in [0, 3600]; ";
+  }
+  if (!seconds_ok(p.replay_settle_s)) {
+    os << "replay_settle_s must be in [0, 3600]; ";
+  }
   return os.str();
 }
 

@@ -47,7 +47,9 @@ int run(int argc, char** argv) {
   }
   spdlog::info("dds {}, domain {}, namespace '{}'", transport::toString(transport_options.vendor),
                transport_options.domain, transport_options.ns);
-  if (!params.replay_file.empty()) return localization::runReplay(params, *participant.value());
+  if (!params.replay_file.empty()) {
+    return localization::runReplay(params, *participant.value());
+  }
   localization::LiveLocalization node(params, std::move(participant.value()));
   if (const auto error = node.start(); !error.empty()) {
     spdlog::error("{}", error);

@@ -15,28 +15,46 @@ bool nonNegativeFinite(double v) {
 
 std::string validate(const NoiseParams& p) {
   std::ostringstream os;
-  if (!nonNegativeFinite(p.sigma_xy)) os << "sigma_xy must be >= 0 and finite; ";
-  if (!nonNegativeFinite(p.sigma_theta)) os << "sigma_theta must be >= 0 and finite; ";
-  if (!nonNegativeFinite(p.latency_s) || p.latency_s > 10.0) os << "latency_s must be in [0, 10]; ";
-  if (!nonNegativeFinite(p.rate_hz) || p.rate_hz > 10000.0) os << "rate_hz must be in [0, 10000]; ";
-  if (p.frame_id.empty() || p.frame_id.size() > 256) os << "frame_id must have 1..256 characters; ";
+  if (!nonNegativeFinite(p.sigma_xy)) {
+    os << "sigma_xy must be >= 0 and finite; ";
+  }
+  if (!nonNegativeFinite(p.sigma_theta)) {
+    os << "sigma_theta must be >= 0 and finite; ";
+  }
+  if (!nonNegativeFinite(p.latency_s) || p.latency_s > 10.0) {
+    os << "latency_s must be in [0, 10]; ";
+  }
+  if (!nonNegativeFinite(p.rate_hz) || p.rate_hz > 10000.0) {
+    os << "rate_hz must be in [0, 10000]; ";
+  }
+  if (p.frame_id.empty() || p.frame_id.size() > 256) {
+    os << "frame_id must have 1..256 characters; ";
+  }
   return os.str();
 }
 
 double wrapAngle(double angle) {
   const double two_pi = 2.0 * std::numbers::pi;
   double a = std::fmod(angle + std::numbers::pi, two_pi);
-  if (a < 0.0) a += two_pi;
+  if (a < 0.0) {
+    a += two_pi;
+  }
   return a - std::numbers::pi;
 }
 
 PoseEstimator::PoseEstimator(NoiseParams params) : params_(std::move(params)), rng_(params_.seed) {
-  if (params_.rate_hz > 0.0) period_ns_ = static_cast<std::int64_t>(std::llround(1e9 / params_.rate_hz));
+  if (params_.rate_hz > 0.0) {
+    period_ns_ = static_cast<std::int64_t>(std::llround(1e9 / params_.rate_hz));
+  }
 }
 
 bool PoseEstimator::keepForRate(std::int64_t now_ns) {
-  if (period_ns_ == 0) return true;
-  if (next_keep_ns_ && now_ns < *next_keep_ns_) return false;
+  if (period_ns_ == 0) {
+    return true;
+  }
+  if (next_keep_ns_ && now_ns < *next_keep_ns_) {
+    return false;
+  }
   // Advance by whole periods so the mean rate is exact under arrival jitter, but do not let a long gap in the
   // input build a backlog that would then be emitted as a burst.
   if (!next_keep_ns_ || now_ns - *next_keep_ns_ >= period_ns_) {
@@ -51,7 +69,9 @@ PoseEstimator::Verdict PoseEstimator::addTruth(const TruthSample& truth, std::in
   if (!std::isfinite(truth.x) || !std::isfinite(truth.y) || !std::isfinite(truth.theta)) {
     return Verdict::kNotFinite;
   }
-  if (!keepForRate(now_ns)) return Verdict::kDecimated;
+  if (!keepForRate(now_ns)) {
+    return Verdict::kDecimated;
+  }
   PoseSample s;
   s.stamp_ns = truth.stamp_ns;
   s.x = truth.x + params_.sigma_xy * unit_(rng_);
@@ -80,7 +100,9 @@ std::vector<PoseSample> PoseEstimator::popDue(std::int64_t now_ns) {
 }
 
 std::optional<std::int64_t> PoseEstimator::nextDue() const {
-  if (queue_.empty()) return std::nullopt;
+  if (queue_.empty()) {
+    return std::nullopt;
+  }
   return queue_.front().due_ns;
 }
 

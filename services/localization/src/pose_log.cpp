@@ -46,7 +46,9 @@ pb::PoseSample toProto(const PoseSample& s) {
   m.set_x(s.x);
   m.set_y(s.y);
   m.set_theta(s.theta);
-  for (const double c : s.covariance) m.add_covariance(c);
+  for (const double c : s.covariance) {
+    m.add_covariance(c);
+  }
   m.set_frame_id(s.frame_id);
   return m;
 }
@@ -54,9 +56,15 @@ pb::PoseSample toProto(const PoseSample& s) {
 // Returns an empty string when the record is a valid sample, else what is wrong with it. Proto3 parsing is
 // lenient (garbage often parses as unknown fields), so the content is checked too.
 std::string checkRecord(const pb::PoseSample& m) {
-  if (!m.GetReflection()->GetUnknownFields(m).empty()) return "unknown fields";
-  if (m.covariance_size() != 0 && m.covariance_size() != 36) return "covariance does not have 36 entries";
-  if (m.frame_id().size() > kMaxFrameIdLength) return "frame_id too long";
+  if (!m.GetReflection()->GetUnknownFields(m).empty()) {
+    return "unknown fields";
+  }
+  if (m.covariance_size() != 0 && m.covariance_size() != 36) {
+    return "covariance does not have 36 entries";
+  }
+  if (m.frame_id().size() > kMaxFrameIdLength) {
+    return "frame_id too long";
+  }
   return {};
 }
 
@@ -67,7 +75,9 @@ PoseSample fromProto(const pb::PoseSample& m) {
   s.x = m.x();
   s.y = m.y();
   s.theta = m.theta();
-  for (int i = 0; i < m.covariance_size(); ++i) s.covariance[static_cast<std::size_t>(i)] = m.covariance(i);
+  for (int i = 0; i < m.covariance_size(); ++i) {
+    s.covariance[static_cast<std::size_t>(i)] = m.covariance(i);
+  }
   s.frame_id = m.frame_id();
   return s;
 }
@@ -77,7 +87,9 @@ LogStatus diagnose(const std::string& bytes, std::size_t offset) {
   google::protobuf::io::CodedInputStream in(reinterpret_cast<const std::uint8_t*>(bytes.data()) + offset,
                                             static_cast<int>(bytes.size() - offset));
   std::uint32_t size = 0;
-  if (!in.ReadVarint32(&size)) return LogStatus::kTruncated;  // the size prefix itself is cut off
+  if (!in.ReadVarint32(&size)) {
+    return LogStatus::kTruncated;  // the size prefix itself is cut off
+  }
   const auto body_start = offset + static_cast<std::size_t>(in.CurrentPosition());
   return body_start + size > bytes.size() ? LogStatus::kTruncated : LogStatus::kCorrupt;
 }
@@ -109,9 +121,13 @@ void readHeader(google::protobuf::io::ArrayInputStream& in, LogReadResult& resul
 }  // namespace
 
 bool isFinite(const PoseSample& s) {
-  if (!std::isfinite(s.x) || !std::isfinite(s.y) || !std::isfinite(s.theta)) return false;
+  if (!std::isfinite(s.x) || !std::isfinite(s.y) || !std::isfinite(s.theta)) {
+    return false;
+  }
   for (const double c : s.covariance) {
-    if (!std::isfinite(c)) return false;
+    if (!std::isfinite(c)) {
+      return false;
+    }
   }
   return true;
 }
@@ -128,13 +144,17 @@ LogReadResult readPoseLog(const std::string& path) {
   const std::string bytes((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
   google::protobuf::io::ArrayInputStream in(bytes.data(), static_cast<int>(bytes.size()));
   readHeader(in, result);
-  if (result.status != LogStatus::kOk) return result;
+  if (result.status != LogStatus::kOk) {
+    return result;
+  }
   for (std::size_t record = 1;; ++record) {
     const auto offset = static_cast<std::size_t>(in.ByteCount());
     pb::PoseSample m;
     bool clean_eof = false;
     if (!google::protobuf::util::ParseDelimitedFromZeroCopyStream(&m, &in, &clean_eof)) {
-      if (clean_eof) return result;
+      if (clean_eof) {
+        return result;
+      }
       result.status = diagnose(bytes, offset);
       result.error = recordError(
           record, offset,
@@ -143,7 +163,9 @@ LogReadResult readPoseLog(const std::string& path) {
     }
     std::string what = checkRecord(m);
     PoseSample sample = fromProto(m);
-    if (what.empty() && !isFinite(sample)) what = "non-finite pose or covariance";
+    if (what.empty() && !isFinite(sample)) {
+      what = "non-finite pose or covariance";
+    }
     if (what.empty() && !result.samples.empty() &&
         sample.receive_time_ns < result.samples.back().receive_time_ns) {
       what = "receive time goes backwards";
@@ -180,7 +202,9 @@ PoseLogWriter::PoseLogWriter(const std::string& path, const std::string& source)
 PoseLogWriter::~PoseLogWriter() = default;
 
 bool PoseLogWriter::write(const PoseSample& sample) {
-  if (status_ != LogStatus::kOk) return false;
+  if (status_ != LogStatus::kOk) {
+    return false;
+  }
   if (!google::protobuf::util::SerializeDelimitedToOstream(toProto(sample), &out_) || !out_.flush()) {
     status_ = LogStatus::kWriteFailed;
     error_ = "write of sample " + std::to_string(written_ + 1) + " failed";

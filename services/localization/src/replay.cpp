@@ -23,7 +23,9 @@ void waitForSubscribers(const LocalizationParams& params,
                         const transport::Publisher<msgs::geometry_msgs::PoseWithCovarianceStamped>& pub) {
   const auto give_up = Clock::now() + seconds(params.replay_wait_s);
   while (pub.matchedCount() < params.replay_min_subscribers && Clock::now() < give_up) {
-    if (!services::sleepUntil(Clock::now() + std::chrono::milliseconds(20))) return;
+    if (!services::sleepUntil(Clock::now() + std::chrono::milliseconds(20))) {
+      return;
+    }
   }
   if (pub.matchedCount() < params.replay_min_subscribers) {
     spdlog::warn("only {} of {} pose subscribers after {} s; replaying anyway", pub.matchedCount(),
@@ -58,11 +60,14 @@ int runReplay(const LocalizationParams& params, transport::Participant& particip
 
   const auto start = Clock::now();
   std::int64_t shift = 0;
-  if (params.replay_restamp && !log.samples.empty())
+  if (params.replay_restamp && !log.samples.empty()) {
     shift = services::toNs(services::wallNow()) - log.samples[0].stamp_ns;
+  }
   std::size_t sent = 0;
   for (std::size_t i = 0; i < log.samples.size(); ++i) {
-    if (!services::sleepUntil(start + std::chrono::nanoseconds(offsets[i]))) break;
+    if (!services::sleepUntil(start + std::chrono::nanoseconds(offsets[i]))) {
+      break;
+    }
     if (const auto status = pub.value()->publish(toPoseMessage(log.samples[i], shift)); !status) {
       spdlog::warn("publishing replayed sample {} failed: {}", i, status.message());
       continue;

@@ -7,7 +7,9 @@
 namespace dtrrt::localization {
 
 std::string validateRate(double rate) {
-  if (std::isfinite(rate) && rate > 0.0 && rate <= kMaxReplayRate) return {};
+  if (std::isfinite(rate) && rate > 0.0 && rate <= kMaxReplayRate) {
+    return {};
+  }
   std::ostringstream os;
   os << "replay rate " << rate << " must be > 0 and <= " << kMaxReplayRate;
   return os.str();

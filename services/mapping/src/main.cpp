@@ -34,8 +34,9 @@ int run(int argc, char** argv) {
     return 2;
   }
   binder.applyFlags();
-  if (!services::setupLogging("mapping", params.log_level))
+  if (!services::setupLogging("mapping", params.log_level)) {
     spdlog::warn("unknown log_level '{}'", params.log_level);
+  }
   if (const auto error = mapping::validate(params); !error.empty()) {
     spdlog::error("bad parameters: {}", error);
     return 2;

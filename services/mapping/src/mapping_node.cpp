@@ -25,7 +25,9 @@ MappingNode::MappingNode(MappingParams params, ObstacleLayer layer,
 std::string MappingNode::createEndpoints() {
   auto map_pub = participant_->createPublisher<msgs::nav_msgs::OccupancyGrid>(params_.map_topic,
                                                                               transport::QosProfile::kMap);
-  if (!map_pub) return "cannot create map publisher: " + map_pub.message();
+  if (!map_pub) {
+    return "cannot create map publisher: " + map_pub.message();
+  }
   map_pub_ = std::move(map_pub.value());
   // Updates are reliable and transient-local with some history, so that a subscriber that (re)starts after
   // obstacles were found replays them over the static map instead of missing them for good.
@@ -33,24 +35,32 @@ std::string MappingNode::createEndpoints() {
   update_qos.depth = params_.update_history;
   auto updates_pub =
       participant_->createPublisher<msgs::map_msgs::OccupancyGridUpdate>(params_.updates_topic, update_qos);
-  if (!updates_pub) return "cannot create map_updates publisher: " + updates_pub.message();
+  if (!updates_pub) {
+    return "cannot create map_updates publisher: " + updates_pub.message();
+  }
   updates_pub_ = std::move(updates_pub.value());
 
   auto scan_sub = participant_->createSubscriber<msgs::sensor_msgs::LaserScan>(
       params_.scan_topic, transport::QosProfile::kSensor, [this](const auto& msg) { onScan(msg); });
-  if (!scan_sub) return "cannot create scan subscriber: " + scan_sub.message();
+  if (!scan_sub) {
+    return "cannot create scan subscriber: " + scan_sub.message();
+  }
   scan_sub_ = std::move(scan_sub.value());
   if (params_.pose_source == "odom") {
     auto sub = participant_->createSubscriber<msgs::nav_msgs::Odometry>(
         params_.odom_topic, transport::QosProfile::kSensor,
         [this](const auto& msg) { onRobotPose(msg.pose.pose); });
-    if (!sub) return "cannot create odom subscriber: " + sub.message();
+    if (!sub) {
+      return "cannot create odom subscriber: " + sub.message();
+    }
     odom_sub_ = std::move(sub.value());
   } else {
     auto sub = participant_->createSubscriber<msgs::geometry_msgs::PoseWithCovarianceStamped>(
         params_.pose_topic, transport::QosProfile::kSensor,
         [this](const auto& msg) { onRobotPose(msg.pose.pose); });
-    if (!sub) return "cannot create pose subscriber: " + sub.message();
+    if (!sub) {
+      return "cannot create pose subscriber: " + sub.message();
+    }
     pose_sub_ = std::move(sub.value());
   }
   return {};
@@ -58,7 +68,9 @@ std::string MappingNode::createEndpoints() {
 
 std::string MappingNode::start() {
   std::string error = createEndpoints();
-  if (!error.empty()) return error;
+  if (!error.empty()) {
+    return error;
+  }
   publishMap();
   const GridGeometry& g = layer_.geometry();
   spdlog::info("ready: map {}x{} cells at {} m published on {} (pose from {}, scans on {}, updates on {})",
@@ -94,7 +106,9 @@ void MappingNode::onScan(const msgs::sensor_msgs::LaserScan& msg) {
     return;
   }
   ++scans_used_;
-  if (result.cells_changed > 0) map_dirty_ = true;
+  if (result.cells_changed > 0) {
+    map_dirty_ = true;
+  }
 }
 
 void MappingNode::publishMap() {
@@ -104,15 +118,18 @@ void MappingNode::publishMap() {
     msg = toMapMessage(layer_, params_.frame_id, load_time_);
     map_dirty_ = false;
   }
-  if (auto status = map_pub_->publish(msg); !status)
+  if (auto status = map_pub_->publish(msg); !status) {
     spdlog::error("publishing the map failed: {}", status.message());
+  }
 }
 
 void MappingNode::publishChanges() {
   std::vector<GridPatch> patches;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (!layer_.hasChanges()) return;
+    if (!layer_.hasChanges()) {
+      return;
+    }
     patches = layer_.takeChangedRegions(params_.regions);
   }
   for (const auto& patch : patches) {
@@ -140,7 +157,9 @@ void MappingNode::run() {
         std::lock_guard<std::mutex> lock(mutex_);
         dirty = map_dirty_;
       }
-      if (dirty) publishMap();
+      if (dirty) {
+        publishMap();
+      }
     }
     if (now >= next_stats) {
       next_stats = now + std::chrono::seconds(10);
@@ -149,7 +168,9 @@ void MappingNode::run() {
                    updates_sent_);
     }
     // After a long stall (suspended process), do not try to catch up with a burst of batches.
-    if (next_update < now) next_update = now;
+    if (next_update < now) {
+      next_update = now;
+    }
   }
 }
 

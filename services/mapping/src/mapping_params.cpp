@@ -37,27 +37,42 @@ void bindParams(services::ParamBinder& b, MappingParams& p) {
 std::string validate(const MappingParams& p) {
   std::ostringstream os;
   auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
-  if (p.map_yaml.empty()) os << "map is required (--map FILE); ";
-  if (p.pose_source != "odom" && p.pose_source != "pose") os << "pose_source must be 'odom' or 'pose'; ";
-  if (!positive(p.update_period_s)) os << "update_period_s must be > 0; ";
-  if (p.update_history < 1 || p.update_history > 1000) os << "update_history must be in [1, 1000]; ";
-  if (!positive(p.max_pose_age_s)) os << "max_pose_age_s must be > 0; ";
+  if (p.map_yaml.empty()) {
+    os << "map is required (--map FILE); ";
+  }
+  if (p.pose_source != "odom" && p.pose_source != "pose") {
+    os << "pose_source must be 'odom' or 'pose'; ";
+  }
+  if (!positive(p.update_period_s)) {
+    os << "update_period_s must be > 0; ";
+  }
+  if (p.update_history < 1 || p.update_history > 1000) {
+    os << "update_history must be in [1, 1000]; ";
+  }
+  if (!positive(p.max_pose_age_s)) {
+    os << "max_pose_age_s must be > 0; ";
+  }
   if (!std::isfinite(p.map_republish_period_s) || p.map_republish_period_s < 0.0) {
     os << "map_republish_period_s must be >= 0; ";
   }
   if (!std::isfinite(p.sensor_x) || !std::isfinite(p.sensor_y) || !std::isfinite(p.sensor_yaw)) {
     os << "sensor pose must be finite; ";
   }
-  if (p.layer.hits_to_mark < 1 || p.layer.hits_to_mark > 255)
+  if (p.layer.hits_to_mark < 1 || p.layer.hits_to_mark > 255) {
     os << "layer.hits_to_mark must be in [1, 255]; ";
+  }
   if (p.layer.max_evidence < p.layer.hits_to_mark || p.layer.max_evidence > 255) {
     os << "layer.max_evidence must be in [hits_to_mark, 255]; ";
   }
   if (p.layer.static_occupied_min < 1 || p.layer.static_occupied_min > 100) {
     os << "layer.static_occupied_min must be in [1, 100]; ";
   }
-  if (!(p.layer.max_clear_range > 0.0)) os << "layer.max_clear_range must be > 0; ";
-  if (p.layer.max_beams < 1) os << "layer.max_beams must be >= 1; ";
+  if (!(p.layer.max_clear_range > 0.0)) {
+    os << "layer.max_clear_range must be > 0; ";
+  }
+  if (p.layer.max_beams < 1) {
+    os << "layer.max_beams must be >= 1; ";
+  }
   if (p.regions.tile_cells < 1 || p.regions.max_regions < 1 || p.regions.merge_slack_cells < 0) {
     os << "regions: tile_cells and max_regions must be >= 1, merge_slack_cells >= 0; ";
   }

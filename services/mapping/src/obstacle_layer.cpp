@@ -37,8 +37,9 @@ ObstacleLayer::ObstacleLayer(GridGeometry grid, std::vector<std::int8_t> static_
     throw std::invalid_argument("ObstacleLayer: empty grid or bad resolution");
   }
   const auto cells = static_cast<std::size_t>(grid_.width) * static_cast<std::size_t>(grid_.height);
-  if (static_cells_.size() != cells)
+  if (static_cells_.size() != cells) {
     throw std::invalid_argument("ObstacleLayer: static map size != width*height");
+  }
   params_.hits_to_mark = std::clamp(params_.hits_to_mark, 1, 255);
   params_.max_evidence = std::clamp(params_.max_evidence, params_.hits_to_mark, 255);
   static_obstacle_.resize(cells);
@@ -49,7 +50,9 @@ ObstacleLayer::ObstacleLayer(GridGeometry grid, std::vector<std::int8_t> static_
   dynamic_.assign(cells, 0);
   merged_ = static_cells_;
   for (std::size_t i = 0; i < cells; ++i) {
-    if (static_obstacle_[i] != 0) merged_[i] = kOccupied;
+    if (static_obstacle_[i] != 0) {
+      merged_[i] = kOccupied;
+    }
   }
   hit_scan_.assign(cells, 0);
   pass_scan_.assign(cells, 0);
@@ -57,8 +60,12 @@ ObstacleLayer::ObstacleLayer(GridGeometry grid, std::vector<std::int8_t> static_
 }
 
 ScanStatus ObstacleLayer::validate(const Scan& scan, const Pose2D& pose) const {
-  if (scan.ranges.empty()) return ScanStatus::kEmptyScan;
-  if (scan.ranges.size() > static_cast<std::size_t>(params_.max_beams)) return ScanStatus::kTooManyBeams;
+  if (scan.ranges.empty()) {
+    return ScanStatus::kEmptyScan;
+  }
+  if (scan.ranges.size() > static_cast<std::size_t>(params_.max_beams)) {
+    return ScanStatus::kTooManyBeams;
+  }
   if (!std::isfinite(scan.angle_min) || !std::isfinite(scan.angle_max) ||
       !std::isfinite(scan.angle_increment) || scan.angle_increment == 0.0F) {
     return ScanStatus::kBadAngles;
@@ -66,8 +73,9 @@ ScanStatus ObstacleLayer::validate(const Scan& scan, const Pose2D& pose) const {
   // Drivers disagree on whether angle_max is the last beam or one past it, so allow one beam of slack.
   const double expected =
       std::round((static_cast<double>(scan.angle_max) - scan.angle_min) / scan.angle_increment) + 1.0;
-  if (std::abs(expected - static_cast<double>(scan.ranges.size())) > 1.0)
+  if (std::abs(expected - static_cast<double>(scan.ranges.size())) > 1.0) {
     return ScanStatus::kBeamCountMismatch;
+  }
   if (!std::isfinite(scan.range_min) || !std::isfinite(scan.range_max) || scan.range_min < 0.0F ||
       !(scan.range_max > scan.range_min)) {
     return ScanStatus::kBadRangeLimits;
@@ -85,7 +93,9 @@ ScanStatus ObstacleLayer::validate(const Scan& scan, const Pose2D& pose) const {
 ScanResult ObstacleLayer::addScan(const Scan& scan, const Pose2D& sensor_pose) {
   ScanResult result;
   result.status = validate(scan, sensor_pose);
-  if (result.status != ScanStatus::kOk) return result;
+  if (result.status != ScanStatus::kOk) {
+    return result;
+  }
   ++scan_number_;
   scan_hits_.clear();
   scan_passes_.clear();
@@ -129,7 +139,9 @@ void ObstacleLayer::collectBeam(const CellPoint& origin, double angle, double ra
   const CellPoint clear_end{origin.u + c * clear_to, origin.v + s * clear_to};
   traceRay(grid_, origin, clear_end, [&](int cx, int cy) {
     const int index = grid_.index(cx, cy);
-    if (index == hit_index || pass_scan_[index] == scan_number_) return;
+    if (index == hit_index || pass_scan_[index] == scan_number_) {
+      return;
+    }
     pass_scan_[index] = scan_number_;
     scan_passes_.push_back(index);
   });
@@ -139,22 +151,34 @@ void ObstacleLayer::applyEvidence(ScanResult& result) {
   const auto hits_to_mark = static_cast<std::uint8_t>(params_.hits_to_mark);
   const auto max_evidence = static_cast<std::uint8_t>(params_.max_evidence);
   for (const int index : scan_hits_) {
-    if (static_obstacle_[index] != 0) continue;  // already occupied for good
+    if (static_obstacle_[index] != 0) {
+      continue;  // already occupied for good
+    }
     evidence_[index] = std::min<std::uint8_t>(evidence_[index] + 1, max_evidence);
-    if (evidence_[index] >= hits_to_mark && dynamic_[index] == 0) setDynamic(index, true, result);
+    if (evidence_[index] >= hits_to_mark && dynamic_[index] == 0) {
+      setDynamic(index, true, result);
+    }
   }
   for (const int index : scan_passes_) {
     // A hit in the same scan wins: a grazing beam must not cancel the beam that ends in the cell.
-    if (static_obstacle_[index] != 0 || hit_scan_[index] == scan_number_) continue;
-    if (evidence_[index] > 0) --evidence_[index];
-    if (evidence_[index] == 0 && dynamic_[index] != 0) setDynamic(index, false, result);
+    if (static_obstacle_[index] != 0 || hit_scan_[index] == scan_number_) {
+      continue;
+    }
+    if (evidence_[index] > 0) {
+      --evidence_[index];
+    }
+    if (evidence_[index] == 0 && dynamic_[index] != 0) {
+      setDynamic(index, false, result);
+    }
   }
 }
 
 void ObstacleLayer::setDynamic(int index, bool occupied, ScanResult& result) {
   dynamic_[index] = occupied ? 1 : 0;
   const std::int8_t value = (static_obstacle_[index] != 0 || occupied) ? kOccupied : static_cells_[index];
-  if (value == merged_[index]) return;
+  if (value == merged_[index]) {
+    return;
+  }
   merged_[index] = value;
   ++result.cells_changed;
   if (changed_flag_[index] == 0) {
@@ -165,8 +189,12 @@ void ObstacleLayer::setDynamic(int index, bool occupied, ScanResult& result) {
 
 std::vector<GridPatch> ObstacleLayer::takeChangedRegions(const RegionParams& params) {
   std::vector<GridPatch> patches;
-  for (const CellBox& box : groupChangedCells(changed_, grid_.width, params)) patches.push_back(extract(box));
-  for (const int index : changed_) changed_flag_[index] = 0;
+  for (const CellBox& box : groupChangedCells(changed_, grid_.width, params)) {
+    patches.push_back(extract(box));
+  }
+  for (const int index : changed_) {
+    changed_flag_[index] = 0;
+  }
   changed_.clear();
   return patches;
 }

@@ -53,15 +53,23 @@ void traceRay(const GridGeometry& grid, CellPoint from, CellPoint to,
   // A bound on the number of cells crossed guards against any floating-point surprise looping forever.
   const long max_steps = std::abs(end_x - ax.cell) + std::abs(end_y - ay.cell) + 2;
   for (long i = 0; i < max_steps; ++i) {
-    if (!grid.contains(ax.cell, ay.cell)) return;
+    if (!grid.contains(ax.cell, ay.cell)) {
+      return;
+    }
     visit(ax.cell, ay.cell);
-    if (ax.cell == end_x && ay.cell == end_y) return;
+    if (ax.cell == end_x && ay.cell == end_y) {
+      return;
+    }
     if (ax.t_max < ay.t_max) {
-      if (ax.t_max > 1.0) return;
+      if (ax.t_max > 1.0) {
+        return;
+      }
       ax.cell += ax.step;
       ax.t_max += ax.t_delta;
     } else {
-      if (ay.t_max > 1.0) return;
+      if (ay.t_max > 1.0) {
+        return;
+      }
       ay.cell += ay.step;
       ay.t_max += ay.t_delta;
     }

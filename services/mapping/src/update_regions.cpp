@@ -18,7 +18,9 @@ CellBox unionBox(const CellBox& a, const CellBox& b) {
 namespace {
 
 CellBox expand(const CellBox& box, int cx, int cy) {
-  if (box.width == 0) return {cx, cy, 1, 1};
+  if (box.width == 0) {
+    return {cx, cy, 1, 1};
+  }
   return unionBox(box, {cx, cy, 1, 1});
 }
 
@@ -32,7 +34,9 @@ std::vector<CellBox> tileBoxes(std::span<const int> cells, int grid_width, int t
   }
   std::vector<CellBox> boxes;
   boxes.reserve(tiles.size());
-  for (const auto& [key, box] : tiles) boxes.push_back(box);
+  for (const auto& [key, box] : tiles) {
+    boxes.push_back(box);
+  }
   return boxes;
 }
 
@@ -62,7 +66,9 @@ bool cheapestPair(const std::vector<CellBox>& boxes, std::size_t& best_i, std::s
 
 std::vector<CellBox> groupChangedCells(std::span<const int> cells, int grid_width,
                                        const RegionParams& params) {
-  if (cells.empty() || grid_width <= 0) return {};
+  if (cells.empty() || grid_width <= 0) {
+    return {};
+  }
   const int tile = std::max(1, params.tile_cells);
   const std::size_t max_regions = static_cast<std::size_t>(std::max(1, params.max_regions));
   std::vector<CellBox> boxes = tileBoxes(cells, grid_width, tile);
@@ -72,7 +78,9 @@ std::vector<CellBox> groupChangedCells(std::span<const int> cells, int grid_widt
   std::size_t j = 0;
   long cost = 0;
   while (cheapestPair(boxes, i, j, cost)) {
-    if (cost > params.merge_slack_cells && boxes.size() <= max_regions) break;
+    if (cost > params.merge_slack_cells && boxes.size() <= max_regions) {
+      break;
+    }
     boxes[i] = unionBox(boxes[i], boxes[j]);
     boxes.erase(boxes.begin() + static_cast<long>(j));
   }

@@ -37,7 +37,9 @@ class ParamBinder {
                            }
                          },
                          [&field, staged, opt] {
-                           if (opt->count() > 0) field = *staged;
+                           if (opt->count() > 0) {
+                             field = *staged;
+                           }
                          }});
   }
 

@@ -58,7 +58,7 @@ class PoseEstimator {
   std::int64_t period_ns_ = 0;
   std::optional<std::int64_t> next_keep_ns_;
   struct Pending {
-    std::int64_t due_ns;
+    std::int64_t due_ns = 0;
     PoseSample sample;
   };
   std::deque<Pending> queue_;
