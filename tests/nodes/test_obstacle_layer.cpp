@@ -82,6 +82,15 @@ TEST(ObstacleLayer, ScanThroughStaticWallNeverClearsIt) {
   }
 }
 
+TEST(ObstacleLayer, ReturnsFromAWallFaceDoNotMarkTheCellInFrontOfIt) {
+  ObstacleLayer layer = room();
+  // The wall's face is at x = 12; ranges a hair short of it (rounding in a simulator's ray cast) still belong
+  // to the wall, not to the free cell (11, 3).
+  for (int i = 0; i < 10; ++i) layer.addScan(beamAlongX(10.5F - 1e-5F), kRobot);
+  EXPECT_EQ(layer.value(11, 3), kFree);
+  EXPECT_FALSE(layer.hasChanges());
+}
+
 TEST(ObstacleLayer, MarkedObstacleClearsWhenRaysPassThroughIt) {
   ObstacleLayer layer = room();
   for (int i = 0; i < 3; ++i) layer.addScan(beamAlongX(6.0F), kRobot);

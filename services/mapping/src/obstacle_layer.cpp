@@ -124,7 +124,11 @@ void ObstacleLayer::collectBeam(const CellPoint& origin, double angle, double ra
   const double s = std::sin(angle - grid_.origin_theta) / grid_.resolution;
   int hit_index = -1;
   if (hit) {
-    const CellPoint end{origin.u + c * range, origin.v + s * range};
+    // A beam ends on the surface it hit. Nudged a hundredth of a cell into that surface, a return from a wall
+    // lands in the wall's cell rather than in the free cell in front of it (which rounding would often pick,
+    // marking a phantom layer along every wall).
+    const double into_surface = range + 0.01 * grid_.resolution;
+    const CellPoint end{origin.u + c * into_surface, origin.v + s * into_surface};
     const int cx = static_cast<int>(std::floor(end.u));
     const int cy = static_cast<int>(std::floor(end.v));
     if (grid_.contains(cx, cy)) {
