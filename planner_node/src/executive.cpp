@@ -257,13 +257,16 @@ void Executive::branch(double now, const std::optional<PoseEstimate>& pose) {
   }
 }
 
+void Executive::improve(double now, const core::StopPredicate& stop) {
+  if (phase_ == Phase::Executing) noteResult(timedSolve(stop), now);
+}
+
 void Executive::execute(double now, const std::optional<RobotFeedback>& robot,
-                        const std::optional<PoseEstimate>& pose, const core::StopPredicate& stop) {
+                        const std::optional<PoseEstimate>& pose) {
   if (!committedPartIsFree(now)) {
     brakeNow(now, "an obstacle appeared on the committed trajectory: braking");
     return;
   }
-  noteResult(timedSolve(stop), now);
   if (robot && goal_.contains(robot->state.x, robot->state.y)) {
     phase_ = Phase::Arrived;
     status_.code = Code::GoalReached;
@@ -304,7 +307,7 @@ std::optional<core::Trajectory> Executive::cycle(double now, const std::optional
   if (phase_ == Phase::Planning) {
     planFromRest(now, stop);
   } else if (phase_ == Phase::Executing) {
-    execute(now, robot, pose, stop);
+    execute(now, robot, pose);
   } else if (phase_ == Phase::Arrived && robot && atRest(robot->state, exec_.at_rest_v)) {
     phase_ = Phase::Idle;
     hasGoal_ = false;

@@ -75,9 +75,12 @@ class Executive {
   /// A goal that could not even be read (NaN, wrong frame): reported, and the robot stops safely.
   void rejectGoal(const std::string& reason, std::uint64_t planId, double now);
 
-  /// One control cycle: plans until `stop`, then returns the trajectory to publish, if any (absolute times).
+  /// One control cycle: returns the trajectory to publish, if any (absolute times). While the robot drives it
+  /// only branches and extracts (so that the trajectory goes out at once); from rest it plans until `stop`.
   std::optional<core::Trajectory> cycle(double now, const std::optional<RobotFeedback>& robot,
                                         const std::optional<PoseEstimate>& pose, const core::StopPredicate& stop);
+  /// The rest of the cycle, after publishing: grows and improves the trees until `stop` (Algorithm I).
+  void improve(double now, const core::StopPredicate& stop);
 
   const ExecutiveStatus& status() const { return status_; }
   Phase phase() const { return phase_; }
@@ -91,8 +94,7 @@ class Executive {
   void takePendingGoal(double now, const RobotFeedback& robot);
   void startFromRest(double now, const RobotFeedback& robot);
   void planFromRest(double now, const core::StopPredicate& stop);
-  void execute(double now, const std::optional<RobotFeedback>& robot, const std::optional<PoseEstimate>& pose,
-               const core::StopPredicate& stop);
+  void execute(double now, const std::optional<RobotFeedback>& robot, const std::optional<PoseEstimate>& pose);
   void branch(double now, const std::optional<PoseEstimate>& pose);
   void adoptBest();
   bool committedPartIsFree(double now) const;

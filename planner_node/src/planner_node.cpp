@@ -207,9 +207,10 @@ int PlannerNode::run() {
     std::optional<RobotFeedback> feedback = feedback_;
     if (feedback && now - feedback->stamp > params_.max_feedback_age_s) feedback.reset();
     const auto stopAt = cycleStart + budget;
-    const auto traj =
-        exec_.cycle(now, feedback, pose_, [stopAt] { return Clock::now() >= stopAt || services::stopRequested(); });
+    const core::StopPredicate stop = [stopAt] { return Clock::now() >= stopAt || services::stopRequested(); };
+    const auto traj = exec_.cycle(now, feedback, pose_, stop);
     publish(wallSeconds(), traj);
+    exec_.improve(now, stop);
     if (exec_.phase() != lastPhase) {
       spdlog::info("phase: {} ({})", toString(exec_.phase()), exec_.status().reason);
       lastPhase = exec_.phase();

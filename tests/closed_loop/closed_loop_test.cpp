@@ -55,8 +55,9 @@ LoopResult runLoop(const std::string& scenarioFile, const std::vector<sim::Shape
   for (int tick = 0; now < 1000.0 + maxTime; ++tick, now += dt) {
     if (tick % 10 == 0) {
       int budget = iterationsPerCycle;
-      auto traj = exec.cycle(now, planner::RobotFeedback{state, now}, std::nullopt,
-                             [&budget] { return --budget < 0; });
+      const core::StopPredicate stop = [&budget] { return --budget < 0; };
+      auto traj = exec.cycle(now, planner::RobotFeedback{state, now}, std::nullopt, stop);
+      exec.improve(now, stop);
       if (traj) {
         for (const auto& p : traj->points) {
           if (p.t >= now && world.clearance({p.x, p.y}, now) < limits.radius) {
