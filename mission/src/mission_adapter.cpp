@@ -48,7 +48,8 @@ core::TreeView treesFromMsg(const msgs::dtrrt_msgs::PlannerTrees& msg) {
     n.x = {s.x, s.y, s.theta, s.v, 0.0};
     n.parent = s.parent;
     n.cost = s.cost;
-    const std::size_t end = std::min<std::size_t>(msg.edge_points.size(), std::size_t{s.edge_begin} + s.edge_count);
+    const std::size_t end =
+        std::min<std::size_t>(msg.edge_points.size(), std::size_t{s.edge_begin} + s.edge_count);
     for (std::size_t k = s.edge_begin; k < end; ++k) {
       n.edge.push_back({msg.edge_points[k].x, msg.edge_points[k].y, 0.0, 0.0, 0.0});
     }
@@ -78,16 +79,26 @@ msgs::geometry_msgs::PoseStamped goalToMsg(double x, double y, double theta, con
 const char* statusName(msgs::dtrrt_msgs::PlannerStatusCode code) {
   using C = msgs::dtrrt_msgs::PlannerStatusCode;
   switch (code) {
-    case C::kIdle: return "idle";
-    case C::kPlanning: return "planning";
-    case C::kPathFound: return "path found";
-    case C::kPartial: return "partial";
-    case C::kGoalReached: return "goal reached";
-    case C::kNoPath: return "no path";
-    case C::kInvalidGoal: return "invalid goal";
-    case C::kInvalidStart: return "invalid start";
-    case C::kNoMap: return "no map";
-    case C::kError: return "error";
+    case C::kIdle:
+      return "idle";
+    case C::kPlanning:
+      return "planning";
+    case C::kPathFound:
+      return "path found";
+    case C::kPartial:
+      return "partial";
+    case C::kGoalReached:
+      return "goal reached";
+    case C::kNoPath:
+      return "no path";
+    case C::kInvalidGoal:
+      return "invalid goal";
+    case C::kInvalidStart:
+      return "invalid start";
+    case C::kNoMap:
+      return "no map";
+    case C::kError:
+      return "error";
   }
   return "?";
 }

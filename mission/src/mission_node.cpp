@@ -16,7 +16,9 @@
 namespace dtrrt::mission {
 namespace {
 
-double wallSeconds() { return 1e-9 * static_cast<double>(services::toNs(services::wallNow())); }
+double wallSeconds() {
+  return 1e-9 * static_cast<double>(services::toNs(services::wallNow()));
+}
 
 template <typename T>
 std::shared_ptr<void> keep(transport::Result<std::unique_ptr<T>>&& r, std::string& err, const char* what) {
@@ -29,8 +31,8 @@ std::shared_ptr<void> keep(transport::Result<std::unique_ptr<T>>&& r, std::strin
 
 }  // namespace
 
-core::Expected<std::unique_ptr<MissionNode>> MissionNode::create(const MissionParams& params,
-                                                                 const transport::TransportOptions& transport) {
+core::Expected<std::unique_ptr<MissionNode>> MissionNode::create(
+    const MissionParams& params, const transport::TransportOptions& transport) {
   using R = core::Expected<std::unique_ptr<MissionNode>>;
   core::RobotLimits limits;
   if (!params.robot_file.empty()) {
@@ -44,7 +46,9 @@ core::Expected<std::unique_ptr<MissionNode>> MissionNode::create(const MissionPa
 }
 
 MissionNode::MissionNode(MissionParams params, core::RobotLimits limits)
-    : params_(std::move(params)), limits_(limits), goal_{params_.goal_x, params_.goal_y, params_.goal_radius} {}
+    : params_(std::move(params)),
+      limits_(limits),
+      goal_{params_.goal_x, params_.goal_y, params_.goal_radius} {}
 
 std::string MissionNode::connect(const transport::TransportOptions& transport) {
   auto participant = transport::Participant::create(transport);
@@ -64,34 +68,45 @@ std::string MissionNode::connect(const transport::TransportOptions& transport) {
     };
   };
   using namespace msgs;
-  subscriptions_.push_back(keep(p.createSubscriber<nav_msgs::Odometry>(
-      "odom", QosProfile::kSensor, std::function<void(const nav_msgs::Odometry&)>(into(&Latest::odom))), err, "odom"));
+  subscriptions_.push_back(keep(
+      p.createSubscriber<nav_msgs::Odometry>(
+          "odom", QosProfile::kSensor, std::function<void(const nav_msgs::Odometry&)>(into(&Latest::odom))),
+      err, "odom"));
   subscriptions_.push_back(keep(p.createSubscriber<dtrrt_msgs::SimStatus>(
-      "sim_status", QosProfile::kSensor, std::function<void(const dtrrt_msgs::SimStatus&)>(into(&Latest::sim))),
-      err, "sim_status"));
-  subscriptions_.push_back(keep(p.createSubscriber<dtrrt_msgs::PlannerStatus>(
-      "planner_status", QosProfile::kCommand,
-      std::function<void(const dtrrt_msgs::PlannerStatus&)>(into(&Latest::planner))), err, "planner_status"));
-  subscriptions_.push_back(keep(p.createSubscriber<dtrrt_msgs::PlannerTrees>(
-      "planner_trees", QosProfile::kMap,
-      std::function<void(const dtrrt_msgs::PlannerTrees&)>(into(&Latest::trees))), err, "planner_trees"));
-  subscriptions_.push_back(keep(p.createSubscriber<dtrrt_msgs::Trajectory>(
-      "trajectory", QosProfile::kTrajectory,
-      [this](const dtrrt_msgs::Trajectory& msg) {
-        std::lock_guard<std::mutex> lock(mutex_);
-        inbox_.trajectory = msg;
-        ++trajectories_;
-      }), err, "trajectory"));
-  subscriptions_.push_back(keep(p.createSubscriber<nav_msgs::OccupancyGrid>(
-      "map", QosProfile::kMap, std::function<void(const nav_msgs::OccupancyGrid&)>(into(&Latest::map))), err, "map"));
+                                    "sim_status", QosProfile::kSensor,
+                                    std::function<void(const dtrrt_msgs::SimStatus&)>(into(&Latest::sim))),
+                                err, "sim_status"));
+  subscriptions_.push_back(
+      keep(p.createSubscriber<dtrrt_msgs::PlannerStatus>(
+               "planner_status", QosProfile::kCommand,
+               std::function<void(const dtrrt_msgs::PlannerStatus&)>(into(&Latest::planner))),
+           err, "planner_status"));
+  subscriptions_.push_back(
+      keep(p.createSubscriber<dtrrt_msgs::PlannerTrees>(
+               "planner_trees", QosProfile::kMap,
+               std::function<void(const dtrrt_msgs::PlannerTrees&)>(into(&Latest::trees))),
+           err, "planner_trees"));
+  subscriptions_.push_back(
+      keep(p.createSubscriber<dtrrt_msgs::Trajectory>("trajectory", QosProfile::kTrajectory,
+                                                      [this](const dtrrt_msgs::Trajectory& msg) {
+                                                        std::lock_guard<std::mutex> lock(mutex_);
+                                                        inbox_.trajectory = msg;
+                                                        ++trajectories_;
+                                                      }),
+           err, "trajectory"));
+  subscriptions_.push_back(keep(
+      p.createSubscriber<nav_msgs::OccupancyGrid>(
+          "map", QosProfile::kMap, std::function<void(const nav_msgs::OccupancyGrid&)>(into(&Latest::map))),
+      err, "map"));
   transport::QosSettings updatesQos = transport::qos(QosProfile::kMap);
   updatesQos.depth = 64;
-  subscriptions_.push_back(keep(p.createSubscriber<map_msgs::OccupancyGridUpdate>(
-      "map_updates", updatesQos,
-      [this](const map_msgs::OccupancyGridUpdate& msg) {
-        std::lock_guard<std::mutex> lock(mutex_);
-        inbox_.updates.push_back(msg);
-      }), err, "map_updates"));
+  subscriptions_.push_back(keep(
+      p.createSubscriber<map_msgs::OccupancyGridUpdate>("map_updates", updatesQos,
+                                                        [this](const map_msgs::OccupancyGridUpdate& msg) {
+                                                          std::lock_guard<std::mutex> lock(mutex_);
+                                                          inbox_.updates.push_back(msg);
+                                                        }),
+      err, "map_updates"));
   return err;
 }
 
@@ -139,11 +154,11 @@ void MissionNode::printProgress(double now) const {
   std::string planner = "no planner status yet";
   if (latest_.planner) {
     const auto& s = *latest_.planner;
-    planner = fmt::format("planner {} | replans {} | first plan {} | best {} | nodes {}/{}",
-                          statusName(s.status), s.replans,
-                          s.plan_time_s >= 0 ? fmt::format("{:.3f} s", s.plan_time_s) : std::string("-"),
-                          s.best_cost_s >= 0 ? fmt::format("{:.1f} s", s.best_cost_s) : std::string("-"),
-                          s.workspace_nodes, s.state_nodes);
+    planner =
+        fmt::format("planner {} | replans {} | first plan {} | best {} | nodes {}/{}", statusName(s.status),
+                    s.replans, s.plan_time_s >= 0 ? fmt::format("{:.3f} s", s.plan_time_s) : std::string("-"),
+                    s.best_cost_s >= 0 ? fmt::format("{:.1f} s", s.best_cost_s) : std::string("-"),
+                    s.workspace_nodes, s.state_nodes);
   }
   std::string sim;
   if (latest_.sim) sim = fmt::format(" | robot {}", latest_.sim->reason);
@@ -154,7 +169,8 @@ void MissionNode::writePicture() const {
   if (params_.svg_file.empty()) return;
   eval::SvgScene scene;
   const core::TreeView trees = latest_.trees ? treesFromMsg(*latest_.trees) : core::TreeView{};
-  const core::Trajectory traj = latest_.trajectory ? trajectoryFromMsg(*latest_.trajectory) : core::Trajectory{};
+  const core::Trajectory traj =
+      latest_.trajectory ? trajectoryFromMsg(*latest_.trajectory) : core::Trajectory{};
   if (grid_) scene.grid = &*grid_;
   if (latest_.trees) scene.trees = &trees;
   if (latest_.trajectory) scene.trajectory = &traj;
@@ -184,9 +200,10 @@ int MissionNode::finish(double now, const std::string& outcome, int code) {
       R"({{"arrived": {}, "outcome": "{}", "travel_time_s": {:.3f}, "lower_bound_s": {:.3f}, "ratio": {:.3f}, )"
       R"("min_clearance_m": {:.3f}, "collisions": {}, "first_plan_time_s": {:.3f}, "replans": {}, )"
       R"("trajectories_received": {}, "planner_status": "{}", "planner_reason": "{}", "elapsed_s": {:.2f}}})",
-      code == kReached, outcome, travel, lowerBound_, lowerBound_ > 0 && travel > 0 ? travel / lowerBound_ : -1.0,
-      clearance, collisions, pl ? pl->plan_time_s : -1.0, pl ? pl->replans : 0, trajectories_,
-      pl ? statusName(pl->status) : "none", pl ? pl->reason : "", now - startTime_);
+      code == kReached, outcome, travel, lowerBound_,
+      lowerBound_ > 0 && travel > 0 ? travel / lowerBound_ : -1.0, clearance, collisions,
+      pl ? pl->plan_time_s : -1.0, pl ? pl->replans : 0, trajectories_, pl ? statusName(pl->status) : "none",
+      pl ? pl->reason : "", now - startTime_);
   spdlog::info("------------------------------------------------------------------");
   if (code == kReached) {
     spdlog::info("SUMMARY: goal reached in {:.2f} s of travel (lower bound {:.2f} s, ratio {:.2f})", travel,

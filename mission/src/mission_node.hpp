@@ -1,6 +1,7 @@
 #pragma once
 // The mission client: sends a goal, follows the robot to it, prints progress, and ends with a summary and a
-// picture of the executed path over the planner's final trees. The demo and the integration tests end with it.
+// picture of the executed path over the planner's final trees. The demo and the integration tests end with
+// it.
 #include <memory>
 #include <mutex>
 #include <optional>

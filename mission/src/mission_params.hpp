@@ -15,9 +15,10 @@ struct MissionParams {
   double timeout_s = 120.0;  // give up after this long without reaching the goal
   double settle_s = 4.0;     // after arrival, wait at most this long for the robot to stop
   double progress_period_s = 1.0;
-  double goal_repeat_s = 0.0;  // > 0: send the goal again this often (transient-local already covers restarts)
-  std::string svg_file;        // executed path over the final trees
-  std::string summary_file;    // JSON summary
+  double goal_repeat_s =
+      0.0;                   // > 0: send the goal again this often (transient-local already covers restarts)
+  std::string svg_file;      // executed path over the final trees
+  std::string summary_file;  // JSON summary
   std::string frame_id = "map";
   std::string log_level = "info";
 };

@@ -9,17 +9,23 @@ namespace {
 
 using Code = ExecutiveStatus::Code;
 
-bool atRest(const core::State& s, double eps) { return std::abs(s.v) < eps && std::abs(s.omega) < eps; }
+bool atRest(const core::State& s, double eps) {
+  return std::abs(s.v) < eps && std::abs(s.omega) < eps;
+}
 
 Code codeFor(core::PlanStatus s) {
   switch (s) {
     case core::PlanStatus::StartInCollision:
-    case core::PlanStatus::StartOutsideMap: return Code::InvalidStart;
+    case core::PlanStatus::StartOutsideMap:
+      return Code::InvalidStart;
     case core::PlanStatus::GoalInCollision:
     case core::PlanStatus::GoalOutsideMap:
-    case core::PlanStatus::InvalidInput: return Code::InvalidGoal;
-    case core::PlanStatus::NoMap: return Code::NoMap;
-    default: return Code::Planning;
+    case core::PlanStatus::InvalidInput:
+      return Code::InvalidGoal;
+    case core::PlanStatus::NoMap:
+      return Code::NoMap;
+    default:
+      return Code::Planning;
   }
 }
 
@@ -54,11 +60,16 @@ core::RobotLimits planningLimits(const core::RobotLimits& robot, const Executive
 
 const char* toString(Phase phase) {
   switch (phase) {
-    case Phase::Idle: return "idle";
-    case Phase::WaitingForRest: return "waiting for the robot to stop";
-    case Phase::Planning: return "planning";
-    case Phase::Executing: return "executing";
-    case Phase::Arrived: return "arrived";
+    case Phase::Idle:
+      return "idle";
+    case Phase::WaitingForRest:
+      return "waiting for the robot to stop";
+    case Phase::Planning:
+      return "planning";
+    case Phase::Executing:
+      return "executing";
+    case Phase::Arrived:
+      return "arrived";
   }
   return "?";
 }
@@ -174,7 +185,8 @@ void Executive::planFromRest(double now, const core::StopPredicate& stop) {
   const core::PlanResult r = timedSolve(stop);
   noteResult(r, now);
   const bool good = r.status == core::PlanStatus::Solved;
-  const bool goodEnough = r.status == core::PlanStatus::Approximate && status_.elapsed >= exec_.initial_budget_s;
+  const bool goodEnough =
+      r.status == core::PlanStatus::Approximate && status_.elapsed >= exec_.initial_budget_s;
   if (!good && !goodEnough) return;
   const core::TargetUpdate u = planner_->updateTargetTrajectory(rootState_);
   if (u.trajectory.points.size() < 2) return;
@@ -187,7 +199,9 @@ void Executive::planFromRest(double now, const core::StopPredicate& stop) {
   ++status_.replans;
 }
 
-core::State Executive::stateAt(double t) const { return stateNear(plan_, t); }
+core::State Executive::stateAt(double t) const {
+  return stateNear(plan_, t);
+}
 
 bool Executive::committedPartIsFree(double now) const {
   std::vector<core::State> states;
@@ -226,7 +240,8 @@ void Executive::adoptBest() {
 
 void Executive::branch(double now, const std::optional<PoseEstimate>& pose) {
   core::State current = rootState_;
-  if (pose && !plan_.empty() && pose->stamp >= plan_.points.front().t && pose->stamp <= plan_.points.back().t) {
+  if (pose && !plan_.empty() && pose->stamp >= plan_.points.front().t &&
+      pose->stamp <= plan_.points.back().t) {
     // The localization correction: how far the robot is from where the plan had it at the pose's stamp.
     const core::State planned = stateAt(pose->stamp);
     const double ex = pose->pose.x - planned.x;

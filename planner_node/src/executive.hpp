@@ -3,10 +3,10 @@
 // robot is executing, and turns map, goal and robot feedback into the trajectory to publish at each control
 // cycle (Algorithm II at a control-cycle cadence).
 //
-// Timeline: the robot executes `plan_` (absolute times). Its part up to `rootTime_` is committed: the planner's
-// tree root is the state at rootTime_. The part after it is the current best branch of the tree, which may
-// change at every cycle. Shortly before the robot reaches the root, UpdateTargetTrajectory branches the
-// trees at the next segment end and the commitment moves forward.
+// Timeline: the robot executes `plan_` (absolute times). Its part up to `rootTime_` is committed: the
+// planner's tree root is the state at rootTime_. The part after it is the current best branch of the tree,
+// which may change at every cycle. Shortly before the robot reaches the root, UpdateTargetTrajectory branches
+// the trees at the next segment end and the commitment moves forward.
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -17,12 +17,12 @@
 namespace dtrrt::planner {
 
 struct ExecutiveParams {
-  double lookahead_s = 0.4;        // branch when the robot is this close (in time) to the root
-  double start_delay_s = 0.1;      // a first trajectory starts this far in the future (transport latency)
-  double initial_budget_s = 1.0;   // from rest, wait this long for a trajectory that reaches the goal
-  double no_path_after_s = 10.0;   // report "no path" after this long without one
+  double lookahead_s = 0.4;       // branch when the robot is this close (in time) to the root
+  double start_delay_s = 0.1;     // a first trajectory starts this far in the future (transport latency)
+  double initial_budget_s = 1.0;  // from rest, wait this long for a trajectory that reaches the goal
+  double no_path_after_s = 10.0;  // report "no path" after this long without one
   double translate_threshold_m = 0.02;
-  double at_rest_v = 0.02;         // m/s and rad/s under which the robot counts as at rest
+  double at_rest_v = 0.02;  // m/s and rad/s under which the robot counts as at rest
   double goal_radius = 0.5;
   // The planner plans with these shares of the robot's turn-rate, angular and linear acceleration limits, so
   // that the onboard tracker keeps some authority to correct errors (a plan at the limits cannot be tracked).
@@ -48,18 +48,28 @@ struct PoseEstimate {
 
 /// What the status message reports.
 struct ExecutiveStatus {
-  enum class Code { Idle, Planning, PathFound, Partial, GoalReached, NoPath, InvalidGoal, InvalidStart, NoMap };
+  enum class Code {
+    Idle,
+    Planning,
+    PathFound,
+    Partial,
+    GoalReached,
+    NoPath,
+    InvalidGoal,
+    InvalidStart,
+    NoMap
+  };
   Code code = Code::Idle;
   std::string reason;
-  bool goalReached = false;       // the best trajectory ends in the goal region
-  double planTime = -1.0;         // s from the goal to the first trajectory that reaches it
-  double elapsed = 0.0;           // s of planning on this goal
-  double bestCost = -1.0;         // s, travel time of the best trajectory from the root
+  bool goalReached = false;  // the best trajectory ends in the goal region
+  double planTime = -1.0;    // s from the goal to the first trajectory that reaches it
+  double elapsed = 0.0;      // s of planning on this goal
+  double bestCost = -1.0;    // s, travel time of the best trajectory from the root
   std::uint64_t iterations = 0;
   std::size_t workspaceNodes = 0;
   std::size_t stateNodes = 0;
   std::uint64_t planId = 0;
-  std::uint64_t replans = 0;      // UpdateTargetTrajectory calls on this goal
+  std::uint64_t replans = 0;  // UpdateTargetTrajectory calls on this goal
 };
 
 class Executive {
@@ -78,7 +88,8 @@ class Executive {
   /// One control cycle: returns the trajectory to publish, if any (absolute times). While the robot drives it
   /// only branches and extracts (so that the trajectory goes out at once); from rest it plans until `stop`.
   std::optional<core::Trajectory> cycle(double now, const std::optional<RobotFeedback>& robot,
-                                        const std::optional<PoseEstimate>& pose, const core::StopPredicate& stop);
+                                        const std::optional<PoseEstimate>& pose,
+                                        const core::StopPredicate& stop);
   /// The rest of the cycle, after publishing: grows and improves the trees until `stop` (Algorithm I).
   void improve(double now, const core::StopPredicate& stop);
 
@@ -94,7 +105,8 @@ class Executive {
   void takePendingGoal(double now, const RobotFeedback& robot);
   void startFromRest(double now, const RobotFeedback& robot);
   void planFromRest(double now, const core::StopPredicate& stop);
-  void execute(double now, const std::optional<RobotFeedback>& robot, const std::optional<PoseEstimate>& pose);
+  void execute(double now, const std::optional<RobotFeedback>& robot,
+               const std::optional<PoseEstimate>& pose);
   void branch(double now, const std::optional<PoseEstimate>& pose);
   void adoptBest();
   bool committedPartIsFree(double now) const;

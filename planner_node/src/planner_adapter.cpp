@@ -26,7 +26,8 @@ msgs::builtin_interfaces::Time toStamp(double seconds) {
 core::Expected<core::OccupancyGrid> gridFromMsg(const msgs::nav_msgs::OccupancyGrid& msg) {
   using R = core::Expected<core::OccupancyGrid>;
   const auto& info = msg.info;
-  if (!(std::isfinite(info.resolution) && info.resolution > 0.0f)) return R::failure("map resolution must be > 0");
+  if (!(std::isfinite(info.resolution) && info.resolution > 0.0f))
+    return R::failure("map resolution must be > 0");
   if (info.width == 0 || info.height == 0) return R::failure("map has no cells");
   if (static_cast<std::uint64_t>(info.width) * info.height != msg.data.size()) {
     return R::failure("map data holds " + std::to_string(msg.data.size()) + " cells, width*height is " +
@@ -79,8 +80,8 @@ core::Expected<PoseEstimate> poseFromMsg(const msgs::geometry_msgs::PoseWithCova
   return PoseEstimate{{msg.pose.pose.position.x, msg.pose.pose.position.y, yaw}, toSeconds(msg.header.stamp)};
 }
 
-msgs::dtrrt_msgs::Trajectory trajectoryToMsg(const core::Trajectory& traj, std::uint64_t id, std::uint64_t planId,
-                                             const std::string& frame) {
+msgs::dtrrt_msgs::Trajectory trajectoryToMsg(const core::Trajectory& traj, std::uint64_t id,
+                                             std::uint64_t planId, const std::string& frame) {
   msgs::dtrrt_msgs::Trajectory msg;
   msg.id = id;
   msg.plan_id = planId;
@@ -124,7 +125,8 @@ msgs::dtrrt_msgs::PlannerTrees treesToMsg(const core::TreeView& view, std::uint6
   }
   std::size_t total = 0;
   for (const auto& s : view.states) total += s.edge.size();
-  const std::size_t every = std::max<std::size_t>(1, (total + maxEdgePoints - 1) / std::max<std::size_t>(1, maxEdgePoints));
+  const std::size_t every =
+      std::max<std::size_t>(1, (total + maxEdgePoints - 1) / std::max<std::size_t>(1, maxEdgePoints));
   msg.state_nodes.reserve(view.states.size());
   for (const auto& s : view.states) {
     msgs::dtrrt_msgs::StateNode n;
@@ -153,15 +155,33 @@ msgs::dtrrt_msgs::PlannerStatus statusToMsg(const ExecutiveStatus& s, double sta
   msg.header.stamp = toStamp(stamp);
   msg.plan_id = s.planId;
   switch (s.code) {
-    case ExecutiveStatus::Code::Idle: msg.status = C::kIdle; break;
-    case ExecutiveStatus::Code::Planning: msg.status = C::kPlanning; break;
-    case ExecutiveStatus::Code::PathFound: msg.status = C::kPathFound; break;
-    case ExecutiveStatus::Code::Partial: msg.status = C::kPartial; break;
-    case ExecutiveStatus::Code::GoalReached: msg.status = C::kGoalReached; break;
-    case ExecutiveStatus::Code::NoPath: msg.status = C::kNoPath; break;
-    case ExecutiveStatus::Code::InvalidGoal: msg.status = C::kInvalidGoal; break;
-    case ExecutiveStatus::Code::InvalidStart: msg.status = C::kInvalidStart; break;
-    case ExecutiveStatus::Code::NoMap: msg.status = C::kNoMap; break;
+    case ExecutiveStatus::Code::Idle:
+      msg.status = C::kIdle;
+      break;
+    case ExecutiveStatus::Code::Planning:
+      msg.status = C::kPlanning;
+      break;
+    case ExecutiveStatus::Code::PathFound:
+      msg.status = C::kPathFound;
+      break;
+    case ExecutiveStatus::Code::Partial:
+      msg.status = C::kPartial;
+      break;
+    case ExecutiveStatus::Code::GoalReached:
+      msg.status = C::kGoalReached;
+      break;
+    case ExecutiveStatus::Code::NoPath:
+      msg.status = C::kNoPath;
+      break;
+    case ExecutiveStatus::Code::InvalidGoal:
+      msg.status = C::kInvalidGoal;
+      break;
+    case ExecutiveStatus::Code::InvalidStart:
+      msg.status = C::kInvalidStart;
+      break;
+    case ExecutiveStatus::Code::NoMap:
+      msg.status = C::kNoMap;
+      break;
   }
   msg.reason = s.reason.substr(0, 1023);
   msg.goal_reached = s.goalReached;

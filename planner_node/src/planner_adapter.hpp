@@ -21,8 +21,8 @@ core::Expected<RobotFeedback> feedbackFromMsg(const msgs::nav_msgs::Odometry& ms
 core::Expected<PoseEstimate> poseFromMsg(const msgs::geometry_msgs::PoseWithCovarianceStamped& msg);
 
 /// Absolute-time trajectory -> message whose stamp is the first point's time.
-msgs::dtrrt_msgs::Trajectory trajectoryToMsg(const core::Trajectory& traj, std::uint64_t id, std::uint64_t planId,
-                                             const std::string& frame);
+msgs::dtrrt_msgs::Trajectory trajectoryToMsg(const core::Trajectory& traj, std::uint64_t id,
+                                             std::uint64_t planId, const std::string& frame);
 msgs::nav_msgs::Path pathToMsg(const core::Trajectory& traj, const std::string& frame);
 /// Edge polylines are decimated to at most about maxEdgePoints points in all.
 msgs::dtrrt_msgs::PlannerTrees treesToMsg(const core::TreeView& view, std::uint64_t planId,

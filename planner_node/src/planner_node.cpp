@@ -12,8 +12,12 @@
 namespace dtrrt::planner {
 namespace {
 
-double wallSeconds() { return 1e-9 * static_cast<double>(services::toNs(services::wallNow())); }
-double steadySeconds() { return 1e-9 * static_cast<double>(services::steadyNowNs()); }
+double wallSeconds() {
+  return 1e-9 * static_cast<double>(services::toNs(services::wallNow()));
+}
+double steadySeconds() {
+  return 1e-9 * static_cast<double>(services::steadyNowNs());
+}
 
 double percentile(std::vector<double> v, double q) {
   if (v.empty()) return -1.0;
@@ -32,8 +36,8 @@ std::string created(transport::Result<std::unique_ptr<T>>&& r, std::unique_ptr<T
 
 }  // namespace
 
-core::Expected<std::unique_ptr<PlannerNode>> PlannerNode::create(const PlannerNodeParams& params,
-                                                                 const transport::TransportOptions& transport) {
+core::Expected<std::unique_ptr<PlannerNode>> PlannerNode::create(
+    const PlannerNodeParams& params, const transport::TransportOptions& transport) {
   using R = core::Expected<std::unique_ptr<PlannerNode>>;
   core::RobotLimits limits;
   if (!params.robot_file.empty()) {
@@ -47,13 +51,15 @@ core::Expected<std::unique_ptr<PlannerNode>> PlannerNode::create(const PlannerNo
     if (!loaded) return R::failure(loaded.error());
     plannerParams = *loaded;
   }
-  if (std::string err = plannerParams.validate(); !err.empty()) return R::failure("planner parameters: " + err);
+  if (std::string err = plannerParams.validate(); !err.empty())
+    return R::failure("planner parameters: " + err);
   std::unique_ptr<PlannerNode> node(new PlannerNode(params, limits, plannerParams));
   if (std::string err = node->connect(transport); !err.empty()) return R::failure(err);
   return node;
 }
 
-PlannerNode::PlannerNode(PlannerNodeParams params, core::RobotLimits limits, core::PlannerParams plannerParams)
+PlannerNode::PlannerNode(PlannerNodeParams params, core::RobotLimits limits,
+                         core::PlannerParams plannerParams)
     : params_(std::move(params)), exec_(limits, plannerParams, params_.exec, params_.seed) {}
 
 std::string PlannerNode::connect(const transport::TransportOptions& transport) {
@@ -65,12 +71,14 @@ std::string PlannerNode::connect(const transport::TransportOptions& transport) {
 
   transport::QosSettings trajQos = transport::qos(QosProfile::kTrajectory);
   trajQos.deadline = std::chrono::nanoseconds(static_cast<std::int64_t>(params_.deadline_s * 1e9));
-  trajQos.liveliness_lease = std::chrono::nanoseconds(static_cast<std::int64_t>(params_.liveliness_lease_s * 1e9));
+  trajQos.liveliness_lease =
+      std::chrono::nanoseconds(static_cast<std::int64_t>(params_.liveliness_lease_s * 1e9));
   std::string err;
-  err += created(p.createPublisher<msgs::dtrrt_msgs::Trajectory>("trajectory", trajQos), trajPub_, "trajectory");
+  err +=
+      created(p.createPublisher<msgs::dtrrt_msgs::Trajectory>("trajectory", trajQos), trajPub_, "trajectory");
   err += created(p.createPublisher<msgs::nav_msgs::Path>("plan", QosProfile::kTrajectory), pathPub_, "plan");
-  err += created(p.createPublisher<msgs::dtrrt_msgs::PlannerTrees>("planner_trees", QosProfile::kMap), treesPub_,
-                 "planner_trees");
+  err += created(p.createPublisher<msgs::dtrrt_msgs::PlannerTrees>("planner_trees", QosProfile::kMap),
+                 treesPub_, "planner_trees");
   err += created(p.createPublisher<msgs::dtrrt_msgs::PlannerStatus>("planner_status", QosProfile::kCommand),
                  statusPub_, "planner_status");
 
@@ -192,10 +200,12 @@ void PlannerNode::publish(double now, const std::optional<core::Trajectory>& tra
 int PlannerNode::run() {
   using Clock = std::chrono::steady_clock;
   const auto period = std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / params_.cycle_hz));
-  const auto budget = std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 * params_.plan_fraction / params_.cycle_hz));
-  const auto treesPeriod = params_.trees_rate_hz > 0.0
-                               ? std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / params_.trees_rate_hz))
-                               : std::chrono::nanoseconds::max();
+  const auto budget =
+      std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 * params_.plan_fraction / params_.cycle_hz));
+  const auto treesPeriod =
+      params_.trees_rate_hz > 0.0
+          ? std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / params_.trees_rate_hz))
+          : std::chrono::nanoseconds::max();
   spdlog::info("planner ready: {} Hz, seed {}", params_.cycle_hz, exec_.seed());
   auto next = Clock::now();
   auto nextTrees = next;
@@ -219,15 +229,18 @@ int PlannerNode::run() {
       nextTrees = Clock::now() + treesPeriod;
       const auto trees = treesToMsg(exec_.trees(), planId_, params_.frame_id, now,
                                     static_cast<std::size_t>(params_.trees_max_edge_points));
-      if (auto st = treesPub_->publish(trees); !st) badInput_.warn("trees", "trees not sent: " + st.message());
+      if (auto st = treesPub_->publish(trees); !st)
+        badInput_.warn("trees", "trees not sent: " + st.message());
     }
     next += period;
     if (Clock::now() > next + 5 * period) next = Clock::now();
     if (!services::sleepUntil(next)) break;
   }
-  spdlog::info("planner summary {{\"pose_to_trajectory_p50_ms\": {:.2f}, \"pose_to_trajectory_p99_ms\": {:.2f}, "
-               "\"samples\": {}}}",
-               percentile(poseToTrajectoryMs_, 0.5), percentile(poseToTrajectoryMs_, 0.99), poseToTrajectoryMs_.size());
+  spdlog::info(
+      "planner summary {{\"pose_to_trajectory_p50_ms\": {:.2f}, \"pose_to_trajectory_p99_ms\": {:.2f}, "
+      "\"samples\": {}}}",
+      percentile(poseToTrajectoryMs_, 0.5), percentile(poseToTrajectoryMs_, 0.99),
+      poseToTrajectoryMs_.size());
   spdlog::info("planner stopping");
   return 0;
 }

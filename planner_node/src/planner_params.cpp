@@ -15,14 +15,18 @@ void bindParams(services::ParamBinder& b, PlannerNodeParams& p) {
   b.add("pose_topic", p.pose_topic, "Localization pose topic (empty: odometry only)");
   b.add("frame_id", p.frame_id, "Map frame id");
   b.add("seed", p.seed, "Random seed of the planner");
-  b.add("exec.lookahead_s", p.exec.lookahead_s, "Branch the trees this long before the robot reaches the root (s)");
+  b.add("exec.lookahead_s", p.exec.lookahead_s,
+        "Branch the trees this long before the robot reaches the root (s)");
   b.add("exec.start_delay_s", p.exec.start_delay_s, "A first trajectory starts this far ahead (s)");
-  b.add("exec.initial_budget_s", p.exec.initial_budget_s, "From rest, wait this long for a full solution (s)");
+  b.add("exec.initial_budget_s", p.exec.initial_budget_s,
+        "From rest, wait this long for a full solution (s)");
   b.add("exec.no_path_after_s", p.exec.no_path_after_s, "Report no path after this long (s)");
-  b.add("exec.translate_threshold_m", p.exec.translate_threshold_m, "Localization error that moves the trees (m)");
+  b.add("exec.translate_threshold_m", p.exec.translate_threshold_m,
+        "Localization error that moves the trees (m)");
   b.add("exec.at_rest_v", p.exec.at_rest_v, "Speed under which the robot counts as at rest");
   b.add("exec.goal_radius", p.exec.goal_radius, "Goal region radius (m)", "--goal-radius");
-  b.add("exec.turn_margin", p.exec.turn_margin, "Share of the turn-rate and angular acceleration limits planned with");
+  b.add("exec.turn_margin", p.exec.turn_margin,
+        "Share of the turn-rate and angular acceleration limits planned with");
   b.add("exec.accel_margin", p.exec.accel_margin, "Share of the linear acceleration limit planned with");
   b.add("log_level", p.log_level, "trace, debug, info, warn or error");
 }

@@ -9,9 +9,9 @@
 namespace dtrrt::planner {
 
 struct PlannerNodeParams {
-  std::string robot_file;    // robot limits (robot.yaml format); empty = the paper's robot
-  std::string planner_file;  // DT-RRT parameters YAML; empty = the core's defaults
-  double cycle_hz = 10.0;    // control-cycle cadence of Algorithm II
+  std::string robot_file;      // robot limits (robot.yaml format); empty = the paper's robot
+  std::string planner_file;    // DT-RRT parameters YAML; empty = the core's defaults
+  double cycle_hz = 10.0;      // control-cycle cadence of Algorithm II
   double plan_fraction = 0.7;  // share of each cycle spent growing the trees
   double trees_rate_hz = 2.0;
   int trees_max_edge_points = 20000;

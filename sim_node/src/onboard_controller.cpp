@@ -18,7 +18,8 @@ std::string checkTrajectory(const core::Trajectory& traj, const core::RobotLimit
     const core::TrajectoryPoint& p = traj.points[k];
     if (!finitePoint(p)) return "trajectory point " + std::to_string(k) + " is not finite";
     if (p.v < -kSlack || p.v > limits.maxV + kSlack) {
-      return "trajectory point " + std::to_string(k) + " has v=" + std::to_string(p.v) + " outside [0, v_max]";
+      return "trajectory point " + std::to_string(k) + " has v=" + std::to_string(p.v) +
+             " outside [0, v_max]";
     }
     if (std::abs(p.omega) > limits.maxOmega + kSlack) {
       return "trajectory point " + std::to_string(k) + " has |omega| above omega_max";
@@ -34,10 +35,14 @@ std::string checkTrajectory(const core::Trajectory& traj, const core::RobotLimit
 
 const char* toString(ControlMode mode) {
   switch (mode) {
-    case ControlMode::Idle: return "idle";
-    case ControlMode::Tracking: return "tracking";
-    case ControlMode::Braking: return "braking";
-    case ControlMode::Stopped: return "stopped";
+    case ControlMode::Idle:
+      return "idle";
+    case ControlMode::Tracking:
+      return "tracking";
+    case ControlMode::Braking:
+      return "braking";
+    case ControlMode::Stopped:
+      return "stopped";
   }
   return "?";
 }

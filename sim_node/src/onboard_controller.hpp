@@ -23,7 +23,7 @@ struct TimedTrajectory {
 struct OnboardParams {
   core::RobotLimits limits;
   core::ControllerGains gains;
-  double stalePeriod = 1.0;  ///< s: brake when no trajectory arrived for this long
+  double stalePeriod = 1.0;      ///< s: brake when no trajectory arrived for this long
   double maxPositionJump = 1.0;  ///< m: reject a trajectory whose current point is this far from the robot
 };
 

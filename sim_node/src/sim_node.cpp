@@ -16,7 +16,9 @@
 namespace dtrrt::sim {
 namespace {
 
-double wallSeconds() { return 1e-9 * static_cast<double>(services::toNs(services::wallNow())); }
+double wallSeconds() {
+  return 1e-9 * static_cast<double>(services::toNs(services::wallNow()));
+}
 
 /// The planner's map plus the obstacles of a second map (looked up by world position, so the two grids
 /// may differ in size and resolution).
@@ -72,8 +74,10 @@ SimNode::SimNode(SimParams params, core::RobotLimits limits, World world)
     : params_(std::move(params)),
       limits_(limits),
       world_(std::move(world)),
-      controller_(OnboardParams{limits, {.kx = params_.kx, .ky = params_.ky, .ktheta = params_.ktheta},
-                                params_.stale_period_s, params_.max_position_jump}) {
+      controller_(OnboardParams{limits,
+                                {.kx = params_.kx, .ky = params_.ky, .ktheta = params_.ktheta},
+                                params_.stale_period_s,
+                                params_.max_position_jump}) {
   state_ = {params_.start_x, params_.start_y, params_.start_theta, 0.0, 0.0};
 }
 
@@ -84,11 +88,13 @@ std::string SimNode::connect(const transport::TransportOptions& transport) {
   auto odom = participant_->createPublisher<msgs::nav_msgs::Odometry>("odom", transport::QosProfile::kSensor);
   auto truth =
       participant_->createPublisher<msgs::nav_msgs::Odometry>("ground_truth", transport::QosProfile::kSensor);
-  auto scan = participant_->createPublisher<msgs::sensor_msgs::LaserScan>("scan", transport::QosProfile::kSensor);
-  auto status =
-      participant_->createPublisher<msgs::dtrrt_msgs::SimStatus>("sim_status", transport::QosProfile::kSensor);
+  auto scan =
+      participant_->createPublisher<msgs::sensor_msgs::LaserScan>("scan", transport::QosProfile::kSensor);
+  auto status = participant_->createPublisher<msgs::dtrrt_msgs::SimStatus>("sim_status",
+                                                                           transport::QosProfile::kSensor);
   if (!odom || !truth || !scan || !status) {
-    return "cannot create publishers: " + odom.message() + truth.message() + scan.message() + status.message();
+    return "cannot create publishers: " + odom.message() + truth.message() + scan.message() +
+           status.message();
   }
   odomPub_ = std::move(odom.value());
   truthPub_ = std::move(truth.value());
@@ -97,7 +103,8 @@ std::string SimNode::connect(const transport::TransportOptions& transport) {
 
   transport::QosSettings qos = transport::qos(transport::QosProfile::kTrajectory);
   qos.deadline = std::chrono::nanoseconds(static_cast<std::int64_t>(params_.stale_period_s * 1e9));
-  qos.liveliness_lease = std::chrono::nanoseconds(static_cast<std::int64_t>(params_.liveliness_lease_s * 1e9));
+  qos.liveliness_lease =
+      std::chrono::nanoseconds(static_cast<std::int64_t>(params_.liveliness_lease_s * 1e9));
   transport::ReaderEvents events;
   events.on_liveliness_changed = [this](const transport::LivelinessChangedStatus& s) {
     if (s.alive_count == 0 && s.alive_count_change < 0) {
@@ -158,8 +165,8 @@ void SimNode::step(double now, double dt) {
   inCollision_ = colliding;
   if (controller_.mode() != lastMode_) {
     lastMode_ = controller_.mode();
-    spdlog::info("mode: {} ({}) at ({:.2f}, {:.2f}), v {:.2f}", toString(lastMode_), controller_.reason(), state_.x,
-                 state_.y, state_.v);
+    spdlog::info("mode: {} ({}) at ({:.2f}, {:.2f}), v {:.2f}", toString(lastMode_), controller_.reason(),
+                 state_.x, state_.y, state_.v);
   }
 }
 
@@ -182,7 +189,8 @@ void SimNode::publishScan(double now) {
     const double a = state_.theta + scan.angle_min + k * static_cast<double>(scan.angle_increment);
     const double r = world_.rayCast({state_.x, state_.y}, a, params_.scan_range_max, t);
     // A beam that returns nothing reads +inf, as REP 117 asks.
-    scan.ranges[k] = r >= params_.scan_range_max ? std::numeric_limits<float>::infinity() : static_cast<float>(r);
+    scan.ranges[k] =
+        r >= params_.scan_range_max ? std::numeric_limits<float>::infinity() : static_cast<float>(r);
   }
   if (auto st = scanPub_->publish(scan); !st) spdlog::warn("scan not sent: {}", st.message());
 }
@@ -211,7 +219,8 @@ std::string SimNode::summaryJson() const {
       R"({{"collisions": {}, "min_clearance_m": {:.4f}, "distance_m": {:.3f}, "x": {:.3f}, "y": {:.3f}, )"
       R"("ticks": {}, "jitter_p50_us": {:.1f}, "jitter_p99_us": {:.1f}, "jitter_max_us": {:.1f}}})",
       collisions_, minClearance_, distance_, state_.x, state_.y, jitterUs_.size(), percentile(jitterUs_, 0.5),
-      percentile(jitterUs_, 0.99), jitterUs_.empty() ? 0.0 : *std::max_element(jitterUs_.begin(), jitterUs_.end()));
+      percentile(jitterUs_, 0.99),
+      jitterUs_.empty() ? 0.0 : *std::max_element(jitterUs_.begin(), jitterUs_.end()));
 }
 
 int SimNode::run() {
@@ -220,7 +229,8 @@ int SimNode::run() {
   const auto period = std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 * dt));
   const int odomEvery = std::max(1, static_cast<int>(std::lround(params_.rate_hz / params_.odom_rate_hz)));
   const int scanEvery = std::max(1, static_cast<int>(std::lround(params_.rate_hz / params_.scan_rate_hz)));
-  const int statusEvery = std::max(1, static_cast<int>(std::lround(params_.rate_hz / params_.status_rate_hz)));
+  const int statusEvery =
+      std::max(1, static_cast<int>(std::lround(params_.rate_hz / params_.status_rate_hz)));
   simStart_ = wallSeconds();
   const double clearance = world_.clearance({state_.x, state_.y}, 0.0) - limits_.radius;
   if (clearance < 0.0) spdlog::warn("the robot starts in collision (clearance {:.3f} m)", clearance);

@@ -57,7 +57,8 @@ std::string validate(const SimParams& p) {
 namespace {
 
 core::Expected<core::Point2> readPoint(const YAML::Node& n, const std::string& where) {
-  if (!n.IsSequence() || n.size() != 2) return core::Expected<core::Point2>::failure(where + " must be [x, y]");
+  if (!n.IsSequence() || n.size() != 2)
+    return core::Expected<core::Point2>::failure(where + " must be [x, y]");
   const core::Point2 p{n[0].as<double>(), n[1].as<double>()};
   if (!std::isfinite(p.x) || !std::isfinite(p.y)) {
     return core::Expected<core::Point2>::failure(where + " is not finite");

@@ -10,9 +10,9 @@
 namespace dtrrt::sim {
 
 struct SimParams {
-  std::string world_file;   // world YAML: map, optional extra_map, obstacles (required)
-  std::string robot_file;   // robot limits (robot.yaml format); empty = the paper's robot
-  double rate_hz = 100.0;   // dynamics and control rate
+  std::string world_file;  // world YAML: map, optional extra_map, obstacles (required)
+  std::string robot_file;  // robot limits (robot.yaml format); empty = the paper's robot
+  double rate_hz = 100.0;  // dynamics and control rate
   double odom_rate_hz = 50.0;
   double scan_rate_hz = 10.0;
   double status_rate_hz = 10.0;

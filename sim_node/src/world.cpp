@@ -22,7 +22,8 @@ core::Point2 pointAlong(const std::vector<core::Point2>& path, double s) {
     const double seg = std::hypot(path[i].x - path[i - 1].x, path[i].y - path[i - 1].y);
     if (s <= seg && seg > 0.0) {
       const double f = s / seg;
-      return {path[i - 1].x + f * (path[i].x - path[i - 1].x), path[i - 1].y + f * (path[i].y - path[i - 1].y)};
+      return {path[i - 1].x + f * (path[i].x - path[i - 1].x),
+              path[i - 1].y + f * (path[i].y - path[i - 1].y)};
     }
     s -= seg;
   }
@@ -89,7 +90,8 @@ double World::gridClearance(core::Point2 p) const {
   int ci = 0, cj = 0;
   g.worldToCell(p.x, p.y, ci, cj);
   if (!g.inBounds(ci, cj)) return 0.0;
-  // The conservative field is at most two half-diagonals short of the truth: beyond a metre that is close enough.
+  // The conservative field is at most two half-diagonals short of the truth: beyond a metre that is close
+  // enough.
   if (conservative > 1.0) return conservative;
   const double reach = conservative + 2.0 * g.resolution * std::sqrt(2.0) + g.resolution;
   const int n = static_cast<int>(std::ceil(reach / g.resolution));

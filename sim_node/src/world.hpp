@@ -14,10 +14,10 @@ namespace dtrrt::sim {
 struct Shape {
   enum class Kind { Circle, Box };
   Kind kind = Kind::Circle;
-  double radius = 0.5;                ///< circle
-  double halfX = 0.5, halfY = 0.5;    ///< box, axis-aligned, around its centre
-  std::vector<core::Point2> path;     ///< centre waypoints; one point = static
-  double speed = 0.0;                 ///< m/s along the path, back and forth
+  double radius = 0.5;              ///< circle
+  double halfX = 0.5, halfY = 0.5;  ///< box, axis-aligned, around its centre
+  std::vector<core::Point2> path;   ///< centre waypoints; one point = static
+  double speed = 0.0;               ///< m/s along the path, back and forth
   std::string name;
 
   core::Point2 centreAt(double t) const;

@@ -43,9 +43,9 @@ LoopResult runLoop(const std::string& scenarioFile, const std::vector<sim::Shape
   core::State state{sc.start.x, sc.start.y, sc.start.theta, 0.0, 0.0};
 
   LoopResult out;
-  out.lowerBound = eval::lowerBound(*field, {sc.start.x, sc.start.y}, sc.goal, limits.radius, limits.maxV,
-                                    limits.maxAccel)
-                       .time;
+  out.lowerBound =
+      eval::lowerBound(*field, {sc.start.x, sc.start.y}, sc.goal, limits.radius, limits.maxV, limits.maxAccel)
+          .time;
   exec.setGoal(sc.goal, 1, 1000.0);
   const double dt = 0.01;
   double now = 1000.0;
@@ -61,8 +61,8 @@ LoopResult runLoop(const std::string& scenarioFile, const std::vector<sim::Shape
       if (traj) {
         for (const auto& p : traj->points) {
           if (p.t >= now && world.clearance({p.x, p.y}, now) < limits.radius) {
-            ADD_FAILURE() << "a published trajectory collides at t=" << p.t - 1000.0 << " (" << p.x << ", " << p.y
-                          << ") now=" << now - 1000.0 << " phase " << planner::toString(exec.phase());
+            ADD_FAILURE() << "a published trajectory collides at t=" << p.t - 1000.0 << " (" << p.x << ", "
+                          << p.y << ") now=" << now - 1000.0 << " phase " << planner::toString(exec.phase());
             break;
           }
         }
@@ -78,7 +78,8 @@ LoopResult runLoop(const std::string& scenarioFile, const std::vector<sim::Shape
       const auto it = std::find_if(lastTraj.points.begin(), lastTraj.points.end(),
                                    [now](const auto& p) { return p.t >= now; });
       double err = std::hypot(it->x - state.x, it->y - state.y);
-      if (it != lastTraj.points.begin()) err = std::min(err, std::hypot((it - 1)->x - state.x, (it - 1)->y - state.y));
+      if (it != lastTraj.points.begin())
+        err = std::min(err, std::hypot((it - 1)->x - state.x, (it - 1)->y - state.y));
       out.maxTrackingError = std::max(out.maxTrackingError, err);
     }
     const core::Velocity cmd = robot.update(state, now, dt);
@@ -87,8 +88,8 @@ LoopResult runLoop(const std::string& scenarioFile, const std::vector<sim::Shape
     const double c = world.clearance({state.x, state.y}, now) - limits.radius;
     out.minClearance = std::min(out.minClearance, c);
     if (c < 0.0 && ++out.collisions == 1) {
-      ADD_FAILURE() << "collision at t=" << now - 1000.0 << " (" << state.x << ", " << state.y << ") v=" << state.v
-                    << " penetration " << -c;
+      ADD_FAILURE() << "collision at t=" << now - 1000.0 << " (" << state.x << ", " << state.y
+                    << ") v=" << state.v << " penetration " << -c;
     }
     if (sc.goal.contains(state.x, state.y)) {
       out.reached = true;
@@ -99,7 +100,9 @@ LoopResult runLoop(const std::string& scenarioFile, const std::vector<sim::Shape
   return out;
 }
 
-std::string scenario(const std::string& name) { return std::string(DTRRT_SCENARIOS_DIR) + "/" + name; }
+std::string scenario(const std::string& name) {
+  return std::string(DTRRT_SCENARIOS_DIR) + "/" + name;
+}
 
 TEST(ClosedLoop, OpenRoomReachesTheGoalNearTheLowerBound) {
   const LoopResult r = runLoop(scenario("open.scenario.yaml"), {}, 120.0);

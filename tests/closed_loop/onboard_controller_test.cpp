@@ -1,24 +1,28 @@
 // The robot's onboard controller: what it refuses, and that it brakes within the limits when it must.
+#include "onboard_controller.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
 
 #include "dtrrt/core/occupancy_grid.hpp"
-#include "onboard_controller.hpp"
 #include "world.hpp"
 
 namespace {
 
 using namespace dtrrt;
 
-core::RobotLimits limits() { return core::RobotLimits{}; }
+core::RobotLimits limits() {
+  return core::RobotLimits{};
+}
 
 /// A straight trajectory along +x at full speed, one point per 0.1 s, starting at the robot.
 sim::TimedTrajectory straight(double start, double duration) {
   sim::TimedTrajectory t;
   t.start = start;
-  for (double s = 0.0; s <= duration + 1e-9; s += 0.1) t.trajectory.points.push_back({s, s, 0.0, 0.0, 1.0, 0.0});
+  for (double s = 0.0; s <= duration + 1e-9; s += 0.1)
+    t.trajectory.points.push_back({s, s, 0.0, 0.0, 1.0, 0.0});
   return t;
 }
 
