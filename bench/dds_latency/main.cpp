@@ -11,7 +11,7 @@
 #include <sstream>
 #include <thread>
 
-#include "child_process.hpp"
+#include "dtrrt/proc/child_process.hpp"
 #include "dtrrt/transport/cli.hpp"
 #include "report.hpp"
 #include "roles.hpp"
@@ -20,6 +20,7 @@ namespace {
 
 using namespace std::chrono_literals;
 using namespace dtrrt::bench;
+using dtrrt::proc::ChildProcess;
 namespace tr = dtrrt::transport;
 
 const std::vector<std::string> kAllPairs = {"raw_udp", "fastdds-fastdds", "fastdds-cyclonedds",

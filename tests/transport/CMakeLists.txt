@@ -2,8 +2,8 @@
 add_executable(transport_peer peer_main.cpp peer_scenarios.cpp)
 target_link_libraries(transport_peer PRIVATE dtrrt::transport dtrrt::warnings)
 
-add_executable(transport_tests child_process.cpp test_naming.cpp test_bounds.cpp test_processes.cpp)
-target_link_libraries(transport_tests PRIVATE dtrrt::transport GTest::gtest GTest::gtest_main dtrrt::warnings)
+add_executable(transport_tests test_naming.cpp test_bounds.cpp test_processes.cpp)
+target_link_libraries(transport_tests PRIVATE dtrrt::transport dtrrt::proc GTest::gtest GTest::gtest_main dtrrt::warnings)
 target_compile_definitions(transport_tests PRIVATE DTRRT_TRANSPORT_PEER="$<TARGET_FILE:transport_peer>")
 add_dependencies(transport_tests transport_peer)
 

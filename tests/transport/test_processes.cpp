@@ -5,10 +5,12 @@
 #include <csignal>
 #include <thread>
 
-#include "child_process.hpp"
+#include "dtrrt/proc/child_process.hpp"
 #include "dtrrt/transport/options.hpp"
 
 namespace dtrrt::testing {
+
+using proc::ChildProcess;
 namespace {
 
 using namespace std::chrono_literals;

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-namespace dtrrt::bench {
+namespace dtrrt::proc {
 
 class ChildProcess {
  public:
@@ -40,4 +40,4 @@ class ChildProcess {
   std::optional<int> exit_code_;
 };
 
-}  // namespace dtrrt::bench
+}  // namespace dtrrt::proc

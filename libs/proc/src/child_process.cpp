@@ -1,4 +1,4 @@
-#include "child_process.hpp"
+#include "dtrrt/proc/child_process.hpp"
 
 #include <poll.h>
 #include <signal.h>
@@ -9,7 +9,7 @@
 #include <cstring>
 #include <thread>
 
-namespace dtrrt::testing {
+namespace dtrrt::proc {
 
 using Clock = std::chrono::steady_clock;
 
@@ -101,4 +101,4 @@ std::optional<int> ChildProcess::waitExit(std::chrono::milliseconds timeout) {
   return exit_code_;
 }
 
-}  // namespace dtrrt::testing
+}  // namespace dtrrt::proc
