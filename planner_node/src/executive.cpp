@@ -115,7 +115,10 @@ void Executive::rejectGoal(const std::string& reason, std::uint64_t planId, doub
 
 void Executive::takePendingGoal(double now, const RobotFeedback& robot) {
   goalPending_ = false;
-  const core::State from = phase_ == Phase::Executing ? rootState_ : robot.state;
+  core::State from = phase_ == Phase::Executing ? rootState_ : robot.state;
+  // Only the goal is judged here: a robot turning at its own limits may exceed the planning limits.
+  from.v = std::clamp(from.v, 0.0, limits_.maxV);
+  from.omega = std::clamp(from.omega, -limits_.maxOmega, limits_.maxOmega);
   std::string message;
   const core::PlanStatus check =
       core::checkRequest({from, goal_}, planner_->checker()->field(), limits_, message);
