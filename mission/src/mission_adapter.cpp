@@ -6,10 +6,6 @@
 
 namespace dtrrt::mission {
 
-double toSeconds(const msgs::builtin_interfaces::Time& t) {
-  return static_cast<double>(t.sec) + 1e-9 * static_cast<double>(t.nanosec);
-}
-
 core::Expected<core::OccupancyGrid> gridFromMsg(const msgs::nav_msgs::OccupancyGrid& msg) {
   using R = core::Expected<core::OccupancyGrid>;
   const auto& info = msg.info;

@@ -3,11 +3,13 @@
 #include "dtrrt/core/expected.hpp"
 #include "dtrrt/core/occupancy_grid.hpp"
 #include "dtrrt/core/planner.hpp"
+#include "dtrrt/services/node_runtime.hpp"
 #include "dtrrt/transport/messages.hpp"
 
 namespace dtrrt::mission {
 
-double toSeconds(const msgs::builtin_interfaces::Time& t);
+using services::toSeconds;
+using services::toStamp;
 core::Expected<core::OccupancyGrid> gridFromMsg(const msgs::nav_msgs::OccupancyGrid& msg);
 /// Applies an update to the grid; false when it does not fit.
 bool applyUpdate(core::OccupancyGrid& grid, const msgs::map_msgs::OccupancyGridUpdate& msg);

@@ -16,9 +16,7 @@
 namespace dtrrt::mission {
 namespace {
 
-double wallSeconds() {
-  return 1e-9 * static_cast<double>(services::toNs(services::wallNow()));
-}
+using services::wallSeconds;
 
 template <typename T>
 std::shared_ptr<void> keep(transport::Result<std::unique_ptr<T>>&& r, std::string& err, const char* what) {

@@ -15,14 +15,6 @@ bool finite(const msgs::geometry_msgs::Pose& p) {
 
 }  // namespace
 
-double toSeconds(const msgs::builtin_interfaces::Time& t) {
-  return static_cast<double>(t.sec) + 1e-9 * static_cast<double>(t.nanosec);
-}
-
-msgs::builtin_interfaces::Time toStamp(double seconds) {
-  return services::fromNs(static_cast<std::int64_t>(std::llround(seconds * 1e9)));
-}
-
 core::Expected<core::OccupancyGrid> gridFromMsg(const msgs::nav_msgs::OccupancyGrid& msg) {
   using R = core::Expected<core::OccupancyGrid>;
   const auto& info = msg.info;

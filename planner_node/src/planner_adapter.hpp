@@ -6,13 +6,14 @@
 #include "dtrrt/core/expected.hpp"
 #include "dtrrt/core/occupancy_grid.hpp"
 #include "dtrrt/core/planner.hpp"
+#include "dtrrt/services/node_runtime.hpp"
 #include "dtrrt/transport/messages.hpp"
 #include "executive.hpp"
 
 namespace dtrrt::planner {
 
-double toSeconds(const msgs::builtin_interfaces::Time& t);
-msgs::builtin_interfaces::Time toStamp(double seconds);
+using services::toSeconds;
+using services::toStamp;
 
 core::Expected<core::OccupancyGrid> gridFromMsg(const msgs::nav_msgs::OccupancyGrid& msg);
 std::string checkUpdate(const msgs::map_msgs::OccupancyGridUpdate& msg);

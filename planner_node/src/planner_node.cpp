@@ -12,9 +12,8 @@
 namespace dtrrt::planner {
 namespace {
 
-double wallSeconds() {
-  return 1e-9 * static_cast<double>(services::toNs(services::wallNow()));
-}
+using services::wallSeconds;
+
 double steadySeconds() {
   return 1e-9 * static_cast<double>(services::steadyNowNs());
 }

@@ -6,14 +6,6 @@
 
 namespace dtrrt::sim {
 
-double toSeconds(const msgs::builtin_interfaces::Time& t) {
-  return static_cast<double>(t.sec) + 1e-9 * static_cast<double>(t.nanosec);
-}
-
-msgs::builtin_interfaces::Time toStamp(double seconds) {
-  return services::fromNs(static_cast<std::int64_t>(std::llround(seconds * 1e9)));
-}
-
 TimedTrajectory fromMsg(const msgs::dtrrt_msgs::Trajectory& msg) {
   TimedTrajectory out;
   out.start = toSeconds(msg.header.stamp);

@@ -1,13 +1,14 @@
 #pragma once
 // The simulator's one conversion point between wire types and core types.
 #include "dtrrt/core/types.hpp"
+#include "dtrrt/services/node_runtime.hpp"
 #include "dtrrt/transport/messages.hpp"
 #include "onboard_controller.hpp"
 
 namespace dtrrt::sim {
 
-double toSeconds(const msgs::builtin_interfaces::Time& t);
-msgs::builtin_interfaces::Time toStamp(double seconds);
+using services::toSeconds;
+using services::toStamp;
 
 TimedTrajectory fromMsg(const msgs::dtrrt_msgs::Trajectory& msg);
 msgs::nav_msgs::Odometry toOdometry(const core::State& s, double stamp, const std::string& frame,

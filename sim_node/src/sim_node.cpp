@@ -16,9 +16,7 @@
 namespace dtrrt::sim {
 namespace {
 
-double wallSeconds() {
-  return 1e-9 * static_cast<double>(services::toNs(services::wallNow()));
-}
+using services::wallSeconds;
 
 /// The planner's map plus the obstacles of a second map (looked up by world position, so the two grids
 /// may differ in size and resolution).

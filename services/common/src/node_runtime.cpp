@@ -130,4 +130,16 @@ msgs::geometry_msgs::Quaternion quaternionFromYaw(double yaw) {
   return q;
 }
 
+double wallSeconds() {
+  return 1e-9 * static_cast<double>(toNs(wallNow()));
+}
+
+double toSeconds(const msgs::builtin_interfaces::Time& t) {
+  return static_cast<double>(t.sec) + 1e-9 * static_cast<double>(t.nanosec);
+}
+
+msgs::builtin_interfaces::Time toStamp(double seconds) {
+  return fromNs(static_cast<std::int64_t>(std::llround(seconds * 1e9)));
+}
+
 }  // namespace dtrrt::services

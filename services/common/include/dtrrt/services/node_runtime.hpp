@@ -29,6 +29,9 @@ std::int64_t steadyNowNs();
 std::int64_t toNs(const msgs::builtin_interfaces::Time& t);
 msgs::builtin_interfaces::Time fromNs(std::int64_t ns);  // negative times clamp to 0
 msgs::builtin_interfaces::Time wallNow();
+double wallSeconds();
+double toSeconds(const msgs::builtin_interfaces::Time& t);
+msgs::builtin_interfaces::Time toStamp(double seconds);  // rounded to the nanosecond
 
 double yawOf(const msgs::geometry_msgs::Quaternion& q);  // NaN when q is not finite or has zero norm
 msgs::geometry_msgs::Quaternion quaternionFromYaw(double yaw);
