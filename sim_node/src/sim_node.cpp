@@ -72,6 +72,7 @@ SimNode::SimNode(SimParams params, core::RobotLimits limits, World world)
     : params_(std::move(params)),
       limits_(limits),
       world_(std::move(world)),
+      binding_(params_.stale_period_s),
       controller_(OnboardParams{limits,
                                 {.kx = params_.kx, .ky = params_.ky, .ktheta = params_.ktheta},
                                 params_.stale_period_s,
@@ -116,8 +117,13 @@ std::string SimNode::connect(const transport::TransportOptions& transport) {
   };
   auto sub = participant_->createSubscriber<msgs::dtrrt_msgs::Trajectory>(
       "trajectory", qos,
-      [this](const msgs::dtrrt_msgs::Trajectory& msg) {
+      [this](const msgs::dtrrt_msgs::Trajectory& msg, const transport::SampleInfo& info) {
         std::lock_guard<std::mutex> lock(inboxMutex_);
+        if (!binding_.admit(info.writer, wallSeconds())) {
+          ignoredWriterNotice_ = "ignoring trajectory " + std::to_string(msg.id) + " of writer " +
+                                 info.writer.str() + ": the robot follows another planner";
+          return;
+        }
         inbox_ = fromMsg(msg);
       },
       events);
@@ -129,10 +135,16 @@ std::string SimNode::connect(const transport::TransportOptions& transport) {
 void SimNode::takeInbox(double now) {
   std::optional<TimedTrajectory> received;
   std::string lost;
+  std::string ignored;
   {
     std::lock_guard<std::mutex> lock(inboxMutex_);
     received.swap(inbox_);
     lost.swap(plannerLostReason_);
+    ignored.swap(ignoredWriterNotice_);
+  }
+  if (!ignored.empty()) {
+    lastRefusal_ = ignored;
+    refusals_.warn("foreign writer", ignored);
   }
   if (!lost.empty() && !received) {
     spdlog::warn("{}: braking to a stop", lost);
@@ -141,7 +153,9 @@ void SimNode::takeInbox(double now) {
   if (received) {
     const std::uint64_t id = received->id;
     if (std::string err = controller_.accept(std::move(*received), state_, now); !err.empty()) {
-      spdlog::warn("refused trajectory {}: {}", id, err);
+      ++refusedTrajectories_;
+      lastRefusal_ = "refused trajectory " + std::to_string(id) + ": " + err;
+      refusals_.warn("refused", lastRefusal_);
     }
   }
 }
@@ -209,14 +223,23 @@ void SimNode::publishStatus(double now) {
   s.theta = state_.theta;
   s.v = state_.v;
   s.omega = state_.omega;
+  {
+    std::lock_guard<std::mutex> lock(inboxMutex_);
+    s.trajectory_writers = binding_.writersHeard(now);
+    s.ignored_trajectories = binding_.ignored();
+  }
+  s.refused_trajectories = refusedTrajectories_;
+  s.last_refusal = lastRefusal_.substr(0, 255);
   if (auto st = statusPub_->publish(s); !st) spdlog::warn("status not sent: {}", st.message());
 }
 
 std::string SimNode::summaryJson() const {
   return fmt::format(
       R"({{"collisions": {}, "min_clearance_m": {:.4f}, "distance_m": {:.3f}, "x": {:.3f}, "y": {:.3f}, )"
+      R"("ignored_trajectories": {}, "refused_trajectories": {}, )"
       R"("ticks": {}, "jitter_p50_us": {:.1f}, "jitter_p99_us": {:.1f}, "jitter_max_us": {:.1f}}})",
-      collisions_, minClearance_, distance_, state_.x, state_.y, jitterUs_.size(), percentile(jitterUs_, 0.5),
+      collisions_, minClearance_, distance_, state_.x, state_.y, binding_.ignored(), refusedTrajectories_,
+      jitterUs_.size(), percentile(jitterUs_, 0.5),
       percentile(jitterUs_, 0.99),
       jitterUs_.empty() ? 0.0 : *std::max_element(jitterUs_.begin(), jitterUs_.end()));
 }

@@ -8,10 +8,12 @@
 #include <vector>
 
 #include "dtrrt/core/expected.hpp"
+#include "dtrrt/services/throttled_log.hpp"
 #include "dtrrt/transport/transport.hpp"
 #include "onboard_controller.hpp"
 #include "sim_params.hpp"
 #include "world.hpp"
+#include "writer_binding.hpp"
 
 namespace dtrrt::sim {
 
@@ -42,6 +44,8 @@ class SimNode {
   std::mutex inboxMutex_;
   std::optional<TimedTrajectory> inbox_;
   std::string plannerLostReason_;
+  WriterBinding<transport::WriterId> binding_;
+  std::string ignoredWriterNotice_;  // set when a sample of another writer was ignored
 
   std::unique_ptr<transport::Participant> participant_;
   std::unique_ptr<transport::Publisher<msgs::nav_msgs::Odometry>> odomPub_;
@@ -57,6 +61,9 @@ class SimNode {
   double minClearance_ = 1e9;
   double distance_ = 0.0;
   std::vector<double> jitterUs_;
+  std::uint64_t refusedTrajectories_ = 0;
+  std::string lastRefusal_;
+  services::ThrottledLog refusals_;
 };
 
 }  // namespace dtrrt::sim

@@ -2,6 +2,10 @@
 
 #include <spdlog/spdlog.h>
 
+#include <cstdio>
+#include <map>
+#include <mutex>
+
 #include "backends.hpp"
 
 namespace dtrrt::transport {
@@ -24,9 +28,61 @@ Result<detail::EndpointSpec> Participant::makeSpec(msgs::MessageType type, std::
   if (q.depth < 1) return Error{"QoS depth must be at least 1 on " + topic.value()};
   if (q.deadline && q.deadline->count() <= 0)
     return Error{"QoS deadline must be positive on " + topic.value()};
-  if (q.liveliness_lease.count() <= 0)
+  if (q.liveliness_lease && q.liveliness_lease->count() <= 0)
     return Error{"QoS liveliness lease must be positive on " + topic.value()};
   return detail::EndpointSpec{type, std::move(topic.value()), q};
+}
+
+Result<std::unique_ptr<detail::ReaderBase>> Participant::makeReader(const detail::EndpointSpec& spec,
+                                                                    detail::SampleCallback on_sample,
+                                                                    ReaderEvents events) {
+  if (spec.qos.durability != Durability::kAny) return backend_->makeReader(spec, on_sample, events, {});
+  const detail::SampleFilter once = detail::onceInWriterOrder();
+  detail::EndpointSpec volatileSpec = spec;
+  volatileSpec.qos.durability = Durability::kVolatile;
+  auto anyWriter = backend_->makeReader(volatileSpec, on_sample, std::move(events), once);
+  if (!anyWriter) return Error{anyWriter.message()};
+  detail::EndpointSpec historySpec = spec;
+  historySpec.qos.durability = Durability::kTransientLocal;
+  auto history = backend_->makeReader(historySpec, std::move(on_sample), {}, once);
+  if (!history) return Error{history.message()};
+  return std::unique_ptr<detail::ReaderBase>(
+      new detail::EitherDurabilityReader(std::move(anyWriter.value()), std::move(history.value())));
+}
+
+namespace detail {
+
+SampleFilter onceInWriterOrder() {
+  struct Seen {
+    std::mutex mutex;
+    std::map<WriterId, std::pair<std::uint64_t, std::int64_t>> last;  // sequence, source time
+  };
+  auto seen = std::make_shared<Seen>();
+  return [seen](const SampleInfo& info) {
+    std::lock_guard lock(seen->mutex);
+    auto [it, first] = seen->last.try_emplace(info.writer, info.sequence, info.source_timestamp_ns);
+    if (first) return true;
+    auto& [sequence, stamp] = it->second;
+    // The sequence number orders a writer's samples where the vendor gives it; else its source time does.
+    const bool later =
+        info.sequence != 0 ? info.sequence > sequence : info.source_timestamp_ns > stamp;
+    if (!later) return false;
+    sequence = info.sequence;
+    stamp = info.source_timestamp_ns;
+    return true;
+  };
+}
+
+}  // namespace detail
+
+std::string WriterId::str() const {
+  std::string out;
+  char buf[3];
+  for (std::uint8_t b : bytes) {
+    std::snprintf(buf, sizeof buf, "%02x", b);
+    out += buf;
+  }
+  return out;
 }
 
 }  // namespace dtrrt::transport

@@ -11,6 +11,7 @@ QosSettings qos(QosProfile profile) {
     case QosProfile::kTrajectory:
       q.durability = Durability::kTransientLocal;
       q.deadline = kDefaultTrajectoryDeadline;
+      q.liveliness_lease = kDefaultTrajectoryLease;
       break;
     case QosProfile::kSensor:
       q.reliability = Reliability::kBestEffort;
@@ -23,6 +24,16 @@ QosSettings qos(QosProfile profile) {
       q.durability = Durability::kTransientLocal;
       break;
   }
+  return q;
+}
+
+QosSettings readerQos(QosProfile profile) {
+  QosSettings q = qos(profile);
+  if (profile == QosProfile::kTrajectory) return q;
+  if (q.durability == Durability::kTransientLocal) q.durability = Durability::kAny;
+  // rviz2's goal tool and map_server keep up to 10 and 1 samples; a reader keeps at least a few, so that
+  // a burst is not cut to its last sample.
+  if (profile == QosProfile::kGoal) q.depth = 10;
   return q;
 }
 

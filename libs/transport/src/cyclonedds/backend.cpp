@@ -4,6 +4,7 @@
 #include <spdlog/spdlog.h>
 
 #include <cstdlib>
+#include <cstring>
 #include <mutex>
 
 #include "../backends.hpp"
@@ -58,7 +59,8 @@ dds_qos_t* makeQos(const QosSettings& q, bool writer) {
                                                                        : DDS_DURABILITY_VOLATILE);
   dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, q.depth);
   if (q.deadline) dds_qset_deadline(qos, q.deadline->count());
-  dds_qset_liveliness(qos, DDS_LIVELINESS_AUTOMATIC, q.liveliness_lease.count());
+  dds_qset_liveliness(qos, DDS_LIVELINESS_AUTOMATIC,
+                      q.liveliness_lease ? q.liveliness_lease->count() : DDS_INFINITY);
   (void)writer;
   return qos;
 }
@@ -130,8 +132,11 @@ class Writer final : public detail::WriterBase {
 template <msgs::Message A>
 class Reader final : public detail::ReaderBase {
  public:
-  Reader(std::string topic, detail::SampleCallback cb, ReaderEvents events)
-      : topic_(std::move(topic)), on_sample_(std::move(cb)), events_(std::move(events)) {}
+  Reader(std::string topic, detail::SampleCallback cb, ReaderEvents events, detail::SampleFilter filter)
+      : topic_(std::move(topic)),
+        on_sample_(std::move(cb)),
+        events_(std::move(events)),
+        filter_(std::move(filter)) {}
   ~Reader() override {
     if (reader_ > 0) dds_delete(reader_);  // waits for a running listener callback
   }
@@ -185,10 +190,15 @@ class Reader final : public detail::ReaderBase {
       if (n <= 0) return;
       for (int i = 0; i < n; ++i) {
         if (!infos[i].valid_data) continue;
+        SampleInfo origin;
+        static_assert(sizeof(infos[i].publication_handle) <= sizeof(origin.writer.bytes));
+        std::memcpy(origin.writer.bytes.data(), &infos[i].publication_handle, sizeof(infos[i].publication_handle));
+        origin.source_timestamp_ns = infos[i].source_timestamp;
+        if (filter_ && !filter_(origin)) continue;
         A app;
         fromC(*static_cast<const typename CType<A>::type*>(samples[i]), app);
         try {
-          on_sample_(&app);
+          on_sample_(&app, origin);
         } catch (const std::exception& e) {
           spdlog::error("transport: sample callback on {} threw: {}", topic_, e.what());
         }
@@ -200,6 +210,7 @@ class Reader final : public detail::ReaderBase {
   std::string topic_;
   detail::SampleCallback on_sample_;
   ReaderEvents events_;
+  detail::SampleFilter filter_;
   dds_entity_t reader_ = 0;
 };
 
@@ -234,11 +245,12 @@ class CycloneBackend final : public detail::Backend {
   }
 
   Result<std::unique_ptr<detail::ReaderBase>> makeReader(const EndpointSpec& spec, detail::SampleCallback cb,
-                                                         ReaderEvents events) override {
+                                                         ReaderEvents events,
+                                                         detail::SampleFilter filter) override {
     switch (spec.type) {
 #define DTRRT_CASE_(pkg, T)          \
   case msgs::MessageType::pkg##_##T: \
-    return makeReaderT<msgs::pkg::T>(spec, std::move(cb), std::move(events));
+    return makeReaderT<msgs::pkg::T>(spec, std::move(cb), std::move(events), std::move(filter));
       DTRRT_MESSAGE_TYPES(DTRRT_CASE_)
 #undef DTRRT_CASE_
     }
@@ -266,10 +278,10 @@ class CycloneBackend final : public detail::Backend {
 
   template <class A>
   Result<std::unique_ptr<detail::ReaderBase>> makeReaderT(const EndpointSpec& spec, detail::SampleCallback cb,
-                                                          ReaderEvents events) {
+                                                          ReaderEvents events, detail::SampleFilter filter) {
     auto topic = topicFor<A>(spec.topic);
     if (!topic) return Error{topic.message()};
-    auto r = std::make_unique<Reader<A>>(spec.topic, std::move(cb), std::move(events));
+    auto r = std::make_unique<Reader<A>>(spec.topic, std::move(cb), std::move(events), std::move(filter));
     if (auto s = r->open(participant_, topic.value(), spec.qos); !s) return Error{s.message()};
     return std::unique_ptr<detail::ReaderBase>(std::move(r));
   }

@@ -12,6 +12,7 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
+#include <algorithm>
 #include <map>
 #include <mutex>
 #include <set>
@@ -45,7 +46,8 @@ void applyCommon(Q& q, const QosSettings& s) {
   q.resource_limits().allocated_samples = s.depth;
   if (s.deadline) q.deadline().period = toDuration(*s.deadline);
   q.liveliness().kind = fdds::AUTOMATIC_LIVELINESS_QOS;
-  q.liveliness().lease_duration = toDuration(s.liveliness_lease);
+  q.liveliness().lease_duration =
+      s.liveliness_lease ? toDuration(*s.liveliness_lease) : eprosima::fastrtps::c_TimeInfinite;
   // Payloads are allocated at their real size: a 16 Mi-cell bound must not be preallocated per sample.
   q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_REUSABLE_MEMORY_MODE;
   q.data_sharing().off();
@@ -66,7 +68,7 @@ class Writer final : public detail::WriterBase, public fdds::DataWriterListener 
     publisher_ = publisher;
     fdds::DataWriterQos q = fdds::DATAWRITER_QOS_DEFAULT;
     applyCommon(q, s);
-    q.liveliness().announcement_period = toDuration(s.liveliness_lease / 3);
+    if (s.liveliness_lease) q.liveliness().announcement_period = toDuration(*s.liveliness_lease / 3);
     // The default 3 s heartbeat makes late joiners and loss repair wait up to 3 s.
     q.reliable_writer_qos().times.heartbeatPeriod = toDuration(std::chrono::milliseconds(100));
     q.reliable_writer_qos().times.nackResponseDelay = toDuration(std::chrono::milliseconds(1));
@@ -121,8 +123,11 @@ class Writer final : public detail::WriterBase, public fdds::DataWriterListener 
 template <msgs::Message A>
 class Reader final : public detail::ReaderBase, public fdds::DataReaderListener {
  public:
-  Reader(std::string topic, detail::SampleCallback cb, ReaderEvents events)
-      : topic_(std::move(topic)), on_sample_(std::move(cb)), events_(std::move(events)) {}
+  Reader(std::string topic, detail::SampleCallback cb, ReaderEvents events, detail::SampleFilter filter)
+      : topic_(std::move(topic)),
+        on_sample_(std::move(cb)),
+        events_(std::move(events)),
+        filter_(std::move(filter)) {}
   ~Reader() override {
     if (reader_ != nullptr) {
       reader_->set_listener(nullptr);
@@ -149,10 +154,12 @@ class Reader final : public detail::ReaderBase, public fdds::DataReaderListener 
     fdds::SampleInfo info;
     while (reader->take_next_sample(&sample_, &info) == RC::RETCODE_OK) {
       if (!info.valid_data) continue;
+      const SampleInfo origin = originOf(info);
+      if (filter_ && !filter_(origin)) continue;
       A app;
       moveF(sample_, app);
       try {
-        on_sample_(&app);
+        on_sample_(&app, origin);
       } catch (const std::exception& e) {
         spdlog::error("transport: sample callback on {} threw: {}", topic_, e.what());
       }
@@ -179,9 +186,18 @@ class Reader final : public detail::ReaderBase, public fdds::DataReaderListener 
   }
 
  private:
+  static SampleInfo originOf(const fdds::SampleInfo& info) {
+    SampleInfo o;
+    for (std::size_t k = 0; k < o.writer.bytes.size(); ++k) o.writer.bytes[k] = info.publication_handle.value[k];
+    o.source_timestamp_ns = static_cast<std::int64_t>(info.source_timestamp.to_ns());
+    o.sequence = info.sample_identity.sequence_number().to64long();
+    return o;
+  }
+
   std::string topic_;
   detail::SampleCallback on_sample_;
   ReaderEvents events_;
+  detail::SampleFilter filter_;
   typename FType<A>::type sample_;  // reused: only the listener thread of this reader touches it
   fdds::Subscriber* subscriber_ = nullptr;
   fdds::DataReader* reader_ = nullptr;
@@ -220,11 +236,12 @@ class FastBackend final : public detail::Backend {
   }
 
   Result<std::unique_ptr<detail::ReaderBase>> makeReader(const EndpointSpec& spec, detail::SampleCallback cb,
-                                                         ReaderEvents events) override {
+                                                         ReaderEvents events,
+                                                         detail::SampleFilter filter) override {
     switch (spec.type) {
 #define DTRRT_CASE_(pkg, T)          \
   case msgs::MessageType::pkg##_##T: \
-    return makeReaderT<msgs::pkg::T>(spec, std::move(cb), std::move(events));
+    return makeReaderT<msgs::pkg::T>(spec, std::move(cb), std::move(events), std::move(filter));
       DTRRT_MESSAGE_TYPES(DTRRT_CASE_)
 #undef DTRRT_CASE_
     }
@@ -262,10 +279,10 @@ class FastBackend final : public detail::Backend {
 
   template <class A>
   Result<std::unique_ptr<detail::ReaderBase>> makeReaderT(const EndpointSpec& spec, detail::SampleCallback cb,
-                                                          ReaderEvents events) {
+                                                          ReaderEvents events, detail::SampleFilter filter) {
     auto topic = topicFor<A>(spec.topic);
     if (!topic) return Error{topic.message()};
-    auto r = std::make_unique<Reader<A>>(spec.topic, std::move(cb), std::move(events));
+    auto r = std::make_unique<Reader<A>>(spec.topic, std::move(cb), std::move(events), std::move(filter));
     if (auto s = r->open(subscriber_, topic.value(), spec.qos); !s) return Error{s.message()};
     return std::unique_ptr<detail::ReaderBase>(std::move(r));
   }

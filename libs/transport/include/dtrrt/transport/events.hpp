@@ -2,9 +2,29 @@
 // and do not destroy the endpoint from inside its own callback.
 #pragma once
 
+#include <array>
+#include <cstdint>
 #include <functional>
+#include <string>
 
 namespace dtrrt::transport {
+
+// Which remote writer a sample came from, unique within this participant (Fast DDS: the writer's GUID;
+// Cyclone: its publication handle). Lets a reader bind to one writer and refuse the others.
+struct WriterId {
+  std::array<std::uint8_t, 16> bytes{};
+  bool operator==(const WriterId&) const = default;
+  bool operator<(const WriterId& o) const { return bytes < o.bytes; }
+  bool empty() const { return *this == WriterId{}; }
+  std::string str() const;  // hex, for logs
+};
+
+// Where and when a received sample was written.
+struct SampleInfo {
+  WriterId writer;
+  std::int64_t source_timestamp_ns = 0;  // the writer's clock
+  std::uint64_t sequence = 0;            // the writer's sequence number; 0 where the vendor does not say
+};
 
 struct MatchedStatus {
   int current_count = 0;         // endpoints matched now

@@ -70,10 +70,12 @@
 #define DTRRT_FIELDS_dtrrt_msgs_PlannerStatus(F)                                                  \
   F(header, 0)                                                                                    \
   F(plan_id, 0) F(status, 0) F(reason, 1023) F(goal_reached, 0) F(plan_time_s, 0) F(elapsed_s, 0) \
-      F(iterations, 0) F(workspace_nodes, 0) F(state_nodes, 0) F(best_cost_s, 0) F(replans, 0) F(goal_stamp, 0)
+      F(iterations, 0) F(workspace_nodes, 0) F(state_nodes, 0) F(best_cost_s, 0) F(replans, 0) F(goal_stamp, 0) \
+          F(refused_inputs, 0) F(last_refusal, 255) F(refused_goal_stamp, 0) F(refused_goal_reason, 255)
 #define DTRRT_FIELDS_dtrrt_msgs_SimStatus(F)                                                                   \
   F(header, 0) F(mode, 0) F(reason, 255) F(trajectory_id, 0) F(collisions, 0) F(in_collision, 0)              \
-      F(min_clearance, 0) F(distance_travelled, 0) F(x, 0) F(y, 0) F(theta, 0) F(v, 0) F(omega, 0)
+      F(min_clearance, 0) F(distance_travelled, 0) F(x, 0) F(y, 0) F(theta, 0) F(v, 0) F(omega, 0) \
+          F(trajectory_writers, 0) F(ignored_trajectories, 0) F(refused_trajectories, 0) F(last_refusal, 255)
 
 namespace dtrrt::msgs {
 

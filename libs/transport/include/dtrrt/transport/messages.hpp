@@ -193,6 +193,10 @@ struct PlannerStatus {
   double best_cost_s = -1;  // travel time of the best trajectory; -1 if none
   uint64_t replans = 0;     // UpdateTargetTrajectory calls on this plan
   builtin_interfaces::Time goal_stamp;  // header stamp of the goal this status is about
+  uint64_t refused_inputs = 0;           // samples refused since the start
+  std::string last_refusal;              // at most 255 characters: which input and why
+  builtin_interfaces::Time refused_goal_stamp;  // header stamp of the last goal refused
+  std::string refused_goal_reason;              // at most 255 characters
   bool operator==(const PlannerStatus&) const = default;
 };
 
@@ -207,6 +211,10 @@ struct SimStatus {
   double min_clearance = 0;
   double distance_travelled = 0;
   double x = 0, y = 0, theta = 0, v = 0, omega = 0;
+  uint32_t trajectory_writers = 0;    // writers of the trajectory topic heard in the last few seconds
+  uint64_t ignored_trajectories = 0;  // samples from writers other than the one the robot follows
+  uint64_t refused_trajectories = 0;  // samples the onboard controller refused
+  std::string last_refusal;           // at most 255 characters
   bool operator==(const SimStatus&) const = default;
 };
 }  // namespace dtrrt_msgs

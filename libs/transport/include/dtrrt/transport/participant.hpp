@@ -39,7 +39,9 @@ class ReaderBase {
   virtual int matchedCount() const = 0;
 };
 
-using SampleCallback = std::function<void(const void* msg)>;
+using SampleCallback = std::function<void(const void* msg, const SampleInfo& info)>;
+// Asked before a sample is converted; false drops it (used to deliver once what two readers heard).
+using SampleFilter = std::function<bool(const SampleInfo& info)>;
 
 // A vendor backend. Endpoints keep a shared_ptr to it, so it outlives them whatever the destruction order.
 class Backend {
@@ -47,8 +49,25 @@ class Backend {
   virtual ~Backend() = default;
   virtual Result<std::unique_ptr<WriterBase>> makeWriter(const EndpointSpec& spec, WriterEvents events) = 0;
   virtual Result<std::unique_ptr<ReaderBase>> makeReader(const EndpointSpec& spec, SampleCallback on_sample,
-                                                         ReaderEvents events) = 0;
+                                                         ReaderEvents events, SampleFilter filter) = 0;
 };
+
+// Durability::kAny: a volatile reader (it matches every writer, and gives the match count and the events)
+// plus a transient-local one (it gets the history of transient-local writers). A sample is delivered once,
+// and never after a later sample of the same writer.
+class EitherDurabilityReader final : public ReaderBase {
+ public:
+  EitherDurabilityReader(std::unique_ptr<ReaderBase> any_writer, std::unique_ptr<ReaderBase> history)
+      : anyWriter_(std::move(any_writer)), history_(std::move(history)) {}
+  int matchedCount() const override { return anyWriter_->matchedCount(); }
+
+ private:
+  std::unique_ptr<ReaderBase> anyWriter_;
+  std::unique_ptr<ReaderBase> history_;
+};
+
+// The filter both readers of an EitherDurabilityReader share.
+SampleFilter onceInWriterOrder();
 
 // Polls until `count` remote endpoints are matched; false after the timeout.
 template <class Endpoint>
@@ -120,6 +139,8 @@ class Participant {
                                                         WriterEvents events = {}) {
     auto spec = makeSpec(msgs::MessageTraits<T>::kType, name, qos);
     if (!spec) return Error{spec.message()};
+    if (qos.durability == Durability::kAny)
+      return Error{"durability 'any' is for readers; a writer on " + spec.value().topic + " must choose"};
     auto writer = backend_->makeWriter(spec.value(), std::move(events));
     if (!writer) return Error{writer.message()};
     return std::make_unique<Publisher<T>>(backend_, std::move(writer.value()), spec.value().topic);
@@ -130,25 +151,44 @@ class Participant {
     return createPublisher<T>(name, qos(profile), std::move(events));
   }
 
-  // on_sample runs on a DDS thread, once per received sample.
+  // on_sample runs on a DDS thread, once per received sample; `info` says which writer sent it.
   template <msgs::Message T>
-  Result<std::unique_ptr<Subscriber<T>>> createSubscriber(std::string_view name, const QosSettings& qos,
-                                                          std::function<void(const T&)> on_sample,
-                                                          ReaderEvents events = {}) {
+  Result<std::unique_ptr<Subscriber<T>>> createSubscriber(
+      std::string_view name, const QosSettings& qos,
+      std::function<void(const T&, const SampleInfo&)> on_sample, ReaderEvents events = {}) {
     auto spec = makeSpec(msgs::MessageTraits<T>::kType, name, qos);
     if (!spec) return Error{spec.message()};
-    detail::SampleCallback erased = [cb = std::move(on_sample)](const void* msg) {
-      if (cb) cb(*static_cast<const T*>(msg));
+    detail::SampleCallback erased = [cb = std::move(on_sample)](const void* msg, const SampleInfo& info) {
+      if (cb) cb(*static_cast<const T*>(msg), info);
     };
-    auto reader = backend_->makeReader(spec.value(), std::move(erased), std::move(events));
+    auto reader = makeReader(spec.value(), std::move(erased), std::move(events));
     if (!reader) return Error{reader.message()};
     return std::make_unique<Subscriber<T>>(backend_, std::move(reader.value()), spec.value().topic);
   }
   template <msgs::Message T>
+  Result<std::unique_ptr<Subscriber<T>>> createSubscriber(std::string_view name, const QosSettings& qos,
+                                                          std::function<void(const T&)> on_sample,
+                                                          ReaderEvents events = {}) {
+    return createSubscriber<T>(
+        name, qos,
+        std::function<void(const T&, const SampleInfo&)>(
+            [cb = std::move(on_sample)](const T& msg, const SampleInfo&) {
+              if (cb) cb(msg);
+            }),
+        std::move(events));
+  }
+  // A profile gives the reader side of it: readerQos(profile).
+  template <msgs::Message T>
   Result<std::unique_ptr<Subscriber<T>>> createSubscriber(std::string_view name, QosProfile profile,
                                                           std::function<void(const T&)> on_sample,
                                                           ReaderEvents events = {}) {
-    return createSubscriber<T>(name, qos(profile), std::move(on_sample), std::move(events));
+    return createSubscriber<T>(name, readerQos(profile), std::move(on_sample), std::move(events));
+  }
+  template <msgs::Message T>
+  Result<std::unique_ptr<Subscriber<T>>> createSubscriber(
+      std::string_view name, QosProfile profile, std::function<void(const T&, const SampleInfo&)> on_sample,
+      ReaderEvents events = {}) {
+    return createSubscriber<T>(name, readerQos(profile), std::move(on_sample), std::move(events));
   }
 
  private:
@@ -156,6 +196,8 @@ class Participant {
       : options_(std::move(options)), backend_(std::move(backend)) {}
   Result<detail::EndpointSpec> makeSpec(msgs::MessageType type, std::string_view name,
                                         const QosSettings& qos) const;
+  Result<std::unique_ptr<detail::ReaderBase>> makeReader(const detail::EndpointSpec& spec,
+                                                         detail::SampleCallback on_sample, ReaderEvents events);
 
   TransportOptions options_;
   std::shared_ptr<detail::Backend> backend_;
