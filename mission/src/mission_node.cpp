@@ -66,10 +66,25 @@ std::string MissionNode::connect(const transport::TransportOptions& transport) {
     };
   };
   using namespace msgs;
-  subscriptions_.push_back(keep(
-      p.createSubscriber<nav_msgs::Odometry>(
-          "odom", QosProfile::kSensor, std::function<void(const nav_msgs::Odometry&)>(into(&Latest::odom))),
-      err, "odom"));
+  subscriptions_.push_back(keep(p.createSubscriber<nav_msgs::Odometry>(
+                                    "odom", QosProfile::kSensor,
+                                    [this](const nav_msgs::Odometry& msg) {
+                                      double yaw = 0.0;
+                                      const auto& pose = msg.pose.pose;
+                                      std::string bad = services::unitYaw(pose.orientation, yaw);
+                                      std::lock_guard<std::mutex> lock(mutex_);
+                                      if (bad.empty()) {
+                                        const auto gate = odomGate_.check(pose.position.x, pose.position.y, yaw,
+                                                                          services::toSeconds(msg.header.stamp));
+                                        if (!gate.accepted()) bad = gate.reason;
+                                      }
+                                      if (!bad.empty()) {
+                                        refusals_.warn("odom", "odometry ignored: " + bad);
+                                        return;
+                                      }
+                                      inbox_.odom = msg;
+                                    }),
+                                err, "odom"));
   subscriptions_.push_back(keep(p.createSubscriber<dtrrt_msgs::SimStatus>(
                                     "sim_status", QosProfile::kSensor,
                                     std::function<void(const dtrrt_msgs::SimStatus&)>(into(&Latest::sim))),
@@ -96,7 +111,7 @@ std::string MissionNode::connect(const transport::TransportOptions& transport) {
       p.createSubscriber<nav_msgs::OccupancyGrid>(
           "map", QosProfile::kMap, std::function<void(const nav_msgs::OccupancyGrid&)>(into(&Latest::map))),
       err, "map"));
-  transport::QosSettings updatesQos = transport::qos(QosProfile::kMap);
+  transport::QosSettings updatesQos = transport::readerQos(QosProfile::kMap);
   updatesQos.depth = 64;
   subscriptions_.push_back(keep(
       p.createSubscriber<map_msgs::OccupancyGridUpdate>("map_updates", updatesQos,
@@ -242,8 +257,13 @@ int MissionNode::run() {
   if (!latest_.odom) spdlog::warn("no odometry after 15 s: sending the goal anyway");
   goalMsg.header.stamp = services::wallNow();
   startTime_ = wallSeconds();
-  if (auto st = goalPub_->publish(goalMsg); !st) spdlog::error("goal not sent: {}", st.message());
-  spdlog::info("goal sent");
+  if (!params_.send_goal) {
+    spdlog::info("watching for arrival; the goal comes from elsewhere");
+  } else if (auto st = goalPub_->publish(goalMsg); !st) {
+    spdlog::error("goal not sent: {}", st.message());
+  } else {
+    spdlog::info("goal sent");
+  }
   double nextProgress = startTime_ + params_.progress_period_s;
   double nextGoal = params_.goal_repeat_s > 0 ? startTime_ + params_.goal_repeat_s : 1e300;
   auto next = Clock::now();
@@ -260,7 +280,7 @@ int MissionNode::run() {
       lowerBoundPath_ = lb.path;
       spdlog::info("lower bound on travel time: {:.2f} s ({})", lb.time, eval::toString(lb.status));
     }
-    if (now >= nextGoal) {
+    if (params_.send_goal && now >= nextGoal) {
       (void)goalPub_->publish(goalMsg);
       nextGoal += params_.goal_repeat_s;
     }
@@ -268,16 +288,24 @@ int MissionNode::run() {
       printProgress(now);
       nextProgress += params_.progress_period_s;
     }
-    if (latest_.planner && latest_.planner->goal_stamp == goalMsg.header.stamp &&
-        (latest_.planner->status == msgs::dtrrt_msgs::PlannerStatusCode::kInvalidGoal ||
-         latest_.planner->status == msgs::dtrrt_msgs::PlannerStatusCode::kInvalidStart)) {
-      spdlog::warn("the planner refused the goal: {}", latest_.planner->reason);
-      return finish(now, "goal refused: " + latest_.planner->reason, kRejected);
+    if (params_.send_goal && latest_.planner) {
+      const auto& pl = *latest_.planner;
+      if (pl.refused_goal_stamp == goalMsg.header.stamp) {
+        spdlog::warn("the planner refused the goal: {}", pl.refused_goal_reason);
+        return finish(now, "goal refused: " + pl.refused_goal_reason, kRejected);
+      }
+      if (pl.goal_stamp == goalMsg.header.stamp && pl.status == msgs::dtrrt_msgs::PlannerStatusCode::kInvalidStart) {
+        spdlog::warn("the planner cannot start: {}", pl.reason);
+        return finish(now, "goal refused: " + pl.reason, kRejected);
+      }
     }
+    // Reached means at rest in the goal region: entering it at speed and stopping outside does not count.
     if (reachTime_ >= 0.0 && latest_.odom) {
-      const auto& tw = latest_.odom->twist.twist;
-      const bool atRest = std::abs(tw.linear.x) < 0.01 && std::abs(tw.angular.z) < 0.01;
-      if (atRest || now - reachTime_ > params_.settle_s) return finish(now, "goal region entered", kReached);
+      const auto& o = *latest_.odom;
+      const bool atRest = std::abs(o.twist.twist.linear.x) < 0.01 && std::abs(o.twist.twist.angular.z) < 0.01;
+      if (atRest && goal_.contains(o.pose.pose.position.x, o.pose.pose.position.y)) {
+        return finish(now, "at rest in the goal region", kReached);
+      }
     }
     if (now - startTime_ > params_.timeout_s) {
       return finish(now, fmt::format("timeout after {:.0f} s", params_.timeout_s), kFailed);

@@ -11,6 +11,8 @@
 #include "dtrrt/core/expected.hpp"
 #include "dtrrt/core/occupancy_grid.hpp"
 #include "dtrrt/core/types.hpp"
+#include "dtrrt/services/motion_gate.hpp"
+#include "dtrrt/services/throttled_log.hpp"
 #include "dtrrt/transport/transport.hpp"
 #include "mission_params.hpp"
 
@@ -49,6 +51,8 @@ class MissionNode {
   core::Goal goal_;
   std::mutex mutex_;
   Latest inbox_;
+  services::MotionGate odomGate_;  // guarded by mutex_
+  services::ThrottledLog refusals_;
   Latest latest_;
   std::optional<core::OccupancyGrid> grid_;
   std::optional<core::OccupancyGrid> staticGrid_;

@@ -11,7 +11,7 @@ void bindParams(services::ParamBinder& b, MissionParams& p) {
   b.add("goal_radius", p.goal_radius, "Goal region radius (m)");
   b.add("robot_file", p.robot_file, "Robot limits YAML", "--robot");
   b.add("timeout_s", p.timeout_s, "Give up after this long (s)");
-  b.add("settle_s", p.settle_s, "After arrival, wait this long at most for the robot to stop (s)");
+  b.add("send_goal", p.send_goal, "Send the goal (false: it comes from elsewhere, e.g. rviz2; only watch)");
   b.add("progress_period_s", p.progress_period_s, "Progress line period (s)");
   b.add("goal_repeat_s", p.goal_repeat_s, "Send the goal again this often (s, 0 = once)");
   b.add("svg_file", p.svg_file, "Write the executed path over the final trees here", "--svg");
@@ -27,7 +27,6 @@ std::string validate(const MissionParams& p) {
   };
   need(p.goal_radius > 0.0, "goal_radius must be > 0");
   need(p.timeout_s > 0.0, "timeout_s must be > 0");
-  need(p.settle_s >= 0.0, "settle_s must be >= 0");
   need(p.progress_period_s > 0.0, "progress_period_s must be > 0");
   return out;
 }

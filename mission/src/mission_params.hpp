@@ -13,7 +13,7 @@ struct MissionParams {
   double goal_radius = 0.5;  // must match the planner's goal radius
   std::string robot_file;    // robot limits for the lower bound; empty = the paper's robot
   double timeout_s = 120.0;  // give up after this long without reaching the goal
-  double settle_s = 4.0;     // after arrival, wait at most this long for the robot to stop
+  bool send_goal = true;     // false: the goal comes from elsewhere (rviz2, a test); only watch for arrival
   double progress_period_s = 1.0;
   double goal_repeat_s =
       0.0;                   // > 0: send the goal again this often (transient-local already covers restarts)

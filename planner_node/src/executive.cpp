@@ -92,25 +92,24 @@ std::string Executive::applyPatch(int x0, int y0, int w, int h, const std::vecto
   return planner_->applyMapPatch(x0, y0, w, h, data);
 }
 
-void Executive::setGoal(const core::Goal& goal, std::uint64_t planId, double now) {
-  goal_ = goal;
+void Executive::setGoal(const core::Goal& goal, std::uint64_t requestId, double now) {
+  pendingGoal_ = goal;
+  pendingRequest_ = requestId;
   goalPending_ = true;
-  goalTime_ = now;
-  status_ = ExecutiveStatus{};
-  status_.planId = planId;
-  status_.code = Code::Planning;
-  status_.reason = "goal received";
+  if (!hasGoal_) {
+    status_.code = Code::Planning;
+    status_.reason = "goal received";
+  }
+  (void)now;
 }
 
-void Executive::rejectGoal(const std::string& reason, std::uint64_t planId, double now) {
-  goalPending_ = false;
-  hasGoal_ = false;
-  status_ = ExecutiveStatus{};
-  status_.planId = planId;
+void Executive::refuseGoal(const std::string& reason, std::uint64_t requestId) {
+  status_.refusedRequest = requestId;
+  status_.refusedReason = reason;
+  if (hasGoal_) return;  // the goal in force stays, as Nav2 keeps it
+  status_.planId = requestId;
   status_.code = Code::InvalidGoal;
   status_.reason = reason;
-  if (phase_ == Phase::Executing || phase_ == Phase::Arrived) brakeNow(now, reason);
-  phase_ = phase_ == Phase::WaitingForRest ? Phase::WaitingForRest : Phase::Idle;
 }
 
 void Executive::takePendingGoal(double now, const RobotFeedback& robot) {
@@ -121,16 +120,29 @@ void Executive::takePendingGoal(double now, const RobotFeedback& robot) {
   from.omega = std::clamp(from.omega, -limits_.maxOmega, limits_.maxOmega);
   std::string message;
   const core::PlanStatus check =
-      core::checkRequest({from, goal_}, planner_->checker()->field(), limits_, message);
-  if (check != core::PlanStatus::Solved) {
-    const std::uint64_t id = status_.planId;
-    rejectGoal(message.empty() ? core::toString(check) : message, id, now);
-    status_.code = codeFor(check);
+      core::checkRequest({from, pendingGoal_}, planner_->checker()->field(), limits_, message);
+  if (check != core::PlanStatus::Solved && check != core::PlanStatus::StartInCollision) {
+    refuseGoal(message.empty() ? core::toString(check) : message, pendingRequest_);
+    if (!hasGoal_) status_.code = codeFor(check);
     return;
   }
+  const bool executing = phase_ == Phase::Executing;
+  goal_ = pendingGoal_;
   hasGoal_ = true;
-  if (phase_ == Phase::Executing && planner_->setGoal(goal_) == core::PlanStatus::Solved) return;
-  if (phase_ == Phase::Executing) brakeNow(now, "the new goal needs a new plan from rest");
+  const ExecutiveStatus previous = status_;
+  status_ = ExecutiveStatus{};
+  status_.planId = pendingRequest_;
+  status_.code = Code::Planning;
+  status_.reason = "goal received";
+  status_.refusedRequest = previous.refusedRequest;
+  status_.refusedReason = previous.refusedReason;
+  goalTime_ = now;
+  if (executing && planner_->setGoal(goal_) == core::PlanStatus::Solved) return;
+  if (executing) {
+    brakeNow(now, "the new goal needs a new plan from rest");
+  } else if (phase_ != Phase::WaitingForRest) {
+    settle(now, "the new goal needs a new plan from rest");
+  }
   phase_ = Phase::WaitingForRest;
 }
 
@@ -138,7 +150,12 @@ void Executive::startFromRest(double now, const RobotFeedback& robot) {
   core::State start = robot.state;
   start.v = 0.0;
   start.omega = 0.0;
+  escaping_ = false;
   const core::PlanStatus s = planner_->setProblem({start, goal_});
+  if (s == core::PlanStatus::StartInCollision && escapeFromObstacle(now, start)) {
+    escaping_ = true;
+    return;
+  }
   if (s != core::PlanStatus::Solved) {
     status_.code = codeFor(s);
     status_.reason = std::string("cannot plan from the robot's pose: ") + core::toString(s);
@@ -260,7 +277,7 @@ void Executive::branch(double now, const std::optional<PoseEstimate>& pose) {
   if (u.status == core::PlanStatus::NoSolution || u.trajectory.points.size() < 2 || u.committedUntil <= 0.0) {
     // Nothing grows beyond the root: the robot stops there (every node can), then plans again from rest.
     while (plan_.points.size() > 1 && plan_.points.back().t > rootTime_ + 1e-9) plan_.points.pop_back();
-    phase_ = Phase::WaitingForRest;
+    settle(now, "no trajectory beyond the root: braking to plan again from rest");
     return;
   }
   splice(plan_, rootTime_, u.trajectory);
@@ -285,10 +302,10 @@ void Executive::execute(double now, const std::optional<RobotFeedback>& robot,
     brakeNow(now, "an obstacle appeared on the committed trajectory: braking");
     return;
   }
+  if (finishInGoal(now)) return;
   if (robot && goal_.contains(robot->state.x, robot->state.y)) {
-    phase_ = Phase::Arrived;
-    status_.code = Code::GoalReached;
-    status_.reason = "the robot is in the goal region";
+    // In the goal region, but no braking from here ends in it: stop as soon as it is safe, then come back.
+    settle(now, "in the goal region too fast to stop in it: braking, then back from rest");
     return;
   }
   if (now < rootTime_ - exec_.lookahead_s) {
@@ -326,11 +343,26 @@ std::optional<core::Trajectory> Executive::cycle(double now, const std::optional
     planFromRest(now, stop);
   } else if (phase_ == Phase::Executing) {
     execute(now, robot, pose);
-  } else if (phase_ == Phase::Arrived && robot && atRest(robot->state, exec_.at_rest_v)) {
-    phase_ = Phase::Idle;
-    hasGoal_ = false;
+  } else if (phase_ == Phase::Arrived || phase_ == Phase::WaitingForRest) {
+    if (!escaping_ && !restOfPlanIsFree(now)) {
+      brakeNow(now, "an obstacle appeared on the braking trajectory: braking now");
+    }
+    if (phase_ == Phase::Arrived && robot && atRest(robot->state, exec_.at_rest_v) &&
+        (plan_.empty() || now > plan_.points.back().t)) {
+      const bool inGoal = goal_.contains(robot->state.x, robot->state.y);
+      phase_ = inGoal ? Phase::Idle : Phase::WaitingForRest;
+      hasGoal_ = !inGoal;
+      if (inGoal) {
+        status_.code = Code::GoalReached;
+        status_.reason = "the robot is at rest in the goal region";
+      }
+    }
   }
-  if (!plan_.empty() && now <= plan_.points.back().t + 1.0) return plan_;
+  // The invariant: a plan that nobody extends ends at rest.
+  if (phase_ != Phase::Executing && !plan_.empty() && !atRest(core::toState(plan_.points.back()), 1e-9)) {
+    settle(now, status_.reason);
+  }
+  if (!plan_.empty() && now <= plan_.points.back().t) return plan_;
   return std::nullopt;
 }
 

@@ -7,7 +7,13 @@
 // planner's tree root is the state at rootTime_. The part after it is the current best branch of the tree,
 // which may change at every cycle. Shortly before the robot reaches the root, UpdateTargetTrajectory branches
 // the trees at the next segment end and the commitment moves forward.
+//
+// Whenever the executive stops extending the plan (arrival, a goal that needs a start from rest, no path),
+// the plan ends at rest on a braking tail that was checked against the map: the robot is never left moving
+// on a trajectory that nobody extends. A goal counts as reached when the robot rests in the goal region, or
+// brakes to rest on a checked trajectory that ends there. A refused goal never cancels the goal in force.
 #include <cstdint>
+#include <vector>
 #include <memory>
 #include <optional>
 #include <string>
@@ -24,6 +30,10 @@ struct ExecutiveParams {
   double translate_threshold_m = 0.02;
   double at_rest_v = 0.02;  // m/s and rad/s under which the robot counts as at rest
   double goal_radius = 0.5;
+  // A start whose disc overlaps the map's obstacles by at most this much (a robot that braked hard by an
+  // obstacle the laser has just added) is first moved clear, along the distance field's gradient.
+  double escape_depth = 0.12;
+  double escape_speed = 0.2;  // m/s
   // The planner plans with these shares of the robot's turn-rate, angular and linear acceleration limits, so
   // that the onboard tracker keeps some authority to correct errors (a plan at the limits cannot be tracked).
   double turn_margin = 0.8;
@@ -68,8 +78,10 @@ struct ExecutiveStatus {
   std::uint64_t iterations = 0;
   std::size_t workspaceNodes = 0;
   std::size_t stateNodes = 0;
-  std::uint64_t planId = 0;
+  std::uint64_t planId = 0;   // request id of the goal in force
   std::uint64_t replans = 0;  // UpdateTargetTrajectory calls on this goal
+  std::uint64_t refusedRequest = 0;  // request id of the last goal refused (0: none)
+  std::string refusedReason;
 };
 
 class Executive {
@@ -79,11 +91,12 @@ class Executive {
 
   std::string setMap(const core::OccupancyGrid& grid);
   std::string applyPatch(int x0, int y0, int w, int h, const std::vector<std::int8_t>& data);
-  /// Takes a new goal; it is checked against the map at the next cycle. A bad goal stops the robot safely and
-  /// is reported in the status.
-  void setGoal(const core::Goal& goal, std::uint64_t planId, double now);
-  /// A goal that could not even be read (NaN, wrong frame): reported, and the robot stops safely.
-  void rejectGoal(const std::string& reason, std::uint64_t planId, double now);
+  /// Takes a new goal request; it is checked against the map at the next cycle. A goal that fails the check
+  /// is refused like one that could not be read, and the goal in force stays.
+  void setGoal(const core::Goal& goal, std::uint64_t requestId, double now);
+  /// A goal that could not even be read (NaN, not a unit quaternion, wrong frame): reported in the status;
+  /// the goal in force, if any, stays in force.
+  void refuseGoal(const std::string& reason, std::uint64_t requestId);
 
   /// One control cycle: returns the trajectory to publish, if any (absolute times). While the robot drives it
   /// only branches and extracts (so that the trajectory goes out at once); from rest it plans until `stop`.
@@ -104,6 +117,11 @@ class Executive {
  private:
   void takePendingGoal(double now, const RobotFeedback& robot);
   void startFromRest(double now, const RobotFeedback& robot);
+  bool escapeFromObstacle(double now, const core::State& start);
+  bool finishInGoal(double now);
+  void settle(double now, const std::string& reason);
+  std::optional<core::Trajectory> brakingFrom(const core::TrajectoryPoint& p) const;
+  bool restOfPlanIsFree(double now) const;
   void planFromRest(double now, const core::StopPredicate& stop);
   void execute(double now, const std::optional<RobotFeedback>& robot,
                const std::optional<PoseEstimate>& pose);
@@ -123,12 +141,15 @@ class Executive {
   bool hasGoal_ = false;
   bool goalPending_ = false;
   core::Goal goal_;
+  core::Goal pendingGoal_;
+  std::uint64_t pendingRequest_ = 0;
   core::State rootState_;
   double goalTime_ = 0.0;
   Phase phase_ = Phase::Idle;
   core::Trajectory plan_;  // absolute times
   double rootTime_ = 0.0;
   double lastSolveS_ = 0.0;
+  bool escaping_ = false;  // plan_ moves the robot clear of an obstacle (checked by its own rule)
   ExecutiveStatus status_;
 };
 

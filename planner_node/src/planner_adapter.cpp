@@ -45,20 +45,27 @@ std::string checkUpdate(const msgs::map_msgs::OccupancyGridUpdate& msg) {
   return {};
 }
 
-core::Expected<core::Goal> goalFromMsg(const msgs::geometry_msgs::PoseStamped& msg, double radius) {
+core::Expected<core::Goal> goalFromMsg(const msgs::geometry_msgs::PoseStamped& msg, double radius,
+                                       const std::string& frame) {
   using R = core::Expected<core::Goal>;
   if (!finite(msg.pose)) return R::failure("goal pose holds a NaN or infinite value");
+  double yaw = 0.0;
+  if (std::string e = services::unitYaw(msg.pose.orientation, yaw); !e.empty()) return R::failure("goal " + e);
+  if (!msg.header.frame_id.empty() && msg.header.frame_id != frame) {
+    return R::failure("goal is in frame '" + msg.header.frame_id + "', the planner plans in '" + frame + "'");
+  }
   return core::Goal{msg.pose.position.x, msg.pose.position.y, radius};
 }
 
 core::Expected<RobotFeedback> feedbackFromMsg(const msgs::nav_msgs::Odometry& msg) {
   using R = core::Expected<RobotFeedback>;
-  const double yaw = services::yawOf(msg.pose.pose.orientation);
   const auto& tw = msg.twist.twist;
-  if (!finite(msg.pose.pose) || !std::isfinite(yaw) || !std::isfinite(tw.linear.x) ||
-      !std::isfinite(tw.angular.z)) {
+  if (!finite(msg.pose.pose) || !std::isfinite(tw.linear.x) || !std::isfinite(tw.angular.z)) {
     return R::failure("odometry holds a NaN or infinite value");
   }
+  double yaw = 0.0;
+  if (std::string e = services::unitYaw(msg.pose.pose.orientation, yaw); !e.empty())
+    return R::failure("odometry " + e);
   RobotFeedback f;
   f.state = {msg.pose.pose.position.x, msg.pose.pose.position.y, yaw, tw.linear.x, tw.angular.z};
   f.stamp = toSeconds(msg.header.stamp);
@@ -67,8 +74,9 @@ core::Expected<RobotFeedback> feedbackFromMsg(const msgs::nav_msgs::Odometry& ms
 
 core::Expected<PoseEstimate> poseFromMsg(const msgs::geometry_msgs::PoseWithCovarianceStamped& msg) {
   using R = core::Expected<PoseEstimate>;
-  const double yaw = services::yawOf(msg.pose.pose.orientation);
-  if (!finite(msg.pose.pose) || !std::isfinite(yaw)) return R::failure("pose holds a NaN or infinite value");
+  if (!finite(msg.pose.pose)) return R::failure("pose holds a NaN or infinite value");
+  double yaw = 0.0;
+  if (std::string e = services::unitYaw(msg.pose.pose.orientation, yaw); !e.empty()) return R::failure("pose " + e);
   return PoseEstimate{{msg.pose.pose.position.x, msg.pose.pose.position.y, yaw}, toSeconds(msg.header.stamp)};
 }
 
@@ -141,7 +149,7 @@ msgs::dtrrt_msgs::PlannerTrees treesToMsg(const core::TreeView& view, std::uint6
 }
 
 msgs::dtrrt_msgs::PlannerStatus statusToMsg(const ExecutiveStatus& s, double stamp,
-                                            const msgs::builtin_interfaces::Time& goalStamp) {
+                                            const StatusExtras& extras) {
   using C = msgs::dtrrt_msgs::PlannerStatusCode;
   msgs::dtrrt_msgs::PlannerStatus msg;
   msg.header.stamp = toStamp(stamp);
@@ -184,7 +192,11 @@ msgs::dtrrt_msgs::PlannerStatus statusToMsg(const ExecutiveStatus& s, double sta
   msg.state_nodes = static_cast<std::uint32_t>(s.stateNodes);
   msg.best_cost_s = s.bestCost;
   msg.replans = s.replans;
-  msg.goal_stamp = goalStamp;
+  msg.goal_stamp = extras.goalStamp;
+  msg.refused_inputs = extras.refusedInputs;
+  msg.last_refusal = extras.lastRefusal.substr(0, 255);
+  msg.refused_goal_stamp = extras.refusedGoalStamp;
+  msg.refused_goal_reason = s.refusedReason.substr(0, 255);
   return msg;
 }
 

@@ -17,7 +17,10 @@ using services::toStamp;
 
 core::Expected<core::OccupancyGrid> gridFromMsg(const msgs::nav_msgs::OccupancyGrid& msg);
 std::string checkUpdate(const msgs::map_msgs::OccupancyGridUpdate& msg);
-core::Expected<core::Goal> goalFromMsg(const msgs::geometry_msgs::PoseStamped& msg, double radius);
+/// A goal in another frame than `frame` (an empty frame is taken as `frame`), with a NaN, or with an
+/// orientation that is not a unit quaternion, is refused with the reason.
+core::Expected<core::Goal> goalFromMsg(const msgs::geometry_msgs::PoseStamped& msg, double radius,
+                                       const std::string& frame);
 core::Expected<RobotFeedback> feedbackFromMsg(const msgs::nav_msgs::Odometry& msg);
 core::Expected<PoseEstimate> poseFromMsg(const msgs::geometry_msgs::PoseWithCovarianceStamped& msg);
 
@@ -28,7 +31,14 @@ msgs::nav_msgs::Path pathToMsg(const core::Trajectory& traj, const std::string& 
 /// Edge polylines are decimated to at most about maxEdgePoints points in all.
 msgs::dtrrt_msgs::PlannerTrees treesToMsg(const core::TreeView& view, std::uint64_t planId,
                                           const std::string& frame, double stamp, std::size_t maxEdgePoints);
+/// What the status reports beyond the executive's own view.
+struct StatusExtras {
+  msgs::builtin_interfaces::Time goalStamp;         // of the goal in force
+  msgs::builtin_interfaces::Time refusedGoalStamp;  // of the last goal refused
+  std::uint64_t refusedInputs = 0;
+  std::string lastRefusal;
+};
 msgs::dtrrt_msgs::PlannerStatus statusToMsg(const ExecutiveStatus& status, double stamp,
-                                            const msgs::builtin_interfaces::Time& goalStamp);
+                                            const StatusExtras& extras);
 
 }  // namespace dtrrt::planner

@@ -59,7 +59,14 @@ core::Expected<std::unique_ptr<PlannerNode>> PlannerNode::create(
 
 PlannerNode::PlannerNode(PlannerNodeParams params, core::RobotLimits limits,
                          core::PlannerParams plannerParams)
-    : params_(std::move(params)), exec_(limits, plannerParams, params_.exec, params_.seed) {}
+    : params_(std::move(params)), exec_(limits, plannerParams, params_.exec, params_.seed) {
+  // The robot's own limits, with room for odometry noise and localization corrections.
+  services::MotionGate::Limits gate;
+  gate.max_speed = 1.5 * limits.maxV;
+  gate.max_turn_rate = 1.5 * limits.maxOmega;
+  odomGate_ = services::MotionGate(gate);
+  poseGate_ = services::MotionGate(gate);
+}
 
 std::string PlannerNode::connect(const transport::TransportOptions& transport) {
   auto participant = transport::Participant::create(transport);
@@ -91,7 +98,7 @@ std::string PlannerNode::connect(const transport::TransportOptions& transport) {
                      "map", QosProfile::kMap,
                      std::function<void(const msgs::nav_msgs::OccupancyGrid&)>(store(&Inbox::map))),
                  mapSub_, "map");
-  transport::QosSettings updatesQos = transport::qos(QosProfile::kMap);
+  transport::QosSettings updatesQos = transport::readerQos(QosProfile::kMap);
   updatesQos.depth = 64;
   err += created(p.createSubscriber<msgs::map_msgs::OccupancyGridUpdate>(
                      "map_updates", updatesQos,
@@ -102,36 +109,80 @@ std::string PlannerNode::connect(const transport::TransportOptions& transport) {
                  updateSub_, "map_updates");
   err += created(p.createSubscriber<msgs::geometry_msgs::PoseStamped>(
                      "goal_pose", QosProfile::kGoal,
-                     std::function<void(const msgs::geometry_msgs::PoseStamped&)>(store(&Inbox::goal))),
+                     [this](const msgs::geometry_msgs::PoseStamped& msg) {
+                       std::lock_guard<std::mutex> lock(inboxMutex_);
+                       if (inbox_.goals.size() < 64) inbox_.goals.push_back(msg);
+                     }),
                  goalSub_, "goal_pose");
   err += created(p.createSubscriber<msgs::nav_msgs::Odometry>(
                      "odom", QosProfile::kSensor,
                      [this](const msgs::nav_msgs::Odometry& msg) {
                        auto f = feedbackFromMsg(msg);
+                       std::lock_guard<std::mutex> lock(inboxMutex_);
                        if (!f) {
-                         badInput_.warn("odom", "odometry ignored: " + f.error());
+                         inbox_.refusals.push_back("odom: " + f.error());
                          return;
                        }
-                       std::lock_guard<std::mutex> lock(inboxMutex_);
-                       inbox_.feedback = *f;
+                       const auto gate = odomGate_.check(f->state.x, f->state.y, f->state.theta, f->stamp);
+                       if (!gate.reason.empty()) inbox_.refusals.push_back("odom: " + gate.reason);
+                       if (gate.accepted()) inbox_.feedback = *f;
                      }),
                  odomSub_, "odom");
+  using PoseMsg = msgs::geometry_msgs::PoseWithCovarianceStamped;
   if (!params_.pose_topic.empty()) {
-    err += created(p.createSubscriber<msgs::geometry_msgs::PoseWithCovarianceStamped>(
-                       params_.pose_topic, QosProfile::kSensor,
-                       [this](const msgs::geometry_msgs::PoseWithCovarianceStamped& msg) {
-                         auto e = poseFromMsg(msg);
-                         if (!e) {
-                           badInput_.warn("pose", "pose ignored: " + e.error());
-                           return;
-                         }
-                         std::lock_guard<std::mutex> lock(inboxMutex_);
-                         inbox_.pose = *e;
-                         if (inbox_.firstPoseArrival < 0.0) inbox_.firstPoseArrival = steadySeconds();
-                       }),
+    err += created(p.createSubscriber<PoseMsg>(params_.pose_topic, QosProfile::kSensor,
+                                               [this](const PoseMsg& msg) { onPose(msg, false); }),
                    poseSub_, "pose");
   }
+  if (!params_.pose_alias_topic.empty() && params_.pose_alias_topic != params_.pose_topic) {
+    err += created(p.createSubscriber<PoseMsg>(params_.pose_alias_topic, QosProfile::kSensor,
+                                               [this](const PoseMsg& msg) { onPose(msg, true); }),
+                   poseAliasSub_, "pose alias");
+  }
   return err;
+}
+
+void PlannerNode::onPose(const msgs::geometry_msgs::PoseWithCovarianceStamped& msg, bool alias) {
+  const std::string input = alias ? params_.pose_alias_topic : params_.pose_topic;
+  auto e = poseFromMsg(msg);
+  std::lock_guard<std::mutex> lock(inboxMutex_);
+  const double arrival = steadySeconds();
+  if (!alias) lastPrimaryPose_ = arrival;
+  // The alias (AMCL) stands in only while the primary estimate is silent: two estimators must not alternate.
+  if (alias && arrival - lastPrimaryPose_ < 1.0) return;
+  if (!e) {
+    inbox_.refusals.push_back(input + ": " + e.error());
+    return;
+  }
+  const auto gate = poseGate_.check(e->pose.x, e->pose.y, e->pose.theta, e->stamp);
+  if (!gate.reason.empty()) inbox_.refusals.push_back(input + ": " + gate.reason);
+  if (!gate.accepted()) return;
+  inbox_.pose = *e;
+  if (inbox_.firstPoseArrival < 0.0) inbox_.firstPoseArrival = arrival;
+}
+
+void PlannerNode::noteRefusal(const std::string& input, const std::string& reason) {
+  ++refusedInputs_;
+  lastRefusal_ = input + ": " + reason;
+  // One line per kind of refusal and period, whatever the numbers in it.
+  std::string key = input + ":";
+  for (char c : reason) {
+    if ((c < '0' || c > '9') && c != '.' && c != '-') key += c;
+  }
+  badInput_.warn(key, "refused " + lastRefusal_);
+}
+
+void PlannerNode::takeGoal(const msgs::geometry_msgs::PoseStamped& msg, double now) {
+  const std::uint64_t request = ++requests_;
+  requestStamps_[request] = msg.header.stamp;
+  while (requestStamps_.size() > 16) requestStamps_.erase(requestStamps_.begin());
+  auto goal = goalFromMsg(msg, params_.exec.goal_radius, params_.frame_id);
+  if (!goal) {
+    exec_.refuseGoal(goal.error(), request);
+    return;
+  }
+  spdlog::info("goal request {}: ({:.2f}, {:.2f}) radius {:.2f}", request, goal->x, goal->y, goal->radius);
+  exec_.setGoal(*goal, request, now);
 }
 
 void PlannerNode::drainInbox(double now) {
@@ -159,28 +210,33 @@ void PlannerNode::drainInbox(double now) {
       err = exec_.applyPatch(u.x, u.y, static_cast<int>(u.width), static_cast<int>(u.height), u.data);
     }
     if (!err.empty()) {
-      badInput_.warn("update", "map update refused: " + err);
+      noteRefusal("map_updates", err);
     } else {
       spdlog::info("map update {}x{} at ({}, {})", u.width, u.height, u.x, u.y);
     }
   }
-  if (in.goal) {
-    ++planId_;
-    goalStamp_ = in.goal->header.stamp;
-    auto goal = goalFromMsg(*in.goal, params_.exec.goal_radius);
-    if (!goal) {
-      spdlog::warn("goal {} refused: {}", planId_, goal.error());
-      exec_.rejectGoal(goal.error(), planId_, now);
-    } else {
-      spdlog::info("goal {}: ({:.2f}, {:.2f}) radius {:.2f}", planId_, goal->x, goal->y, goal->radius);
-      exec_.setGoal(*goal, planId_, now);
-    }
+  for (const auto& r : in.refusals) {
+    const auto colon = r.find(": ");
+    noteRefusal(r.substr(0, colon), r.substr(colon + 2));
   }
+  for (const auto& g : in.goals) takeGoal(g, now);
 }
 
 void PlannerNode::publish(double now, const std::optional<core::Trajectory>& traj) {
+  const ExecutiveStatus& status = exec_.status();
+  if (status.refusedRequest > loggedRefusal_) {
+    loggedRefusal_ = status.refusedRequest;
+    noteRefusal("goal_pose", status.refusedReason + (status.planId != status.refusedRequest && status.planId > 0
+                                                         ? " (the goal in force stays)"
+                                                         : ""));
+  }
+  auto stampOf = [this](std::uint64_t request) {
+    auto it = requestStamps_.find(request);
+    return it == requestStamps_.end() ? msgs::builtin_interfaces::Time{} : it->second;
+  };
+  StatusExtras extras{stampOf(status.planId), stampOf(status.refusedRequest), refusedInputs_, lastRefusal_};
   if (traj) {
-    const auto msg = trajectoryToMsg(*traj, ++trajectoryId_, planId_, params_.frame_id);
+    const auto msg = trajectoryToMsg(*traj, ++trajectoryId_, status.planId, params_.frame_id);
     if (auto st = trajPub_->publish(msg); !st) {
       spdlog::error("trajectory not sent: {}", st.message());
     } else if (pendingPoseArrival_ >= 0.0) {
@@ -191,7 +247,7 @@ void PlannerNode::publish(double now, const std::optional<core::Trajectory>& tra
       badInput_.warn("path", "path not sent: " + st.message());
     }
   }
-  if (auto st = statusPub_->publish(statusToMsg(exec_.status(), now, goalStamp_)); !st) {
+  if (auto st = statusPub_->publish(statusToMsg(status, now, extras)); !st) {
     badInput_.warn("status", "status not sent: " + st.message());
   }
 }
@@ -226,7 +282,7 @@ int PlannerNode::run() {
     }
     if (treesPeriod != std::chrono::nanoseconds::max() && Clock::now() >= nextTrees && exec_.hasMap()) {
       nextTrees = Clock::now() + treesPeriod;
-      const auto trees = treesToMsg(exec_.trees(), planId_, params_.frame_id, now,
+      const auto trees = treesToMsg(exec_.trees(), exec_.status().planId, params_.frame_id, now,
                                     static_cast<std::size_t>(params_.trees_max_edge_points));
       if (auto st = treesPub_->publish(trees); !st)
         badInput_.warn("trees", "trees not sent: " + st.message());

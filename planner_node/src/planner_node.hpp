@@ -1,6 +1,7 @@
 #pragma once
 // The planner process: DT-RRT's Algorithm II at a control-cycle cadence over DDS. Callbacks only store what
 // arrived; the cycle thread owns the planner.
+#include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -8,6 +9,7 @@
 #include <vector>
 
 #include "dtrrt/core/expected.hpp"
+#include "dtrrt/services/motion_gate.hpp"
 #include "dtrrt/services/throttled_log.hpp"
 #include "dtrrt/transport/transport.hpp"
 #include "executive.hpp"
@@ -25,16 +27,20 @@ class PlannerNode {
   struct Inbox {
     std::optional<msgs::nav_msgs::OccupancyGrid> map;
     std::vector<msgs::map_msgs::OccupancyGridUpdate> updates;
-    std::optional<msgs::geometry_msgs::PoseStamped> goal;
+    std::vector<msgs::geometry_msgs::PoseStamped> goals;
     std::optional<RobotFeedback> feedback;
     std::optional<PoseEstimate> pose;
     double firstPoseArrival = -1.0;  // steady seconds of the first pose since the last drain
+    std::vector<std::string> refusals;  // "input: reason" of every sample refused since the last drain
   };
 
   PlannerNode(PlannerNodeParams params, core::RobotLimits limits, core::PlannerParams plannerParams);
   std::string connect(const transport::TransportOptions& transport);
   void drainInbox(double now);
   void publish(double now, const std::optional<core::Trajectory>& traj);
+  void takeGoal(const msgs::geometry_msgs::PoseStamped& msg, double now);
+  void noteRefusal(const std::string& input, const std::string& reason);
+  void onPose(const msgs::geometry_msgs::PoseWithCovarianceStamped& msg, bool alias);
 
   PlannerNodeParams params_;
   Executive exec_;
@@ -42,8 +48,15 @@ class PlannerNode {
   Inbox inbox_;
   std::optional<RobotFeedback> feedback_;
   std::optional<PoseEstimate> pose_;
-  std::uint64_t planId_ = 0;
-  msgs::builtin_interfaces::Time goalStamp_;
+  std::uint64_t requests_ = 0;  // goal messages received
+  std::map<std::uint64_t, msgs::builtin_interfaces::Time> requestStamps_;
+  std::uint64_t loggedRefusal_ = 0;
+  std::uint64_t refusedInputs_ = 0;
+  std::string lastRefusal_;
+  // Guarded by inboxMutex_: the DDS callbacks check every odometry and pose step against the robot's limits.
+  services::MotionGate odomGate_;
+  services::MotionGate poseGate_;
+  double lastPrimaryPose_ = -1e9;  // steady seconds of the last sample on pose_topic (it wins over the alias)
   std::uint64_t trajectoryId_ = 0;
   double pendingPoseArrival_ = -1.0;
   std::vector<double> poseToTrajectoryMs_;  // latency from a pose's arrival to the next trajectory sent
@@ -59,6 +72,7 @@ class PlannerNode {
   std::unique_ptr<transport::Subscriber<msgs::geometry_msgs::PoseStamped>> goalSub_;
   std::unique_ptr<transport::Subscriber<msgs::nav_msgs::Odometry>> odomSub_;
   std::unique_ptr<transport::Subscriber<msgs::geometry_msgs::PoseWithCovarianceStamped>> poseSub_;
+  std::unique_ptr<transport::Subscriber<msgs::geometry_msgs::PoseWithCovarianceStamped>> poseAliasSub_;
 };
 
 }  // namespace dtrrt::planner

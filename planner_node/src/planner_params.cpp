@@ -13,6 +13,8 @@ void bindParams(services::ParamBinder& b, PlannerNodeParams& p) {
   b.add("liveliness_lease_s", p.liveliness_lease_s, "Offered liveliness lease of the trajectory topic (s)");
   b.add("max_feedback_age_s", p.max_feedback_age_s, "Ignore odometry older than this (s)");
   b.add("pose_topic", p.pose_topic, "Localization pose topic (empty: odometry only)");
+  b.add("pose_alias_topic", p.pose_alias_topic,
+        "Also read this pose topic while pose_topic is silent (Nav2 AMCL's amcl_pose; empty: none)");
   b.add("frame_id", p.frame_id, "Map frame id");
   b.add("seed", p.seed, "Random seed of the planner");
   b.add("exec.lookahead_s", p.exec.lookahead_s,

@@ -19,6 +19,8 @@ struct PlannerNodeParams {
   double liveliness_lease_s = 0.5;  // offered liveliness lease of the trajectory topic
   double max_feedback_age_s = 0.5;  // odometry older than this is not used
   std::string pose_topic = "pose";  // localization estimate (PoseWithCovarianceStamped); "" = odometry only
+  // Also read, when pose_topic is silent: Nav2 AMCL's topic, so that AMCL can stand in for localization.
+  std::string pose_alias_topic = "amcl_pose";
   std::string frame_id = "map";
   std::uint64_t seed = 1;
   ExecutiveParams exec;

@@ -260,6 +260,8 @@ int runScenario(const PeerArgs& a) {
   if (a.scenario == "deadline") return deadline(a, *p);
   if (a.scenario == "liveliness") return liveliness(a, *p);
   if (a.scenario == "domain") return domain(a, *p);
+  if (a.scenario == "ros2in") return ros2In(a, *p);
+  if (a.scenario == "ros2out") return ros2Out(a, *p);
   say("FAIL unknown scenario " + a.scenario);
   return 1;
 }

@@ -18,3 +18,15 @@ struct PeerArgs {
 int runScenario(const PeerArgs& args);
 
 }  // namespace dtrrt::testing
+
+namespace dtrrt::transport {
+class Participant;
+}
+
+namespace dtrrt::testing {
+
+// ros2_scenarios.cpp
+int ros2In(const PeerArgs& a, transport::Participant& p);
+int ros2Out(const PeerArgs& a, transport::Participant& p);
+
+}  // namespace dtrrt::testing

@@ -85,6 +85,26 @@ TEST_P(AllPairs, LivelinessIsLostWhenThePublisherIsKilled) {
   EXPECT_EQ(sub->waitExit(8s), 0) << outputs(*pub, *sub);
 }
 
+// rviz2's goal tool, map_server (its map published once, before the reader exists), a volatile map, AMCL and
+// sensor drivers, each with its own ROS 2 QoS: every reader the nodes create for those topics hears them.
+TEST_P(AllPairs, Ros2PublishersAreHeardByTheNodesReaders) {
+  const int domain = 34 + pairIndex(GetParam());
+  auto pub = peer(GetParam().pub, domain, "ros2in", "pub");
+  ASSERT_TRUE(pub->waitForLine("PUBLISHED", 10s)) << pub->output();
+  std::this_thread::sleep_for(300ms);
+  auto sub = peer(GetParam().sub, domain, "ros2in", "sub");
+  EXPECT_EQ(sub->waitExit(18s), 0) << outputs(*pub, *sub);
+}
+
+// Readers with the QoS `ros2 topic echo` uses hear the map, plan, trajectory, odometry and status writers.
+TEST_P(AllPairs, Ros2SubscribersHearTheNodesWriters) {
+  const int domain = 38 + pairIndex(GetParam());
+  auto pub = peer(GetParam().pub, domain, "ros2out", "pub");
+  ASSERT_TRUE(pub->waitForLine("PUBLISHED", 10s)) << pub->output();
+  auto sub = peer(GetParam().sub, domain, "ros2out", "sub");
+  EXPECT_EQ(sub->waitExit(18s), 0) << outputs(*pub, *sub);
+}
+
 TEST_P(CrossPairs, LateJoiningSubscriberGetsTheLastMap) {
   const int domain = 14 + (GetParam().pub == Vendor::kFastDds ? 0 : 1);
   auto pub = peer(GetParam().pub, domain, "latemap", "pub");

@@ -49,7 +49,7 @@ std::string MappingNode::createEndpoints() {
   if (params_.pose_source == "odom") {
     auto sub = participant_->createSubscriber<msgs::nav_msgs::Odometry>(
         params_.odom_topic, transport::QosProfile::kSensor,
-        [this](const auto& msg) { onRobotPose(msg.pose.pose); });
+        [this](const auto& msg) { onRobotPose(msg.pose.pose, services::toSeconds(msg.header.stamp)); });
     if (!sub) {
       return "cannot create odom subscriber: " + sub.message();
     }
@@ -57,7 +57,7 @@ std::string MappingNode::createEndpoints() {
   } else {
     auto sub = participant_->createSubscriber<msgs::geometry_msgs::PoseWithCovarianceStamped>(
         params_.pose_topic, transport::QosProfile::kSensor,
-        [this](const auto& msg) { onRobotPose(msg.pose.pose); });
+        [this](const auto& msg) { onRobotPose(msg.pose.pose, services::toSeconds(msg.header.stamp)); });
     if (!sub) {
       return "cannot create pose subscriber: " + sub.message();
     }
@@ -79,13 +79,17 @@ std::string MappingNode::start() {
   return {};
 }
 
-void MappingNode::onRobotPose(const msgs::geometry_msgs::Pose& pose) {
+void MappingNode::onRobotPose(const msgs::geometry_msgs::Pose& pose, double stamp) {
   const auto p = poseOf(pose);
   if (!p) {
     warnings_.warn("pose", "ignoring a robot pose that is not finite (or has a zero quaternion)");
     return;
   }
   std::lock_guard<std::mutex> lock(mutex_);
+  // A scan folded in at a pose the robot cannot have reached would paint obstacles in the wrong place.
+  const auto gate = gate_.check(p->x, p->y, p->theta, stamp);
+  if (!gate.reason.empty()) warnings_.warn("jump", "robot pose: " + gate.reason);
+  if (!gate.accepted()) return;
   robot_pose_ = p;
   robot_pose_time_ = Clock::now();
 }

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "dtrrt/mapping/obstacle_layer.hpp"
+#include "dtrrt/services/motion_gate.hpp"
 #include "dtrrt/services/throttled_log.hpp"
 #include "dtrrt/transport/transport.hpp"
 #include "mapping_params.hpp"
@@ -28,7 +29,7 @@ class MappingNode {
   using Clock = std::chrono::steady_clock;
 
   std::string createEndpoints();
-  void onRobotPose(const msgs::geometry_msgs::Pose& pose);
+  void onRobotPose(const msgs::geometry_msgs::Pose& pose, double stamp);
   void onScan(const msgs::sensor_msgs::LaserScan& msg);
   void publishChanges();
   void publishMap();
@@ -40,6 +41,7 @@ class MappingNode {
   std::mutex mutex_;  // guards everything below: DDS callbacks and the main loop both use it
   ObstacleLayer layer_;
   std::optional<Pose2D> robot_pose_;
+  services::MotionGate gate_;
   Clock::time_point robot_pose_time_;
   bool map_dirty_ = false;  // changed since the whole map was last published
   std::uint64_t scans_used_ = 0;

@@ -34,6 +34,9 @@ double toSeconds(const msgs::builtin_interfaces::Time& t);
 msgs::builtin_interfaces::Time toStamp(double seconds);  // rounded to the nanosecond
 
 double yawOf(const msgs::geometry_msgs::Quaternion& q);  // NaN when q is not finite or has zero norm
+// The yaw of an orientation that must be a unit quaternion. A norm within 10 % of 1 is taken (as normalised);
+// anything else (a zero quaternion, NaN) is an error that names the norm. Returns "" when fine.
+std::string unitYaw(const msgs::geometry_msgs::Quaternion& q, double& yaw);
 msgs::geometry_msgs::Quaternion quaternionFromYaw(double yaw);
 
 }  // namespace dtrrt::services
