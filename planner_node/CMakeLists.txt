@@ -11,10 +11,15 @@ add_library(dtrrt::planner_logic ALIAS dtrrt_planner_logic)
 target_include_directories(dtrrt_planner_logic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(dtrrt_planner_logic PUBLIC dtrrt::core PRIVATE dtrrt::warnings)
 
+# The one conversion point between wire and core types, on its own so that tests can feed it bad messages.
+add_library(dtrrt_planner_adapter src/planner_adapter.cpp)
+add_library(dtrrt::planner_adapter ALIAS dtrrt_planner_adapter)
+target_link_libraries(dtrrt_planner_adapter PUBLIC dtrrt::planner_logic dtrrt::services_common dtrrt::transport
+  PRIVATE dtrrt::warnings)
+
 add_executable(planner_node
   src/main.cpp
   src/planner_node.cpp
-  src/planner_params.cpp
-  src/planner_adapter.cpp)
-target_link_libraries(planner_node PRIVATE dtrrt::planner_logic dtrrt::services_common dtrrt::transport
-  spdlog::spdlog CLI11::CLI11 dtrrt::warnings)
+  src/planner_params.cpp)
+target_link_libraries(planner_node PRIVATE dtrrt::planner_adapter dtrrt::planner_logic dtrrt::services_common
+  dtrrt::transport spdlog::spdlog CLI11::CLI11 dtrrt::warnings)

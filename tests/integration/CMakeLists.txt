@@ -1,6 +1,13 @@
 # End-to-end cases: the real node processes over real DDS on loopback, each case on its own domain.
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_executable(ros2_probe ${CMAKE_CURRENT_SOURCE_DIR}/../tools/ros2_probe.cpp)
+target_link_libraries(ros2_probe PRIVATE dtrrt::transport dtrrt::services_common dtrrt::warnings)
 set(cases open obstacles narrow unknown_obstacle kill_planner mixed_fast_planner mixed_cyclone_planner bad_goals)
+# The defects seen from outside (issue 7), each on both vendors.
+foreach(vendor fastdds cyclonedds)
+  list(APPEND cases rviz_goal_${vendor} zero_quaternion_${vendor} refused_goal_keeps_${vendor}
+    two_planners_${vendor} odom_jump_${vendor})
+endforeach()
 foreach(case ${cases})
   add_test(NAME integration.${case}
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cases.py ${case})
@@ -11,3 +18,4 @@ foreach(case ${cases})
     # Alone: a node set and another test at once on two cores would starve the 100 Hz loop.
     RUN_SERIAL TRUE)
 endforeach()
+

@@ -190,6 +190,113 @@ def find_occupied_point(map_yaml):
     raise AssertionError("no obstacle in the map")
 
 
+# ---- Defects seen from outside (issue 7): each case on both vendors, robot and planner on one vendor.
+
+OPEN = os.path.join(SCENARIOS, "open.scenario.yaml")
+VENDOR_DOMAIN = {"fastdds": 0, "cyclonedds": 1}
+
+
+def probe(ns, name, args, dds):
+    """ros2_probe: publishes as a ROS 2 program would (rviz2's goal tool, a driver)."""
+    p = ns.start(name, "ros2_probe", list(args), dds=dds)
+    code = wait_exit(p, 40)
+    assert code == 0, f"{name} failed: {p.output()}"
+    return p
+
+
+def open_node_set(ns, dds, planners=1):
+    sc = read_scenario(OPEN)
+    world = write_world(ns.log_dir, sc["map"])
+    sim = start_robot_side(ns, world, sc["start"], dds=dds)
+    for k in range(planners):
+        name = "planner" if k == 0 else f"planner{k + 1}"
+        p = ns.start(name, "planner_node", ["--robot", ROBOT, "--seed", str(k + 1)], dds=dds)
+        assert p.wait_for("planner ready", 30), f"{name} did not become ready"
+    return sc, sim
+
+
+def wait_for_speed(mission):
+    assert mission.wait_for(r"speed 0\.[5-9]|speed 1\.0", 60), "the robot never got up to speed"
+
+
+def sim_summary(ns):
+    ns.procs["sim"].stop()
+    return json.load(open(os.path.join(ns.log_dir, "sim.json")))
+
+
+def rviz_goal(dds):
+    """A goal_pose with rclcpp's default QoS (volatile, infinite lease), as rviz2's goal tool sends it."""
+    with NodeSet(88 + VENDOR_DOMAIN[dds], dds=dds) as ns:
+        sc, _ = open_node_set(ns, dds)
+        mission = run_mission(ns, sc["goal"], dds=dds, extra=["--send-goal", "false"])
+        assert mission.wait_for("watching for arrival", 20)
+        g = sc["goal"]
+        probe(ns, "rviz2", ["goal", "--x", str(g["x"]), "--y", str(g["y"])], dds)
+        check_arrival(mission)
+
+
+def zero_quaternion(dds):
+    """A goal with x = y = z = w = 0 while the robot drives: refused with its reason; the goal in force stays."""
+    with NodeSet(90 + VENDOR_DOMAIN[dds], dds=dds) as ns:
+        sc, _ = open_node_set(ns, dds)
+        mission = run_mission(ns, sc["goal"], dds=dds)
+        wait_for_speed(mission)
+        probe(ns, "rviz2", ["goal", "--x", "8.0", "--y", "5.0", "--qw", "0"], dds)
+        check_arrival(mission)
+        out = ns.procs["planner"].output()
+        assert "norm 0.000" in out, "the planner did not say why it refused the zero quaternion"
+        assert sim_summary(ns)["collisions"] == 0
+
+
+def refused_goal_keeps(dds):
+    """NaN, infinite and out-of-map goals mid-run: each refused once per reason; the robot keeps going."""
+    with NodeSet(92 + VENDOR_DOMAIN[dds], dds=dds) as ns:
+        sc, _ = open_node_set(ns, dds)
+        mission = run_mission(ns, sc["goal"], dds=dds)
+        wait_for_speed(mission)
+        for x, y in (("nan", "3.0"), ("inf", "3.0"), ("500.0", "-40.0")):
+            probe(ns, f"bad-goal-{x}", ["goal", "--x", x, "--y", y, "--repeat", "20"], dds)
+        s = check_arrival(mission)
+        out = ns.procs["planner"].output()
+        lines = [l for l in out.splitlines() if "refused goal_pose" in l]
+        print("\n".join(lines))
+        assert any("NaN or infinite" in l for l in lines), "no line for the NaN goal"
+        assert any("outside the map" in l for l in lines), "no line for the goal outside the map"
+        # 60 bad samples, 3 kinds of reason, at most one line per kind every 2 s (the probes take ~3 s each).
+        assert len(lines) <= 9, f"{len(lines)} lines for 60 refused samples: not rate-limited"
+        assert s["collisions"] == 0
+
+
+def two_planners(dds):
+    """Two planners in one namespace, started by mistake: the robot follows one, says so, and arrives."""
+    with NodeSet(94 + VENDOR_DOMAIN[dds], dds=dds) as ns:
+        sc, sim = open_node_set(ns, dds, planners=2)
+        check_arrival(run_mission(ns, sc["goal"], dds=dds))
+        assert "the robot follows another planner" in sim.output(), "the simulator did not report the second writer"
+        s = sim_summary(ns)
+        print("sim summary:", json.dumps(s))
+        assert s["ignored_trajectories"] > 0
+        assert s["collisions"] == 0
+
+
+def odom_jump(dds):
+    """An odometry sample 100 m away mid-run: planner, mapping and mission each refuse it and say why."""
+    with NodeSet(96 + VENDOR_DOMAIN[dds], dds=dds) as ns:
+        sc, _ = open_node_set(ns, dds)
+        mission = run_mission(ns, sc["goal"], dds=dds)
+        wait_for_speed(mission)
+        probe(ns, "jumper", ["odom-jump", "--dx", "100"], dds)
+        check_arrival(mission)
+        for name in ("planner", "mapping", "mission"):
+            assert "jump of 100" in ns.procs[name].output(), f"{name} took the 100 m jump silently"
+        assert sim_summary(ns)["collisions"] == 0
+
+
+for _vendor in VENDOR_DOMAIN:
+    for _case in (rviz_goal, zero_quaternion, refused_goal_keeps, two_planners, odom_jump):
+        globals()[f"case_{_case.__name__}_{_vendor}"] = (lambda c, v: (lambda: c(v)))(_case, _vendor)
+
+
 if __name__ == "__main__":
     name = sys.argv[1]
     globals()["case_" + name]()

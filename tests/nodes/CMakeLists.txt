@@ -42,3 +42,11 @@ if(TARGET dtrrt::mapping_node AND TARGET dtrrt::localization_node)
     DTRRT_LOCALIZATION_CONFIG="${CMAKE_CURRENT_SOURCE_DIR}/../../services/localization/config/localization.yaml")
   gtest_discover_tests(test_service_params PROPERTIES LABELS nodes DISCOVERY_TIMEOUT 30)
 endif()
+
+# What the nodes refuse before it reaches the planner or the wheels: bad orientations, jumps, foreign writers.
+if(TARGET dtrrt::planner_adapter AND TARGET dtrrt::sim_logic)
+  add_executable(test_input_checks test_input_checks.cpp)
+  target_link_libraries(test_input_checks PRIVATE dtrrt::planner_adapter dtrrt::sim_logic dtrrt::warnings
+    GTest::gtest_main)
+  gtest_discover_tests(test_input_checks PROPERTIES LABELS nodes DISCOVERY_TIMEOUT 30)
+endif()

@@ -1,0 +1,119 @@
+// An outsider on the domain, for the integration tests: it publishes what rviz2, a robot driver or a
+// careless user would, with ROS 2's QoS, and nothing of the node set's own code but the transport.
+//   ros2_probe goal --x X --y Y [--qx --qy --qz --qw] [--frame map]    rviz2's 2D Goal Pose (default QoS)
+//   ros2_probe odom-jump --dx 100                                        one odometry sample 100 m away
+// It waits until a reader has matched (and a little more: matched on the writer is not matched on the
+// reader), publishes, prints "SENT", lingers so that reliable samples are delivered, and exits 0.
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cstdio>
+#include <mutex>
+#include <optional>
+#include <thread>
+
+#include "dtrrt/services/node_runtime.hpp"
+#include "dtrrt/transport/cli.hpp"
+#include "dtrrt/transport/ros2_qos.hpp"
+#include "dtrrt/transport/transport.hpp"
+
+namespace {
+
+using namespace std::chrono_literals;
+namespace tr = dtrrt::transport;
+namespace msgs = dtrrt::msgs;
+
+template <class Pub>
+bool matched(Pub& pub) {
+  if (!pub.waitForMatch(15s)) {
+    std::printf("FAIL no reader matched %s\n", pub.topic().c_str());
+    return false;
+  }
+  std::this_thread::sleep_for(700ms);
+  return true;
+}
+
+int sendGoal(tr::Participant& p, double x, double y, double qx, double qy, double qz, double qw,
+             const std::string& frame, int repeat) {
+  auto pub = p.createPublisher<msgs::geometry_msgs::PoseStamped>("goal_pose", tr::ros2::defaultProfile());
+  if (!pub) return std::printf("FAIL %s\n", pub.message().c_str()), 1;
+  if (!matched(*pub.value())) return 1;
+  msgs::geometry_msgs::PoseStamped goal;
+  goal.header.frame_id = frame;
+  goal.pose.position.x = x;
+  goal.pose.position.y = y;
+  goal.pose.orientation = {qx, qy, qz, qw};
+  for (int k = 0; k < repeat; ++k) {
+    goal.header.stamp = dtrrt::services::wallNow();
+    if (auto st = pub.value()->publish(goal); !st) return std::printf("FAIL %s\n", st.message().c_str()), 1;
+    std::this_thread::sleep_for(100ms);
+  }
+  std::printf("SENT goal (%g, %g) q=(%g, %g, %g, %g) x%d\n", x, y, qx, qy, qz, qw, repeat);
+  std::fflush(stdout);
+  std::this_thread::sleep_for(1s);
+  return 0;
+}
+
+int odomJump(tr::Participant& p, double dx) {
+  std::mutex m;
+  std::optional<msgs::nav_msgs::Odometry> last;
+  auto sub = p.createSubscriber<msgs::nav_msgs::Odometry>(
+      "odom", tr::ros2::sensorDataProfile(), [&](const msgs::nav_msgs::Odometry& o) {
+        std::lock_guard l(m);
+        last = o;
+      });
+  auto pub = p.createPublisher<msgs::nav_msgs::Odometry>("odom", tr::ros2::sensorDataProfile());
+  if (!sub || !pub) return std::printf("FAIL cannot create the odometry endpoints\n"), 1;
+  if (!matched(*pub.value())) return 1;
+  for (int k = 0; k < 100; ++k) {
+    {
+      std::lock_guard l(m);
+      if (last) break;
+    }
+    std::this_thread::sleep_for(50ms);
+  }
+  std::optional<msgs::nav_msgs::Odometry> from;
+  {
+    // Not held while publishing: our own reader hears our writer, on this very thread.
+    std::lock_guard l(m);
+    from = last;
+  }
+  if (!from) return std::printf("FAIL heard no odometry to jump from\n"), 1;
+  msgs::nav_msgs::Odometry jump = *from;
+  jump.pose.pose.position.x += dx;
+  jump.header.stamp = dtrrt::services::wallNow();
+  if (auto st = pub.value()->publish(jump); !st) return std::printf("FAIL %s\n", st.message().c_str()), 1;
+  std::printf("SENT odometry %g m away\n", dx);
+  std::fflush(stdout);
+  std::this_thread::sleep_for(500ms);
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"ros2_probe: publish as a ROS 2 program would"};
+  tr::TransportOptions dds;
+  tr::addTransportOptions(app, dds);
+  app.require_subcommand(1);
+  double x = 0, y = 0, qx = 0, qy = 0, qz = 0, qw = 1, dx = 100;
+  int repeat = 1;
+  std::string frame = "map";
+  auto* goal = app.add_subcommand("goal", "publish a goal_pose as rviz2 does");
+  goal->add_option("--x", x)->required();
+  goal->add_option("--y", y)->required();
+  goal->add_option("--qx", qx);
+  goal->add_option("--qy", qy);
+  goal->add_option("--qz", qz);
+  goal->add_option("--qw", qw);
+  goal->add_option("--frame", frame);
+  goal->add_option("--repeat", repeat, "samples, 100 ms apart");
+  auto* jump = app.add_subcommand("odom-jump", "publish one odometry sample far from the robot");
+  jump->add_option("--dx", dx);
+  goal->fallthrough();  // the transport flags may follow the subcommand's own
+  jump->fallthrough();
+  CLI11_PARSE(app, argc, argv);
+  auto participant = tr::Participant::create(dds);
+  if (!participant) return std::printf("FAIL %s\n", participant.message().c_str()), 1;
+  if (*goal) return sendGoal(*participant.value(), x, y, qx, qy, qz, qw, frame, repeat);
+  return odomJump(*participant.value(), dx);
+}
