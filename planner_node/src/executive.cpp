@@ -362,7 +362,8 @@ std::optional<core::Trajectory> Executive::cycle(double now, const std::optional
   if (phase_ != Phase::Executing && !plan_.empty() && !atRest(core::toState(plan_.points.back()), 1e-9)) {
     settle(now, status_.reason);
   }
-  if (!plan_.empty() && now <= plan_.points.back().t) return plan_;
+  // A plan whose end is due before it could arrive (start_delay_s of transport) has nothing left to say.
+  if (!plan_.empty() && now + exec_.start_delay_s <= plan_.points.back().t) return plan_;
   return std::nullopt;
 }
 
