@@ -72,8 +72,8 @@ msgs::geometry_msgs::PoseStamped goalToMsg(double x, double y, double theta, con
   return g;
 }
 
-const char* statusName(msgs::dtrrt_msgs::PlannerStatusCode code) {
-  using C = msgs::dtrrt_msgs::PlannerStatusCode;
+const char* statusName(std::uint8_t code) {
+  using C = msgs::dtrrt_msgs::PlannerStatus;
   switch (code) {
     case C::kIdle:
       return "idle";

@@ -16,6 +16,6 @@ bool applyUpdate(core::OccupancyGrid& grid, const msgs::map_msgs::OccupancyGridU
 core::TreeView treesFromMsg(const msgs::dtrrt_msgs::PlannerTrees& msg);
 core::Trajectory trajectoryFromMsg(const msgs::dtrrt_msgs::Trajectory& msg);
 msgs::geometry_msgs::PoseStamped goalToMsg(double x, double y, double theta, const std::string& frame);
-const char* statusName(msgs::dtrrt_msgs::PlannerStatusCode code);
+const char* statusName(std::uint8_t code);
 
 }  // namespace dtrrt::mission

@@ -294,7 +294,7 @@ int MissionNode::run() {
         spdlog::warn("the planner refused the goal: {}", pl.refused_goal_reason);
         return finish(now, "goal refused: " + pl.refused_goal_reason, kRejected);
       }
-      if (pl.goal_stamp == goalMsg.header.stamp && pl.status == msgs::dtrrt_msgs::PlannerStatusCode::kInvalidStart) {
+      if (pl.goal_stamp == goalMsg.header.stamp && pl.status == msgs::dtrrt_msgs::PlannerStatus::kInvalidStart) {
         spdlog::warn("the planner cannot start: {}", pl.reason);
         return finish(now, "goal refused: " + pl.reason, kRejected);
       }

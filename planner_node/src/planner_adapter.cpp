@@ -150,7 +150,7 @@ msgs::dtrrt_msgs::PlannerTrees treesToMsg(const core::TreeView& view, std::uint6
 
 msgs::dtrrt_msgs::PlannerStatus statusToMsg(const ExecutiveStatus& s, double stamp,
                                             const StatusExtras& extras) {
-  using C = msgs::dtrrt_msgs::PlannerStatusCode;
+  using C = msgs::dtrrt_msgs::PlannerStatus;
   msgs::dtrrt_msgs::PlannerStatus msg;
   msg.header.stamp = toStamp(stamp);
   msg.plan_id = s.planId;

@@ -2,6 +2,7 @@
 // difference. Both peers of a test build the same sample from the same seed.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <random>
@@ -45,14 +46,16 @@ class Filler {
       f = static_cast<F>(std::uniform_real_distribution<double>(-1000.0, 1000.0)(rng_));
     } else if constexpr (std::is_same_v<F, std::string>) {
       // Every fourth string is exactly at its bound, to catch off-by-one truncation.
-      const std::size_t n = (bound != 0 && rng_() % 4 == 0) ? bound : 1 + rng_() % 40;
+      std::size_t n = (bound != 0 && rng_() % 4 == 0) ? bound : 1 + rng_() % 40;
+      if (bound != 0) n = std::min(n, bound);
       f.resize(n);
       for (auto& c : f) c = kChars[rng_() % (sizeof(kChars) - 1)];
     } else if constexpr (IsArray<F>::value) {
       for (auto& e : f) fill(e, 0);
     } else if constexpr (IsVector<F>::value) {
       using E = typename F::value_type;
-      const std::size_t n = msgs::Message<E> ? 1 + rng_() % 4 : 1 + rng_() % 64;
+      std::size_t n = msgs::Message<E> ? 1 + rng_() % 4 : 1 + rng_() % 64;
+      if (bound != 0) n = std::min(n, bound);
       f.resize(n);
       for (auto& e : f) fill(e, 0);
     }

@@ -77,3 +77,27 @@ TEST(Cli, RejectsAnUnknownVendor) {
 
 }  // namespace
 }  // namespace dtrrt::transport
+
+namespace dtrrt::testing {
+namespace {
+
+// The test-only IDL type (idl/test/dtrrt_test_msgs.idl) has a field written nowhere but in the IDL: it is in
+// the generated struct and field list, and the round-trip test (EveryMessageTypeRoundTripsFieldForField,
+// every type on all four vendor pairs) carries it field for field.
+TEST(GeneratedTypes, AFieldWrittenOnlyInTheIdlIsInTheFieldList) {
+  msgs::dtrrt_test_msgs::Probe probe;
+  probe.added_field = 7;
+  std::vector<std::string> names;
+  msgs::visitFields(probe, [&](std::string_view name, auto&, std::size_t) { names.emplace_back(name); });
+  ASSERT_FALSE(names.empty());
+  EXPECT_EQ(names.back(), "added_field");
+  EXPECT_EQ(msgs::MessageTraits<msgs::dtrrt_test_msgs::Probe>::kDdsTypeName, "dtrrt_test_msgs::msg::dds_::Probe_");
+  std::size_t labelBound = 0;
+  msgs::visitFields(probe, [&](std::string_view name, auto&, std::size_t bound) {
+    if (name == "label") labelBound = bound;
+  });
+  EXPECT_EQ(labelBound, 31u);
+}
+
+}  // namespace
+}  // namespace dtrrt::testing

@@ -9,14 +9,8 @@
 #include <type_traits>
 #include <vector>
 
-#include "builtin_interfaces.h"
+#include "dtrrt/transport/idl_headers_cyclonedds.h"
 #include "dtrrt/transport/message_fields.hpp"
-#include "dtrrt_msgs.h"
-#include "geometry_msgs.h"
-#include "map_msgs.h"
-#include "nav_msgs.h"
-#include "sensor_msgs.h"
-#include "std_msgs.h"
 
 namespace dtrrt::transport::cyclone {
 

@@ -7,21 +7,8 @@
 #include <type_traits>
 #include <vector>
 
-#include "builtin_interfaces.h"
-#include "builtin_interfacesPubSubTypes.h"
+#include "dtrrt/transport/idl_headers_fastdds.h"
 #include "dtrrt/transport/message_fields.hpp"
-#include "dtrrt_msgs.h"
-#include "dtrrt_msgsPubSubTypes.h"
-#include "geometry_msgs.h"
-#include "geometry_msgsPubSubTypes.h"
-#include "map_msgs.h"
-#include "map_msgsPubSubTypes.h"
-#include "nav_msgs.h"
-#include "nav_msgsPubSubTypes.h"
-#include "sensor_msgs.h"
-#include "sensor_msgsPubSubTypes.h"
-#include "std_msgs.h"
-#include "std_msgsPubSubTypes.h"
 
 namespace dtrrt::transport::fast {
 
