@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
-# Builds everything, then runs the demo: the whole node set on the project's own demo world, headless.
+# Builds what the demo needs (the node executables and the launcher, not the tests and benchmarks), then runs
+# the demo: the whole node set on the project's own demo world, headless.
 # It ends with a summary (the goal reached or not, travel time, clearance, plan times) and writes
 # build/demo/demo.svg, the executed path over the planner's final trees. Exit status 0 = goal reached.
 # Pass a node-set file to run another one, e.g. `bash scripts/demo.sh deploy/demo-mixed.yaml`.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/build.sh
+bash scripts/build.sh planner_node sim_node mapping localization mission dtrrt_launch
 nodeset=${1:-deploy/demo-fastdds.yaml}
 shift || true
 mkdir -p build/demo
