@@ -21,5 +21,5 @@ add_executable(planner_node
   src/main.cpp
   src/planner_node.cpp
   src/planner_params.cpp)
-target_link_libraries(planner_node PRIVATE dtrrt::planner_adapter dtrrt::planner_logic dtrrt::services_common
+target_link_libraries(planner_node PRIVATE dtrrt::eval dtrrt::planner_adapter dtrrt::planner_logic dtrrt::services_common
   dtrrt::transport spdlog::spdlog CLI11::CLI11 dtrrt::warnings)

@@ -19,5 +19,5 @@ add_executable(sim_node
   src/sim_node.cpp
   src/sim_params.cpp
   src/sim_adapter.cpp)
-target_link_libraries(sim_node PRIVATE dtrrt::sim_logic dtrrt::services_common dtrrt::transport yaml-cpp
+target_link_libraries(sim_node PRIVATE dtrrt::eval dtrrt::sim_logic dtrrt::services_common dtrrt::transport yaml-cpp
   spdlog::spdlog CLI11::CLI11 dtrrt::warnings)

@@ -6,28 +6,6 @@
 
 namespace dtrrt::mission {
 
-core::Expected<core::OccupancyGrid> gridFromMsg(const msgs::nav_msgs::OccupancyGrid& msg) {
-  using R = core::Expected<core::OccupancyGrid>;
-  const auto& info = msg.info;
-  if (!(info.resolution > 0.0f) || static_cast<std::uint64_t>(info.width) * info.height != msg.data.size() ||
-      info.width == 0) {
-    return R::failure("map message is inconsistent (resolution or size)");
-  }
-  core::OccupancyGrid g;
-  g.width = static_cast<int>(info.width);
-  g.height = static_cast<int>(info.height);
-  g.resolution = info.resolution;
-  g.origin = {info.origin.position.x, info.origin.position.y, 0.0};
-  g.cells = msg.data;
-  return g;
-}
-
-bool applyUpdate(core::OccupancyGrid& grid, const msgs::map_msgs::OccupancyGridUpdate& msg) {
-  if (static_cast<std::uint64_t>(msg.width) * msg.height != msg.data.size()) return false;
-  return grid.applyPatch(msg.x, msg.y, static_cast<int>(msg.width), static_cast<int>(msg.height), msg.data)
-      .empty();
-}
-
 core::TreeView treesFromMsg(const msgs::dtrrt_msgs::PlannerTrees& msg) {
   core::TreeView view;
   view.workspace.reserve(msg.workspace_nodes.size());

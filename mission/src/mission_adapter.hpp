@@ -3,6 +3,7 @@
 #include "dtrrt/core/expected.hpp"
 #include "dtrrt/core/occupancy_grid.hpp"
 #include "dtrrt/core/planner.hpp"
+#include "dtrrt/services/grid_msgs.hpp"
 #include "dtrrt/services/node_runtime.hpp"
 #include "dtrrt/transport/messages.hpp"
 
@@ -10,9 +11,8 @@ namespace dtrrt::mission {
 
 using services::toSeconds;
 using services::toStamp;
-core::Expected<core::OccupancyGrid> gridFromMsg(const msgs::nav_msgs::OccupancyGrid& msg);
-/// Applies an update to the grid; false when it does not fit.
-bool applyUpdate(core::OccupancyGrid& grid, const msgs::map_msgs::OccupancyGridUpdate& msg);
+using services::applyUpdate;
+using services::gridFromMsg;
 core::TreeView treesFromMsg(const msgs::dtrrt_msgs::PlannerTrees& msg);
 core::Trajectory trajectoryFromMsg(const msgs::dtrrt_msgs::Trajectory& msg);
 msgs::geometry_msgs::PoseStamped goalToMsg(double x, double y, double theta, const std::string& frame);

@@ -136,7 +136,7 @@ void MissionNode::absorb(double now) {
     }
   }
   for (const auto& u : in.updates) {
-    if (grid_) applyUpdate(*grid_, u);
+    if (grid_) (void)applyUpdate(*grid_, u);
   }
   if (in.sim) latest_.sim = in.sim;
   if (in.planner) latest_.planner = in.planner;

@@ -6,6 +6,7 @@
 #include "dtrrt/core/expected.hpp"
 #include "dtrrt/core/occupancy_grid.hpp"
 #include "dtrrt/core/planner.hpp"
+#include "dtrrt/services/grid_msgs.hpp"
 #include "dtrrt/services/node_runtime.hpp"
 #include "dtrrt/transport/messages.hpp"
 #include "executive.hpp"
@@ -15,8 +16,8 @@ namespace dtrrt::planner {
 using services::toSeconds;
 using services::toStamp;
 
-core::Expected<core::OccupancyGrid> gridFromMsg(const msgs::nav_msgs::OccupancyGrid& msg);
-std::string checkUpdate(const msgs::map_msgs::OccupancyGridUpdate& msg);
+using services::checkUpdate;
+using services::gridFromMsg;
 /// A goal in another frame than `frame` (an empty frame is taken as `frame`), with a NaN, or with an
 /// orientation that is not a unit quaternion, is refused with the reason.
 core::Expected<core::Goal> goalFromMsg(const msgs::geometry_msgs::PoseStamped& msg, double radius,

@@ -6,23 +6,22 @@
 #include <chrono>
 
 #include "dtrrt/core/params.hpp"
+#include "dtrrt/eval/statistics.hpp"
 #include "dtrrt/services/node_runtime.hpp"
 #include "planner_adapter.hpp"
 
 namespace dtrrt::planner {
 namespace {
 
+// A summary figure that stays a JSON number for an empty sample.
+double quantile(const std::vector<double>& v, double p) {
+  return v.empty() ? -1.0 : eval::percentile(v, p);
+}
+
 using services::wallSeconds;
 
 double steadySeconds() {
   return 1e-9 * static_cast<double>(services::steadyNowNs());
-}
-
-double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return -1.0;
-  const auto k = static_cast<std::size_t>(q * static_cast<double>(v.size() - 1));
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
-  return v[k];
 }
 
 /// Moves a created endpoint into `out`, or returns why it could not be created.
@@ -294,7 +293,7 @@ int PlannerNode::run() {
   spdlog::info(
       "planner summary {{\"pose_to_trajectory_p50_ms\": {:.2f}, \"pose_to_trajectory_p99_ms\": {:.2f}, "
       "\"samples\": {}}}",
-      percentile(poseToTrajectoryMs_, 0.5), percentile(poseToTrajectoryMs_, 0.99),
+      quantile(poseToTrajectoryMs_, 50), quantile(poseToTrajectoryMs_, 99),
       poseToTrajectoryMs_.size());
   spdlog::info("planner stopping");
   return 0;

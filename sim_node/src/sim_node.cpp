@@ -10,11 +10,17 @@
 
 #include "dtrrt/core/map_loader.hpp"
 #include "dtrrt/core/params.hpp"
+#include "dtrrt/eval/statistics.hpp"
 #include "dtrrt/services/node_runtime.hpp"
 #include "sim_adapter.hpp"
 
 namespace dtrrt::sim {
 namespace {
+
+// A summary figure that stays a JSON number for an empty sample.
+double quantile(const std::vector<double>& v, double p) {
+  return v.empty() ? 0.0 : eval::percentile(v, p);
+}
 
 using services::wallSeconds;
 
@@ -36,13 +42,6 @@ core::Expected<core::OccupancyGrid> loadWorldGrid(const WorldDescription& w) {
     }
   }
   return grid;
-}
-
-double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  const auto k = static_cast<std::size_t>(q * static_cast<double>(v.size() - 1));
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
-  return v[k];
 }
 
 }  // namespace
@@ -239,8 +238,8 @@ std::string SimNode::summaryJson() const {
       R"("ignored_trajectories": {}, "refused_trajectories": {}, )"
       R"("ticks": {}, "jitter_p50_us": {:.1f}, "jitter_p99_us": {:.1f}, "jitter_max_us": {:.1f}}})",
       collisions_, minClearance_, distance_, state_.x, state_.y, binding_.ignored(), refusedTrajectories_,
-      jitterUs_.size(), percentile(jitterUs_, 0.5),
-      percentile(jitterUs_, 0.99),
+      jitterUs_.size(), quantile(jitterUs_, 50),
+      quantile(jitterUs_, 99),
       jitterUs_.empty() ? 0.0 : *std::max_element(jitterUs_.begin(), jitterUs_.end()));
 }
 

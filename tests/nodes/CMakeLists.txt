@@ -14,7 +14,7 @@ gtest_discover_tests(test_localization_logic PROPERTIES LABELS nodes DISCOVERY_T
 # Multi-process DDS tests: the real node binaries, started and stopped by the test, each file on its own domain.
 if(TARGET localization)
   add_executable(test_localization_replay test_localization_replay.cpp)
-  target_link_libraries(test_localization_replay PRIVATE dtrrt::localization_node dtrrt::transport
+  target_link_libraries(test_localization_replay PRIVATE dtrrt::localization_node dtrrt::transport dtrrt::proc
     dtrrt::warnings GTest::gtest_main)
   target_compile_definitions(test_localization_replay PRIVATE DTRRT_LOCALIZATION_BIN="$<TARGET_FILE:localization>")
   add_dependencies(test_localization_replay localization)
@@ -25,7 +25,7 @@ endif()
 
 if(TARGET mapping)
   add_executable(test_mapping_node test_mapping_node.cpp)
-  target_link_libraries(test_mapping_node PRIVATE dtrrt::services_common dtrrt::transport dtrrt::warnings
+  target_link_libraries(test_mapping_node PRIVATE dtrrt::services_common dtrrt::transport dtrrt::proc dtrrt::warnings
     GTest::gtest_main)
   target_compile_definitions(test_mapping_node PRIVATE DTRRT_MAPPING_BIN="$<TARGET_FILE:mapping>")
   add_dependencies(test_mapping_node mapping)

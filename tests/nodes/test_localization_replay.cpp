@@ -11,7 +11,7 @@
 #include <sstream>
 #include <thread>
 
-#include "child_process.hpp"
+#include "dtrrt/proc/child_process.hpp"
 #include "dtrrt/localization/pose_log.hpp"
 #include "dtrrt/services/node_runtime.hpp"
 #include "dtrrt/transport/transport.hpp"
@@ -93,22 +93,24 @@ class LocalizationReplayTest : public ::testing::Test {
     }
   }
 
-  testing::ChildProcess startNode(const std::vector<std::string>& args, const std::string& log_name) {
+  std::unique_ptr<proc::ChildProcess> startNode(const std::vector<std::string>& args) {
     std::vector<std::string> argv{DTRRT_LOCALIZATION_BIN, "--domain", std::to_string(kDomain)};
     argv.insert(argv.end(), args.begin(), args.end());
-    return testing::ChildProcess(argv, path(log_name));
+    auto c = proc::ChildProcess::spawn(argv);
+    EXPECT_NE(c, nullptr);
+    return c;
   }
 
   // Starts a replay and lets it begin only once the collecting reader has matched the replay's writer. The
   // writer seeing a reader does not mean the reader sees the writer yet, and best-effort samples sent in
   // between are lost; so the replay waits for two subscribers, and the second (a gate) is created only after
   // the collector has matched. No timing guess is involved.
-  testing::ChildProcess startReplay(std::vector<std::string> args, const std::string& log_name) {
+  std::unique_ptr<proc::ChildProcess> startReplay(std::vector<std::string> args) {
     args.insert(args.end(), {"--replay-min-subscribers", "2", "--replay-wait-s", "60"});
-    return startNode(args, log_name);
+    return startNode(args);
   }
-  void openGate(testing::ChildProcess& node) {
-    EXPECT_TRUE(node.waitForOutput("ready", 20s)) << node.output();
+  void openGate(proc::ChildProcess& node) {
+    EXPECT_TRUE(node.waitForLine("ready", 20s)) << node.output();
     const auto give_up = std::chrono::steady_clock::now() + 30s;
     while (pose_sub_->matchedCount() < 1 && std::chrono::steady_clock::now() < give_up && node.running()) {
       std::this_thread::sleep_for(10ms);
@@ -130,9 +132,8 @@ class LocalizationReplayTest : public ::testing::Test {
   // Records a log of about 3 s and returns its samples.
   std::vector<PoseSample> record(const std::string& log_file) {
     auto node = startNode({"--record", log_file, "--noise-rate-hz", "25", "--noise-latency-s", "0.04",
-                           "--noise-sigma-xy", "0.03", "--noise-seed", "7"},
-                          "record.out");
-    EXPECT_TRUE(node.waitForOutput("ready", 10s)) << node.output();
+                           "--noise-sigma-xy", "0.03", "--noise-seed", "7"});
+    EXPECT_TRUE(node->waitForLine("ready", 10s)) << node->output();
     // Discovery: the node's ground-truth reader must have matched before the stream starts.
     const auto give_up = std::chrono::steady_clock::now() + 10s;
     while ((truth_pub_->matchedCount() < 1 || pose_sub_->matchedCount() < 1) &&
@@ -142,7 +143,7 @@ class LocalizationReplayTest : public ::testing::Test {
     std::this_thread::sleep_for(300ms);
     publishGroundTruth(3000ms);
     std::this_thread::sleep_for(200ms);  // let the latency queue drain
-    EXPECT_EQ(node.stop(), 0) << node.output();
+    EXPECT_EQ(node->stop(), 0) << node->output();
     const LogReadResult log = readPoseLog(log_file);
     EXPECT_EQ(log.status, LogStatus::kOk) << log.error;
     return log.samples;
@@ -212,12 +213,12 @@ TEST_F(LocalizationReplayTest, RecordedLogReplaysToTheSamePoseStreamWithItsTimin
 
   received_.clear();
   // Replay on the other vendor: the log and the wire contract do not depend on who wrote them.
-  auto replay = startReplay({"--replay", log_file, "--dds", "cyclonedds"}, "replay.out");
-  openGate(replay);
+  auto replay = startReplay({"--replay", log_file, "--dds", "cyclonedds"});
+  openGate(*replay);
   ASSERT_TRUE(waitForSamples(recorded.size(), 20s))
       << "got " << received_.size() << " of " << recorded.size() << "\n"
-      << replay.output();
-  EXPECT_EQ(replay.waitForExit(10s), 0) << replay.output();
+      << replay->output();
+  EXPECT_EQ(replay->waitExit(10s).value_or(-1), 0) << replay->output();
   const auto replayed = received_.samples();
   ASSERT_EQ(replayed.size(), recorded.size());
   for (std::size_t i = 0; i < replayed.size(); ++i) expectSamePose(replayed[i], recorded[i], i);
@@ -244,10 +245,10 @@ TEST_F(LocalizationReplayTest, RateFactorScalesTheReplayTiming) {
       samples.push_back(s);
     }
   }
-  auto replay = startReplay({"--replay", log_file, "--rate", "2"}, "rate.out");
-  openGate(replay);
-  ASSERT_TRUE(waitForSamples(samples.size(), 20s)) << received_.size() << "\n" << replay.output();
-  EXPECT_EQ(replay.waitForExit(10s), 0) << replay.output();
+  auto replay = startReplay({"--replay", log_file, "--rate", "2"});
+  openGate(*replay);
+  ASSERT_TRUE(waitForSamples(samples.size(), 20s)) << received_.size() << "\n" << replay->output();
+  EXPECT_EQ(replay->waitExit(10s).value_or(-1), 0) << replay->output();
   const auto replayed = received_.samples();
   ASSERT_EQ(replayed.size(), samples.size());
   for (std::size_t i = 0; i < replayed.size(); ++i) expectSamePose(replayed[i], samples[i], i);
@@ -255,9 +256,9 @@ TEST_F(LocalizationReplayTest, RateFactorScalesTheReplayTiming) {
 }
 
 TEST_F(LocalizationReplayTest, CorruptLogReplaysItsReadablePartAndMissingLogFailsClearly) {
-  auto missing = startNode({"--replay", path("nope.log")}, "missing.out");
-  EXPECT_EQ(missing.waitForExit(20s), 2);
-  EXPECT_NE(missing.output().find("cannot replay"), std::string::npos) << missing.output();
+  auto missing = startNode({"--replay", path("nope.log")});
+  EXPECT_EQ(missing->waitExit(20s).value_or(-1), 2);
+  EXPECT_NE(missing->output().find("cannot replay"), std::string::npos) << missing->output();
 
   const std::string log_file = path("cut.log");
   {
@@ -271,23 +272,23 @@ TEST_F(LocalizationReplayTest, CorruptLogReplaysItsReadablePartAndMissingLogFail
     }
   }
   std::filesystem::resize_file(log_file, std::filesystem::file_size(log_file) - 3);  // cut the last record
-  auto replay = startReplay({"--replay", log_file}, "cut.out");
-  openGate(replay);
+  auto replay = startReplay({"--replay", log_file});
+  openGate(*replay);
   if (!waitForSamples(9, 20s)) {
     std::ostringstream xs;
     for (const auto& r : received_.samples()) xs << r.x << " ";
-    FAIL() << "got " << received_.size() << ": " << xs.str() << "\n" << replay.output();
+    FAIL() << "got " << received_.size() << ": " << xs.str() << "\n" << replay->output();
   }
-  EXPECT_EQ(replay.waitForExit(10s), 0) << replay.output();
-  EXPECT_NE(replay.output().find("truncated"), std::string::npos) << replay.output();
+  EXPECT_EQ(replay->waitExit(10s).value_or(-1), 0) << replay->output();
+  EXPECT_NE(replay->output().find("truncated"), std::string::npos) << replay->output();
   EXPECT_EQ(received_.size(), 9U);
 }
 
 TEST_F(LocalizationReplayTest, BadParametersExitWithAClearMessage) {
-  auto node = startNode({"--noise-sigma-xy", "-1", "--rate", "0"}, "bad.out");
-  EXPECT_EQ(node.waitForExit(20s), 2);
-  EXPECT_NE(node.output().find("sigma_xy"), std::string::npos) << node.output();
-  EXPECT_NE(node.output().find("rate"), std::string::npos) << node.output();
+  auto node = startNode({"--noise-sigma-xy", "-1", "--rate", "0"});
+  EXPECT_EQ(node->waitExit(20s).value_or(-1), 2);
+  EXPECT_NE(node->output().find("sigma_xy"), std::string::npos) << node->output();
+  EXPECT_NE(node->output().find("rate"), std::string::npos) << node->output();
 }
 
 }  // namespace

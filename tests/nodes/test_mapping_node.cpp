@@ -11,7 +11,7 @@
 #include <optional>
 #include <thread>
 
-#include "child_process.hpp"
+#include "dtrrt/proc/child_process.hpp"
 #include "dtrrt/services/node_runtime.hpp"
 #include "dtrrt/transport/transport.hpp"
 
@@ -135,10 +135,11 @@ class MappingNodeTest : public ::testing::Test {
   }
   void TearDown() override { std::filesystem::remove_all(dir_); }
 
-  testing::ChildProcess startMapping() {
-    return testing::ChildProcess({DTRRT_MAPPING_BIN, "--domain", std::to_string(kDomain), "--map",
-                                  (dir_ / "room.yaml").string(), "--update-period-s", "0.1"},
-                                 (dir_ / "mapping.out").string());
+  std::unique_ptr<proc::ChildProcess> startMapping() {
+    auto c = proc::ChildProcess::spawn({DTRRT_MAPPING_BIN, "--domain", std::to_string(kDomain), "--map",
+                                        (dir_ / "room.yaml").string(), "--update-period-s", "0.1"});
+    EXPECT_NE(c, nullptr);
+    return c;
   }
 
   template <typename T>
@@ -160,12 +161,12 @@ class MappingNodeTest : public ::testing::Test {
 
 TEST_F(MappingNodeTest, LateSubscriberGetsMapAndNewObstacleArrivesAsUpdateWithoutClearingTheWall) {
   auto node = startMapping();
-  ASSERT_TRUE(node.waitForOutput("ready", 15s)) << node.output();
+  ASSERT_TRUE(node->waitForLine("ready", 15s)) << node->output();
   std::this_thread::sleep_for(500ms);  // the map was published before anyone listened
 
   Inbox<Grid> maps;
   auto map_sub = subscriber<Grid>("map", tp::qos(tp::QosProfile::kMap), maps);
-  ASSERT_TRUE(maps.waitFor(1, 10s)) << "late subscriber never got the map\n" << node.output();
+  ASSERT_TRUE(maps.waitFor(1, 10s)) << "late subscriber never got the map\n" << node->output();
   Grid grid = maps.items().front();
   ASSERT_EQ(grid.info.width, static_cast<std::uint32_t>(kWidth));
   ASSERT_EQ(grid.info.height, static_cast<std::uint32_t>(kHeight));
@@ -204,9 +205,9 @@ TEST_F(MappingNodeTest, LateSubscriberGetsMapAndNewObstacleArrivesAsUpdateWithou
     ASSERT_TRUE(scan_pub->publish(i % 5 == 4 ? bad : scan()));
     std::this_thread::sleep_for(50ms);
   }
-  ASSERT_TRUE(updates.waitFor(1, 5s)) << node.output();
+  ASSERT_TRUE(updates.waitFor(1, 5s)) << node->output();
   std::this_thread::sleep_for(500ms);  // the last batch
-  ASSERT_TRUE(node.running()) << node.output();
+  ASSERT_TRUE(node->running()) << node->output();
 
   bool covered = false;
   for (const Update& u : updates.items()) {
@@ -222,34 +223,31 @@ TEST_F(MappingNodeTest, LateSubscriberGetsMapAndNewObstacleArrivesAsUpdateWithou
   // A subscriber that (re)starts now still learns about the obstacle: the updates are transient-local.
   Inbox<Update> late_updates;
   auto late_sub = subscriber<Update>("map_updates", tp::qos(tp::QosProfile::kMap), late_updates);
-  ASSERT_TRUE(late_updates.waitFor(updates.items().size(), 10s)) << node.output();
+  ASSERT_TRUE(late_updates.waitFor(updates.items().size(), 10s)) << node->output();
   bool late_covered = false;
   for (const Update& u : late_updates.items())
     late_covered = late_covered || covers(u, obstacle_cx, obstacle_cy);
   EXPECT_TRUE(late_covered);
 
-  EXPECT_EQ(node.stop(), 0) << node.output();
-  EXPECT_NE(node.output().find("ignoring scan"), std::string::npos) << "bad input went unreported";
+  EXPECT_EQ(node->stop(), 0) << node->output();
+  EXPECT_NE(node->output().find("ignoring scan"), std::string::npos) << "bad input went unreported";
 }
 
 TEST_F(MappingNodeTest, MissingOrBrokenMapExitsWithAClearMessage) {
-  testing::ChildProcess missing(
-      {DTRRT_MAPPING_BIN, "--domain", std::to_string(kDomain), "--map", (dir_ / "nope.yaml").string()},
-      (dir_ / "missing.out").string());
-  EXPECT_EQ(missing.waitForExit(20s), 2);
-  EXPECT_NE(missing.output().find("nope.yaml"), std::string::npos) << missing.output();
+  auto missing = proc::ChildProcess::spawn(
+      {DTRRT_MAPPING_BIN, "--domain", std::to_string(kDomain), "--map", (dir_ / "nope.yaml").string()});
+  EXPECT_EQ(missing->waitExit(20s).value_or(-1), 2);
+  EXPECT_NE(missing->output().find("nope.yaml"), std::string::npos) << missing->output();
 
   std::ofstream(dir_ / "broken.yaml") << "image: room.pgm\nresolution: -1\n";
-  testing::ChildProcess broken(
-      {DTRRT_MAPPING_BIN, "--domain", std::to_string(kDomain), "--map", (dir_ / "broken.yaml").string()},
-      (dir_ / "broken.out").string());
-  EXPECT_EQ(broken.waitForExit(20s), 2);
-  EXPECT_NE(broken.output().find("cannot load map"), std::string::npos) << broken.output();
+  auto broken = proc::ChildProcess::spawn(
+      {DTRRT_MAPPING_BIN, "--domain", std::to_string(kDomain), "--map", (dir_ / "broken.yaml").string()});
+  EXPECT_EQ(broken->waitExit(20s).value_or(-1), 2);
+  EXPECT_NE(broken->output().find("cannot load map"), std::string::npos) << broken->output();
 
-  testing::ChildProcess no_map({DTRRT_MAPPING_BIN, "--domain", std::to_string(kDomain)},
-                               (dir_ / "nomap.out").string());
-  EXPECT_EQ(no_map.waitForExit(20s), 2);
-  EXPECT_NE(no_map.output().find("map is required"), std::string::npos) << no_map.output();
+  auto no_map = proc::ChildProcess::spawn({DTRRT_MAPPING_BIN, "--domain", std::to_string(kDomain)});
+  EXPECT_EQ(no_map->waitExit(20s).value_or(-1), 2);
+  EXPECT_NE(no_map->output().find("map is required"), std::string::npos) << no_map->output();
 }
 
 }  // namespace

@@ -54,22 +54,27 @@ Velocity aicardi(const State& s, Point2 target, double approachHeading, const Co
   return {v, g.k2 * gamma + g.k1 * factor * (gamma + g.k3 * delta)};
 }
 
-Velocity kanayama(const State& s, const Pose2& ref, double vMax, const ControllerGains& g) {
+KanayamaReference KanayamaReference::at(const Pose2& p, double v, std::optional<double> omega) {
+  return {p, std::cos(p.theta), std::sin(p.theta), v, omega};
+}
+
+Velocity kanayamaLaw(const State& s, const KanayamaReference& ref, const ControllerGains& g) {
   const double c = std::cos(s.theta), sn = std::sin(s.theta);
-  const double dx = ref.x - s.x, dy = ref.y - s.y;
+  const double dx = ref.pose.x - s.x, dy = ref.pose.y - s.y;
   const double xe = c * dx + sn * dy;
   const double ye = -sn * dx + c * dy;
-  const double te = wrapAngle(ref.theta - s.theta);
-  return {vMax * std::cos(te) + g.kx * xe, te + vMax * (g.ky * ye + g.ktheta * std::sin(te))};
+  const double cte = ref.cosTheta * c + ref.sinTheta * sn;  // cos(theta_r - theta)
+  const double ste = ref.sinTheta * c - ref.cosTheta * sn;  // sin(theta_r - theta)
+  const double te = wrapAngle(ref.pose.theta - s.theta);
+  return {ref.v * cte + g.kx * xe, ref.omega.value_or(te) + ref.v * (g.ky * ye + g.ktheta * ste)};
+}
+
+Velocity kanayama(const State& s, const Pose2& ref, double vMax, const ControllerGains& g) {
+  return kanayamaLaw(s, KanayamaReference::at(ref, vMax), g);
 }
 
 Velocity trackReference(const State& s, const TrajectoryPoint& ref, const ControllerGains& g) {
-  const double c = std::cos(s.theta), sn = std::sin(s.theta);
-  const double dx = ref.x - s.x, dy = ref.y - s.y;
-  const double xe = c * dx + sn * dy;
-  const double ye = -sn * dx + c * dy;
-  const double te = wrapAngle(ref.theta - s.theta);
-  return {ref.v * std::cos(te) + g.kx * xe, ref.omega + ref.v * (g.ky * ye + g.ktheta * std::sin(te))};
+  return kanayamaLaw(s, KanayamaReference::at({ref.x, ref.y, ref.theta}, ref.v, ref.omega), g);
 }
 
 int brakingCycles(const State& s, const RobotLimits& limits, double dt) {

@@ -15,19 +15,6 @@ double distanceTo(const State& s, Point2 p) {
   return std::sqrt(dx * dx + dy * dy);
 }
 
-// Kanayama (dynamics.cpp) with the reference heading's sine and cosine precomputed: one sincos per cycle.
-Velocity kanayamaFast(const State& s, Point2 ref, double refTheta, double cr, double sr, double vMax,
-                      const ControllerGains& g) {
-  const double c = std::cos(s.theta), sn = std::sin(s.theta);
-  const double dx = ref.x - s.x, dy = ref.y - s.y;
-  const double xe = c * dx + sn * dy;
-  const double ye = -sn * dx + c * dy;
-  const double cte = cr * c + sr * sn;  // cos(refTheta - theta)
-  const double ste = sr * c - cr * sn;  // sin(refTheta - theta)
-  const double te = wrapAngle(refTheta - s.theta);
-  return {vMax * cte + g.kx * xe, te + vMax * (g.ky * ye + g.ktheta * ste)};
-}
-
 }  // namespace
 
 EdgeType edgeType(const State& from, NodeType endType) {
@@ -117,7 +104,7 @@ bool EdgeGenerator::runController(State& s, Point2 target, NodeType endType, dou
                                   const CollisionChecker* checker, CollisionChecker::Sweep& sweep,
                                   std::vector<State>& out) const {
   const ControllerGains& g = params_.gains;
-  const double cr = std::cos(heading), sr = std::sin(heading);
+  const KanayamaReference ref = KanayamaReference::at({target.x, target.y, heading}, limits_.maxV);
   double dPrev = distanceTo(s, target);
   while (true) {
     Velocity u;
@@ -127,7 +114,7 @@ bool EdgeGenerator::runController(State& s, Point2 target, NodeType endType, dou
       // Saturation by the dynamic constraint: never faster than what can still brake before the target.
       u.v = std::min(u.v, std::sqrt(2.0 * kBrakeSlack * limits_.maxAccel * dPrev));
     } else {
-      u = kanayamaFast(s, target, heading, cr, sr, limits_.maxV, g);
+      u = kanayamaLaw(s, ref, g);
     }
     const State before = s;
     const std::size_t sizeBefore = out.size();

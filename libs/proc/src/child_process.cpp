@@ -7,7 +7,6 @@
 #include <unistd.h>
 
 #include <cstring>
-#include <thread>
 
 namespace dtrrt::proc {
 
@@ -15,7 +14,7 @@ using Clock = std::chrono::steady_clock;
 
 std::unique_ptr<ChildProcess> ChildProcess::spawn(const std::vector<std::string>& argv) {
   int fds[2];
-  if (pipe(fds) != 0) return nullptr;
+  if (argv.empty() || pipe(fds) != 0) return nullptr;
   const pid_t parent = getpid();
   const pid_t pid = fork();
   if (pid < 0) return nullptr;
@@ -23,6 +22,7 @@ std::unique_ptr<ChildProcess> ChildProcess::spawn(const std::vector<std::string>
     prctl(PR_SET_PDEATHSIG, SIGKILL);
     if (getppid() != parent) _exit(127);
     dup2(fds[1], STDOUT_FILENO);
+    dup2(fds[1], STDERR_FILENO);
     close(fds[0]);
     close(fds[1]);
     std::vector<char*> args;
@@ -35,70 +35,113 @@ std::unique_ptr<ChildProcess> ChildProcess::spawn(const std::vector<std::string>
   return std::unique_ptr<ChildProcess>(new ChildProcess(pid, fds[0]));
 }
 
+ChildProcess::ChildProcess(pid_t pid, int fd) : pid_(pid), fd_(fd), reader_([this] { drain(); }) {}
+
 ChildProcess::~ChildProcess() {
-  if (!exit_code_) {
-    ::kill(pid_, SIGKILL);
-    reap(true);
+  {
+    std::lock_guard lock(mutex_);
+    if (!exit_code_) ::kill(pid_, SIGKILL);
   }
+  reap(true);
+  {
+    std::lock_guard lock(mutex_);
+    stopping_ = true;
+  }
+  reader_.join();
   close(fd_);
 }
 
-void ChildProcess::kill(int signal) {
-  if (!exit_code_) ::kill(pid_, signal);
+void ChildProcess::drain() {
+  char buf[4096];
+  for (;;) {
+    pollfd p{fd_, POLLIN, 0};
+    if (poll(&p, 1, 100) == 0) {
+      // A grandchild may hold the pipe open after the child is gone: stop once told to.
+      std::lock_guard lock(mutex_);
+      if (stopping_) {
+        eof_ = true;
+        grew_.notify_all();
+        return;
+      }
+      continue;
+    }
+    const ssize_t n = read(fd_, buf, sizeof buf);
+    if (n < 0 && errno == EINTR) continue;
+    std::lock_guard lock(mutex_);
+    if (n <= 0) {
+      eof_ = true;
+      grew_.notify_all();
+      return;
+    }
+    // A child that floods its output keeps its first 16 MiB; the rest is dropped, never the test's memory.
+    if (output_.size() < (16U << 20)) output_.append(buf, static_cast<std::size_t>(n));
+    grew_.notify_all();
+  }
 }
 
-bool ChildProcess::readSome(std::chrono::milliseconds timeout) {
-  pollfd p{fd_, POLLIN, 0};
-  if (poll(&p, 1, static_cast<int>(timeout.count())) <= 0) return true;
-  char buf[4096];
-  const ssize_t n = read(fd_, buf, sizeof buf);
-  if (n <= 0) return false;
-  output_.append(buf, static_cast<std::size_t>(n));
-  return true;
+std::string ChildProcess::output() const {
+  std::lock_guard lock(mutex_);
+  return output_;
+}
+
+void ChildProcess::kill(int signal) {
+  std::lock_guard lock(mutex_);
+  if (!exit_code_) ::kill(pid_, signal);
 }
 
 bool ChildProcess::waitForLine(const std::string& needle, std::chrono::milliseconds timeout) {
   const auto end = Clock::now() + timeout;
+  std::unique_lock lock(mutex_);
   for (;;) {
-    // Only complete lines count, so a needle is never matched half-written.
+    // Only complete lines count, so a needle is never matched half-written (unless the output ended).
     const auto last_nl = output_.rfind('\n');
-    if (last_nl != std::string::npos && last_nl + 1 > scanned_) {
-      const auto hit = output_.find(needle, scanned_);
-      if (hit != std::string::npos && hit < last_nl) {
-        scanned_ = output_.find('\n', hit) + 1;
-        return true;
-      }
+    const auto hit = output_.find(needle, scanned_);
+    if (hit != std::string::npos && ((last_nl != std::string::npos && hit < last_nl) || eof_)) {
+      const auto nl = output_.find('\n', hit);
+      scanned_ = nl == std::string::npos ? output_.size() : nl + 1;
+      return true;
     }
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(end - Clock::now());
-    if (left.count() <= 0) return false;
-    if (!readSome(std::min(left, std::chrono::milliseconds(100)))) {
-      // EOF: one last scan of what is there.
-      const auto hit = output_.find(needle, scanned_);
-      return hit != std::string::npos;
-    }
+    if (eof_) return false;
+    if (grew_.wait_until(lock, end) == std::cv_status::timeout) return false;
   }
 }
 
 bool ChildProcess::reap(bool block) {
+  {
+    std::lock_guard lock(mutex_);
+    if (exit_code_) return true;
+  }
   int status = 0;
   const pid_t r = waitpid(pid_, &status, block ? 0 : WNOHANG);
   if (r != pid_) return false;
+  std::lock_guard lock(mutex_);
   exit_code_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   return true;
 }
 
+bool ChildProcess::running() {
+  return !reap(false);
+}
+
 std::optional<int> ChildProcess::waitExit(std::chrono::milliseconds timeout) {
   const auto end = Clock::now() + timeout;
-  while (!exit_code_) {
-    if (reap(false)) break;
+  while (!reap(false)) {
     if (Clock::now() >= end) return std::nullopt;
-    if (!readSome(std::chrono::milliseconds(20))) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
-  while (readSome(std::chrono::milliseconds(0)) && output_.size() < (1U << 20)) {
-    pollfd p{fd_, POLLIN, 0};
-    if (poll(&p, 1, 0) <= 0) break;
-  }
+  // Let the reader take what the child wrote before it exited.
+  std::unique_lock lock(mutex_);
+  grew_.wait_for(lock, std::chrono::milliseconds(500), [this] { return eof_; });
   return exit_code_;
+}
+
+int ChildProcess::stop(std::chrono::milliseconds grace) {
+  kill(SIGTERM);
+  if (auto code = waitExit(grace)) return *code;
+  kill(SIGKILL);
+  reap(true);
+  std::lock_guard lock(mutex_);
+  return exit_code_.value_or(-1);
 }
 
 }  // namespace dtrrt::proc

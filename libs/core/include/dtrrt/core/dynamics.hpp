@@ -1,5 +1,7 @@
 #pragma once
 // The unicycle of eq. 1 with its limits, and the two controllers of the paper's appendix.
+#include <optional>
+
 #include "dtrrt/core/params.hpp"
 #include "dtrrt/core/types.hpp"
 
@@ -26,6 +28,22 @@ State stepDynamics(const State& s, Velocity desired, const RobotLimits& limits, 
 /// `approachHeading` (the target frame's x axis). omega is set to 0 where gamma ~ 0 (the rho = 0
 /// singularity).
 Velocity aicardi(const State& s, Point2 target, double approachHeading, const ControllerGains& gains);
+
+/// The reference of Kanayama et al.'s tracking law: a posture, its heading's cosine and sine (precomputed by
+/// callers that track one heading for many cycles), its speed v_r and, optionally, its turn rate omega_r.
+struct KanayamaReference {
+  Pose2 pose;
+  double cosTheta = 1.0;
+  double sinTheta = 0.0;
+  double v = 0.0;
+  std::optional<double> omega;  ///< none: omega_r = th_e, as the paper has it for its edges
+  static KanayamaReference at(const Pose2& p, double v, std::optional<double> omega = std::nullopt);
+};
+
+/// Kanayama et al.'s law on the error posture (x_e, y_e, th_e) of the reference in the robot frame:
+/// v = v_r cos(th_e) + kx x_e, omega = omega_r + v_r (ky y_e + kth sin(th_e)). The one copy of it: edges and
+/// the robot's tracker both use it.
+Velocity kanayamaLaw(const State& s, const KanayamaReference& ref, const ControllerGains& gains);
 
 /// Kanayama et al.'s controller toward the reference posture `ref`, with v_r = v_max and omega_r = theta_e
 /// as in the paper: v = v_max cos(th_e) + kx x_e, omega = th_e + v_max (ky y_e + kth sin(th_e)).
