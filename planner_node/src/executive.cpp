@@ -242,7 +242,7 @@ void Executive::brakeNow(double now, const std::string& reason) {
   core::TrajectoryPoint p = plan_.points.back();
   core::State s = core::toState(p);
   const double dt = params_.controlCycle;
-  for (int k = 0; k < 10000 && !atRest(s, 1e-9); ++k) {
+  for (int k = 0; k < 10000 && !(s.v == 0.0 && s.omega == 0.0); ++k) {
     s = core::stepDynamics(s, {0.0, 0.0}, limits_, dt);
     p = {p.t + dt, s.x, s.y, s.theta, s.v, s.omega};
     plan_.points.push_back(p);
@@ -267,6 +267,12 @@ void Executive::branch(double now, const std::optional<PoseEstimate>& pose) {
     const double ex = pose->pose.x - planned.x;
     const double ey = pose->pose.y - planned.y;
     const double eth = core::wrapAngle(pose->pose.theta - planned.theta);
+    if (std::hypot(ex, ey) > exec_.max_correction_m || std::abs(eth) > exec_.max_correction_rad) {
+      // Not a correction but a relocalisation: the trees are not moved that far; plan again from rest.
+      brakeNow(now, "localization puts the robot " + std::to_string(std::hypot(ex, ey)) +
+                        " m from its plan: braking, to plan again from rest");
+      return;
+    }
     if (std::hypot(ex, ey) > exec_.translate_threshold_m || std::abs(eth) > 0.05) {
       current.x += ex;
       current.y += ey;

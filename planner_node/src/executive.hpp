@@ -28,6 +28,9 @@ struct ExecutiveParams {
   double initial_budget_s = 1.0;  // from rest, wait this long for a trajectory that reaches the goal
   double no_path_after_s = 10.0;  // report "no path" after this long without one
   double translate_threshold_m = 0.02;
+  // A localization correction larger than this is a relocalisation: brake and plan again from rest.
+  double max_correction_m = 0.5;
+  double max_correction_rad = 0.5;
   double at_rest_v = 0.02;  // m/s and rad/s under which the robot counts as at rest
   double goal_radius = 0.5;
   // A start whose disc overlaps the map's obstacles by at most this much (a robot that braked hard by an

@@ -17,6 +17,9 @@ void bindParams(services::ParamBinder& b, PlannerNodeParams& p) {
         "Also read this pose topic while pose_topic is silent (Nav2 AMCL's amcl_pose; empty: none)");
   b.add("frame_id", p.frame_id, "Map frame id");
   b.add("seed", p.seed, "Random seed of the planner");
+  b.add("exec.max_correction_m", p.exec.max_correction_m,
+        "A localization correction larger than this is a relocalisation: brake, plan from rest (m)");
+  b.add("exec.max_correction_rad", p.exec.max_correction_rad, "The same for the heading (rad)");
   b.add("exec.lookahead_s", p.exec.lookahead_s,
         "Branch the trees this long before the robot reaches the root (s)");
   b.add("exec.start_delay_s", p.exec.start_delay_s, "A first trajectory starts this far ahead (s)");

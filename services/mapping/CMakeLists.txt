@@ -5,7 +5,8 @@ add_library(dtrrt_mapping_logic
   src/update_regions.cpp)
 add_library(dtrrt::mapping_logic ALIAS dtrrt_mapping_logic)
 target_include_directories(dtrrt_mapping_logic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(dtrrt_mapping_logic PRIVATE dtrrt::warnings)
+# Public: the layer's interface is in the core's grid and pose types.
+target_link_libraries(dtrrt_mapping_logic PUBLIC dtrrt::core PRIVATE dtrrt::warnings)
 
 # The process needs the transport layer and the core's map loader; it joins once both are in the build.
 if(TARGET dtrrt::transport AND TARGET dtrrt::core)

@@ -2,7 +2,7 @@
 if(NOT TARGET dtrrt::planner_logic OR NOT TARGET dtrrt::sim_logic)
   return()
 endif()
-add_executable(closed_loop_tests closed_loop_test.cpp goal_handling_test.cpp)
+add_executable(closed_loop_tests closed_loop_test.cpp goal_handling_test.cpp executive_phases_test.cpp)
 target_link_libraries(closed_loop_tests PRIVATE dtrrt::planner_logic dtrrt::sim_logic dtrrt::eval dtrrt::core
   GTest::gtest_main dtrrt::warnings)
 target_compile_definitions(closed_loop_tests PRIVATE DTRRT_SCENARIOS_DIR="${DTRRT_SHARED_DIR}/scenarios")

@@ -29,6 +29,7 @@ class LoopRig {
     EXPECT_EQ(exec_.setMap(loaded_->grid), "");
     field_ = std::make_shared<core::DistanceField>(loaded_->grid);
     world_ = std::make_unique<sim::World>(field_, unknown);
+    knownWorld_ = std::make_unique<sim::World>(field_, std::vector<sim::Shape>{});
     state = {sc.start.x, sc.start.y, sc.start.theta, 0.0, 0.0};
     lowerBound = eval::lowerBound(*field_, {sc.start.x, sc.start.y}, sc.goal, limits_.radius, limits_.maxV,
                                   limits_.maxAccel)
@@ -36,6 +37,7 @@ class LoopRig {
   }
 
   const core::Scenario& scenario() const { return loaded_->scenario; }
+  const core::OccupancyGrid& grid() const { return loaded_->grid; }
   planner::Executive& exec() { return exec_; }
   const core::RobotLimits& limits() const { return limits_; }
 
@@ -73,6 +75,10 @@ class LoopRig {
     return false;
   }
 
+  /// From now on the planner is told of the unknown obstacles (the test patched its map): published
+  /// trajectories are checked against them too. Until then the planner cannot be blamed for crossing them.
+  void revealUnknown() { known_ = world_.get(); }
+
   bool atRestIn(const core::Goal& g) const {
     return state.v == 0.0 && state.omega == 0.0 && g.contains(state.x, state.y);
   }
@@ -87,6 +93,7 @@ class LoopRig {
   double maxTrackingError = 0.0;
   int collisions = 0;
   int iterationsPerCycle = 300;
+  std::optional<planner::PoseEstimate> pose;  // handed to every planner cycle when set
   std::string lastStatus;
   // Published while the executive was not extending them, yet not ending at rest.
   int unfinishedIdlePlans = 0;
@@ -95,12 +102,13 @@ class LoopRig {
   void plannerCycle() {
     int budget = iterationsPerCycle;
     const core::StopPredicate stop = [&budget] { return --budget < 0; };
-    auto traj = exec_.cycle(now, planner::RobotFeedback{state, now}, std::nullopt, stop);
+    auto traj = exec_.cycle(now, planner::RobotFeedback{state, now}, pose, stop);
     exec_.improve(now, stop);
     lastStatus = exec_.status().reason;
     if (!traj) return;
     for (const auto& p : traj->points) {
-      if (p.t >= now && world_->clearance({p.x, p.y}, now) < limits_.radius) {
+      const sim::World& known = known_ != nullptr ? *known_ : *knownWorld_;
+      if (p.t >= now && known.clearance({p.x, p.y}, now) < limits_.radius) {
         ADD_FAILURE() << "a published trajectory collides at t=" << p.t - kT0 << " (" << p.x << ", " << p.y
                       << ") now=" << now - kT0 << " phase " << planner::toString(exec_.phase());
         break;
@@ -109,6 +117,9 @@ class LoopRig {
     const auto& last = traj->points.back();
     if (exec_.phase() != planner::Phase::Executing && (last.v != 0.0 || last.omega != 0.0)) {
       ++unfinishedIdlePlans;
+      ADD_FAILURE() << "a plan nobody extends ends moving (v=" << last.v << ", omega=" << last.omega
+                    << ") in phase " << planner::toString(exec_.phase()) << " at t=" << now - kT0 << ": "
+                    << lastStatus;
     }
     lastTraj_ = *traj;
     sim::TimedTrajectory timed{*traj, 0.0, static_cast<std::uint64_t>(tick_)};
@@ -121,6 +132,8 @@ class LoopRig {
   planner::Executive exec_;
   std::shared_ptr<core::DistanceField> field_;
   std::unique_ptr<sim::World> world_;
+  std::unique_ptr<sim::World> knownWorld_;  // the map alone: what the planner was told
+  const sim::World* known_ = nullptr;
   sim::OnboardController robot_;
   core::Trajectory lastTraj_;
   long tick_ = 0;

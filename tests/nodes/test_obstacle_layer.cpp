@@ -38,11 +38,10 @@ Scan beamAlongX(float range) {
 }
 
 ObstacleLayer room(LayerParams p = {}) {
-  auto map = parseAscii(kRoom);
-  return ObstacleLayer(map.grid, map.cells, p);
+  return ObstacleLayer(parseAscii(kRoom), p);
 }
 
-const Pose2D kRobot{1.5, 3.5, 0.0};  // cell (1, 3), looking at the wall along row 3
+const core::Pose2 kRobot{1.5, 3.5, 0.0};  // cell (1, 3), looking at the wall along row 3
 
 TEST(ObstacleLayer, NewObstacleIsMarkedOnlyAfterHitsToMarkScans) {
   ObstacleLayer layer = room();
@@ -118,8 +117,9 @@ TEST(ObstacleLayer, InconsistentNoiseHitsNeverMark) {
 
 TEST(ObstacleLayer, RaysNeverTurnUnknownStaticCellsIntoFree) {
   ObstacleLayer layer = room();
-  const Pose2D above_wall{1.5, 6.5, 0.0};  // row 6 has no wall: beams reach the unknown column 16 only above
-  Pose2D behind{13.5, 3.5, 0.0};
+  // Row 6 has no wall: beams reach the unknown column 16 only above it.
+  const core::Pose2 above_wall{1.5, 6.5, 0.0};
+  core::Pose2 behind{13.5, 3.5, 0.0};
   for (int i = 0; i < 5; ++i) layer.addScan(beamAlongX(kInf), behind);
   EXPECT_EQ(layer.value(16, 3), kUnknown);
   for (int i = 0; i < 5; ++i) layer.addScan(beamAlongX(18.0F), above_wall);
@@ -149,7 +149,7 @@ TEST(ObstacleLayer, BeyondRangeMaxIsNoReturn) {
 struct BadScanCase {
   const char* name;
   Scan scan;
-  Pose2D pose;
+  core::Pose2 pose;
   ScanStatus expected;
 };
 
@@ -178,9 +178,9 @@ std::vector<BadScanCase> badScans() {
   s.ranges.assign(20000, 1.0F);
   s.angle_max = 19999 * s.angle_increment;
   cases.push_back({"too many beams", s, kRobot, ScanStatus::kTooManyBeams});
-  cases.push_back({"nan pose", ok, Pose2D{kNaN, 1.0, 0.0}, ScanStatus::kPoseNotFinite});
-  cases.push_back({"pose outside", ok, Pose2D{-0.5, 3.0, 0.0}, ScanStatus::kPoseOutsideMap});
-  cases.push_back({"pose far outside", ok, Pose2D{1e9, 3.0, 0.0}, ScanStatus::kPoseOutsideMap});
+  cases.push_back({"nan pose", ok, core::Pose2{kNaN, 1.0, 0.0}, ScanStatus::kPoseNotFinite});
+  cases.push_back({"pose outside", ok, core::Pose2{-0.5, 3.0, 0.0}, ScanStatus::kPoseOutsideMap});
+  cases.push_back({"pose far outside", ok, core::Pose2{1e9, 3.0, 0.0}, ScanStatus::kPoseOutsideMap});
   return cases;
 }
 
@@ -197,8 +197,8 @@ TEST(ObstacleLayer, MalformedScansAreRejectedAndChangeNothing) {
 
 TEST(ObstacleLayer, FullCircleScanMarksARingOfObstacles) {
   // A 360-beam scan from the middle of an open 40 x 40 map, every beam returning at 5 m.
-  auto map = parseAscii(std::vector<std::string>(40, std::string(40, '.')), 0.25);
-  ObstacleLayer layer(map.grid, map.cells, LayerParams{.hits_to_mark = 1});
+  ObstacleLayer layer(parseAscii(std::vector<std::string>(40, std::string(40, '.')), 0.25),
+                      LayerParams{.hits_to_mark = 1});
   Scan s;
   s.angle_min = -static_cast<float>(M_PI);
   s.angle_increment = static_cast<float>(2 * M_PI / 360);
@@ -206,7 +206,7 @@ TEST(ObstacleLayer, FullCircleScanMarksARingOfObstacles) {
   s.range_min = 0.1F;
   s.range_max = 8.0F;
   s.ranges.assign(360, 3.1F);
-  const ScanResult r = layer.addScan(s, Pose2D{5.0, 5.0, 0.3});
+  const ScanResult r = layer.addScan(s, core::Pose2{5.0, 5.0, 0.3});
   EXPECT_EQ(r.status, ScanStatus::kOk);
   EXPECT_GT(r.cells_changed, 40);
   EXPECT_EQ(layer.value(20, 20), kFree);      // the robot's own cell
@@ -220,10 +220,19 @@ TEST(ObstacleLayer, FullCircleScanMarksARingOfObstacles) {
   EXPECT_GE(covered, r.cells_changed);
 }
 
+core::OccupancyGrid gridOf(int width, int height, double resolution, std::size_t cells) {
+  core::OccupancyGrid grid;
+  grid.width = width;
+  grid.height = height;
+  grid.resolution = resolution;
+  grid.cells.assign(cells, 0);
+  return grid;
+}
+
 TEST(ObstacleLayer, BadGeometryIsAProgrammingError) {
-  EXPECT_THROW(ObstacleLayer(GridGeometry{0, 5, 1.0}, {}), std::invalid_argument);
-  EXPECT_THROW(ObstacleLayer(GridGeometry{2, 2, 1.0}, std::vector<std::int8_t>(3, 0)), std::invalid_argument);
-  EXPECT_THROW(ObstacleLayer(GridGeometry{2, 2, 0.0}, std::vector<std::int8_t>(4, 0)), std::invalid_argument);
+  EXPECT_THROW(ObstacleLayer(gridOf(0, 5, 1.0, 0)), std::invalid_argument);
+  EXPECT_THROW(ObstacleLayer(gridOf(2, 2, 1.0, 3)), std::invalid_argument);
+  EXPECT_THROW(ObstacleLayer(gridOf(2, 2, 0.0, 4)), std::invalid_argument);
 }
 
 }  // namespace

@@ -11,11 +11,16 @@
 namespace dtrrt::mapping {
 namespace {
 
-GridGeometry grid10() {
-  return GridGeometry{10, 10, 1.0, 0.0, 0.0, 0.0};
+// Geometry only: ray tracing never reads the cells.
+core::OccupancyGrid grid10() {
+  core::OccupancyGrid g;
+  g.width = 10;
+  g.height = 10;
+  g.resolution = 1.0;
+  return g;
 }
 
-std::vector<std::pair<int, int>> trace(const GridGeometry& g, CellPoint a, CellPoint b) {
+std::vector<std::pair<int, int>> trace(const core::OccupancyGrid& g, CellPoint a, CellPoint b) {
   std::vector<std::pair<int, int>> cells;
   traceRay(g, a, b, [&](int x, int y) { cells.emplace_back(x, y); });
   return cells;
@@ -52,14 +57,14 @@ TEST(RayTrace, ZeroLengthRayVisitsItsCell) {
 }
 
 TEST(RayTrace, WorldToCellHonoursOriginAndYaw) {
-  GridGeometry g = grid10();
+  core::OccupancyGrid g = grid10();
   g.resolution = 0.5;
-  g.origin_x = 1.0;
-  g.origin_y = -2.0;
+  g.origin.x = 1.0;
+  g.origin.y = -2.0;
   CellPoint c = worldToCell(g, 2.0, -1.0);
   EXPECT_NEAR(c.u, 2.0, 1e-12);
   EXPECT_NEAR(c.v, 2.0, 1e-12);
-  g.origin_theta = M_PI / 2;  // map x axis points along world +y
+  g.origin.theta = M_PI / 2;  // map x axis points along world +y
   c = worldToCell(g, 1.0, 0.0);
   EXPECT_NEAR(c.u, 4.0, 1e-12);
   EXPECT_NEAR(c.v, 0.0, 1e-12);

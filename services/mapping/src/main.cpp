@@ -3,12 +3,12 @@
 
 #include <CLI/CLI.hpp>
 #include <exception>
+#include <utility>
 
 #include "dtrrt/core/map_loader.hpp"
 #include "dtrrt/services/node_runtime.hpp"
 #include "dtrrt/transport/cli.hpp"
 #include "dtrrt/transport/participant.hpp"
-#include "mapping_adapter.hpp"
 #include "mapping_node.hpp"
 #include "mapping_params.hpp"
 
@@ -54,7 +54,7 @@ int run(int argc, char** argv) {
   spdlog::info("map {}, dds {}, domain {}, namespace '{}', hits_to_mark {}, update_period_s {}",
                params.map_yaml, transport::toString(transport_options.vendor), transport_options.domain,
                transport_options.ns, params.layer.hits_to_mark, params.update_period_s);
-  mapping::ObstacleLayer layer(mapping::geometryOf(*grid), grid->cells, params.layer);
+  mapping::ObstacleLayer layer(std::move(grid.value()), params.layer);
   mapping::MappingNode node(params, std::move(layer), std::move(participant.value()));
   if (const auto error = node.start(); !error.empty()) {
     spdlog::error("{}", error);

@@ -6,11 +6,6 @@
 
 namespace dtrrt::mapping {
 
-GridGeometry geometryOf(const core::OccupancyGrid& grid) {
-  return GridGeometry{grid.width,    grid.height,   grid.resolution,
-                      grid.origin.x, grid.origin.y, grid.origin.theta};
-}
-
 Scan toScan(const msgs::sensor_msgs::LaserScan& msg) {
   Scan s;
   s.angle_min = msg.angle_min;
@@ -22,15 +17,15 @@ Scan toScan(const msgs::sensor_msgs::LaserScan& msg) {
   return s;
 }
 
-std::optional<Pose2D> poseOf(const msgs::geometry_msgs::Pose& pose) {
+std::optional<core::Pose2> poseOf(const msgs::geometry_msgs::Pose& pose) {
   const double yaw = services::yawOf(pose.orientation);
   if (!std::isfinite(pose.position.x) || !std::isfinite(pose.position.y) || !std::isfinite(yaw)) {
     return std::nullopt;
   }
-  return Pose2D{pose.position.x, pose.position.y, yaw};
+  return core::Pose2{pose.position.x, pose.position.y, yaw};
 }
 
-Pose2D sensorPose(const Pose2D& robot, const Pose2D& mount) {
+core::Pose2 sensorPose(const core::Pose2& robot, const core::Pose2& mount) {
   const double c = std::cos(robot.theta);
   const double s = std::sin(robot.theta);
   return {robot.x + c * mount.x - s * mount.y, robot.y + s * mount.x + c * mount.y,
@@ -39,7 +34,7 @@ Pose2D sensorPose(const Pose2D& robot, const Pose2D& mount) {
 
 msgs::nav_msgs::OccupancyGrid toMapMessage(const ObstacleLayer& layer, const std::string& frame_id,
                                            const msgs::builtin_interfaces::Time& load_time) {
-  const GridGeometry& g = layer.geometry();
+  const core::OccupancyGrid& g = layer.geometry();
   msgs::nav_msgs::OccupancyGrid msg;
   msg.header.stamp = services::wallNow();
   msg.header.frame_id = frame_id;
@@ -47,9 +42,9 @@ msgs::nav_msgs::OccupancyGrid toMapMessage(const ObstacleLayer& layer, const std
   msg.info.resolution = static_cast<float>(g.resolution);
   msg.info.width = static_cast<std::uint32_t>(g.width);
   msg.info.height = static_cast<std::uint32_t>(g.height);
-  msg.info.origin.position.x = g.origin_x;
-  msg.info.origin.position.y = g.origin_y;
-  msg.info.origin.orientation = services::quaternionFromYaw(g.origin_theta);
+  msg.info.origin.position.x = g.origin.x;
+  msg.info.origin.position.y = g.origin.y;
+  msg.info.origin.orientation = services::quaternionFromYaw(g.origin.theta);
   msg.data = layer.merged();
   return msg;
 }

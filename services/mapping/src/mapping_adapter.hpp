@@ -4,21 +4,19 @@
 #include <optional>
 #include <string>
 
-#include "dtrrt/core/occupancy_grid.hpp"
+#include "dtrrt/core/types.hpp"
 #include "dtrrt/mapping/obstacle_layer.hpp"
 #include "dtrrt/transport/messages.hpp"
 
 namespace dtrrt::mapping {
 
-GridGeometry geometryOf(const core::OccupancyGrid& grid);
-
 Scan toScan(const msgs::sensor_msgs::LaserScan& msg);
 
 // The robot pose in a message; nullopt when it is not finite (a bad quaternion included).
-std::optional<Pose2D> poseOf(const msgs::geometry_msgs::Pose& pose);
+std::optional<core::Pose2> poseOf(const msgs::geometry_msgs::Pose& pose);
 
 // Composes the robot pose with the laser's mounting pose.
-Pose2D sensorPose(const Pose2D& robot, const Pose2D& mount);
+core::Pose2 sensorPose(const core::Pose2& robot, const core::Pose2& mount);
 
 msgs::nav_msgs::OccupancyGrid toMapMessage(const ObstacleLayer& layer, const std::string& frame_id,
                                            const msgs::builtin_interfaces::Time& load_time);

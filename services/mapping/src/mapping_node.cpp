@@ -72,7 +72,7 @@ std::string MappingNode::start() {
     return error;
   }
   publishMap();
-  const GridGeometry& g = layer_.geometry();
+  const core::OccupancyGrid& g = layer_.geometry();
   spdlog::info("ready: map {}x{} cells at {} m published on {} (pose from {}, scans on {}, updates on {})",
                g.width, g.height, g.resolution, map_pub_->topic(), params_.pose_source, scan_sub_->topic(),
                updates_pub_->topic());
@@ -102,7 +102,7 @@ void MappingNode::onScan(const msgs::sensor_msgs::LaserScan& msg) {
                                   std::to_string(params_.max_pose_age_s) + " s on " + params_.pose_source);
     return;
   }
-  const Pose2D mount{params_.sensor_x, params_.sensor_y, params_.sensor_yaw};
+  const core::Pose2 mount{params_.sensor_x, params_.sensor_y, params_.sensor_yaw};
   const ScanResult result = layer_.addScan(toScan(msg), sensorPose(*robot_pose_, mount));
   if (result.status != ScanStatus::kOk) {
     ++scans_rejected_;

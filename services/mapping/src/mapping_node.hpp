@@ -8,6 +8,7 @@
 #include <optional>
 #include <string>
 
+#include "dtrrt/core/types.hpp"
 #include "dtrrt/mapping/obstacle_layer.hpp"
 #include "dtrrt/services/motion_gate.hpp"
 #include "dtrrt/services/throttled_log.hpp"
@@ -40,7 +41,7 @@ class MappingNode {
 
   std::mutex mutex_;  // guards everything below: DDS callbacks and the main loop both use it
   ObstacleLayer layer_;
-  std::optional<Pose2D> robot_pose_;
+  std::optional<core::Pose2> robot_pose_;
   services::MotionGate gate_;
   Clock::time_point robot_pose_time_;
   bool map_dirty_ = false;  // changed since the whole map was last published

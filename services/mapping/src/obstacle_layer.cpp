@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 
 #include "dtrrt/mapping/ray_trace.hpp"
 
@@ -30,25 +31,25 @@ const char* toString(ScanStatus status) {
   return "unknown scan status";
 }
 
-ObstacleLayer::ObstacleLayer(GridGeometry grid, std::vector<std::int8_t> static_cells, LayerParams params)
-    : grid_(grid), params_(params), static_cells_(std::move(static_cells)) {
+ObstacleLayer::ObstacleLayer(core::OccupancyGrid static_map, LayerParams params)
+    : grid_(std::move(static_map)), params_(params) {
   if (grid_.width <= 0 || grid_.height <= 0 || !(grid_.resolution > 0.0) ||
       !std::isfinite(grid_.resolution)) {
     throw std::invalid_argument("ObstacleLayer: empty grid or bad resolution");
   }
   const auto cells = static_cast<std::size_t>(grid_.width) * static_cast<std::size_t>(grid_.height);
-  if (static_cells_.size() != cells) {
+  if (grid_.cells.size() != cells) {
     throw std::invalid_argument("ObstacleLayer: static map size != width*height");
   }
   params_.hits_to_mark = std::clamp(params_.hits_to_mark, 1, 255);
   params_.max_evidence = std::clamp(params_.max_evidence, params_.hits_to_mark, 255);
   static_obstacle_.resize(cells);
   for (std::size_t i = 0; i < cells; ++i) {
-    static_obstacle_[i] = static_cells_[i] >= params_.static_occupied_min ? 1 : 0;
+    static_obstacle_[i] = grid_.cells[i] >= params_.static_occupied_min ? 1 : 0;
   }
   evidence_.assign(cells, 0);
   dynamic_.assign(cells, 0);
-  merged_ = static_cells_;
+  merged_ = grid_.cells;
   for (std::size_t i = 0; i < cells; ++i) {
     if (static_obstacle_[i] != 0) {
       merged_[i] = kOccupied;
@@ -59,7 +60,7 @@ ObstacleLayer::ObstacleLayer(GridGeometry grid, std::vector<std::int8_t> static_
   changed_flag_.assign(cells, 0);
 }
 
-ScanStatus ObstacleLayer::validate(const Scan& scan, const Pose2D& pose) const {
+ScanStatus ObstacleLayer::validate(const Scan& scan, const core::Pose2& pose) const {
   if (scan.ranges.empty()) {
     return ScanStatus::kEmptyScan;
   }
@@ -84,13 +85,13 @@ ScanStatus ObstacleLayer::validate(const Scan& scan, const Pose2D& pose) const {
     return ScanStatus::kPoseNotFinite;
   }
   const CellPoint c = worldToCell(grid_, pose.x, pose.y);
-  if (!grid_.contains(static_cast<int>(std::floor(c.u)), static_cast<int>(std::floor(c.v)))) {
+  if (!grid_.inBounds(static_cast<int>(std::floor(c.u)), static_cast<int>(std::floor(c.v)))) {
     return ScanStatus::kPoseOutsideMap;
   }
   return ScanStatus::kOk;
 }
 
-ScanResult ObstacleLayer::addScan(const Scan& scan, const Pose2D& sensor_pose) {
+ScanResult ObstacleLayer::addScan(const Scan& scan, const core::Pose2& sensor_pose) {
   ScanResult result;
   result.status = validate(scan, sensor_pose);
   if (result.status != ScanStatus::kOk) {
@@ -120,8 +121,8 @@ void ObstacleLayer::collectBeam(const CellPoint& origin, double angle, double ra
                                 double clear_limit) {
   // +inf, or beyond range_max, is "no return": free space up to the limit, no hit.
   const bool hit = std::isfinite(range) && range <= scan.range_max;
-  const double c = std::cos(angle - grid_.origin_theta) / grid_.resolution;
-  const double s = std::sin(angle - grid_.origin_theta) / grid_.resolution;
+  const double c = std::cos(angle - grid_.origin.theta) / grid_.resolution;
+  const double s = std::sin(angle - grid_.origin.theta) / grid_.resolution;
   int hit_index = -1;
   if (hit) {
     // A beam ends on the surface it hit. Nudged a hundredth of a cell into that surface, a return from a wall
@@ -131,8 +132,8 @@ void ObstacleLayer::collectBeam(const CellPoint& origin, double angle, double ra
     const CellPoint end{origin.u + c * into_surface, origin.v + s * into_surface};
     const int cx = static_cast<int>(std::floor(end.u));
     const int cy = static_cast<int>(std::floor(end.v));
-    if (grid_.contains(cx, cy)) {
-      hit_index = grid_.index(cx, cy);
+    if (grid_.inBounds(cx, cy)) {
+      hit_index = indexOf(cx, cy);
       if (hit_scan_[hit_index] != scan_number_) {
         hit_scan_[hit_index] = scan_number_;
         scan_hits_.push_back(hit_index);
@@ -142,7 +143,7 @@ void ObstacleLayer::collectBeam(const CellPoint& origin, double angle, double ra
   const double clear_to = hit ? std::min(range, clear_limit) : clear_limit;
   const CellPoint clear_end{origin.u + c * clear_to, origin.v + s * clear_to};
   traceRay(grid_, origin, clear_end, [&](int cx, int cy) {
-    const int index = grid_.index(cx, cy);
+    const int index = indexOf(cx, cy);
     if (index == hit_index || pass_scan_[index] == scan_number_) {
       return;
     }
@@ -179,7 +180,7 @@ void ObstacleLayer::applyEvidence(ScanResult& result) {
 
 void ObstacleLayer::setDynamic(int index, bool occupied, ScanResult& result) {
   dynamic_[index] = occupied ? 1 : 0;
-  const std::int8_t value = (static_obstacle_[index] != 0 || occupied) ? kOccupied : static_cells_[index];
+  const std::int8_t value = (static_obstacle_[index] != 0 || occupied) ? kOccupied : grid_.cells[index];
   if (value == merged_[index]) {
     return;
   }
@@ -213,7 +214,7 @@ GridPatch ObstacleLayer::extract(const CellBox& box) const {
   patch.box = {x0, y0, x1 - x0, y1 - y0};
   patch.data.reserve(static_cast<std::size_t>(patch.box.area()));
   for (int cy = y0; cy < y1; ++cy) {
-    const auto row = merged_.begin() + grid_.index(x0, cy);
+    const auto row = merged_.begin() + indexOf(x0, cy);
     patch.data.insert(patch.data.end(), row, row + (x1 - x0));
   }
   return patch;

@@ -5,12 +5,12 @@
 
 namespace dtrrt::mapping {
 
-CellPoint worldToCell(const GridGeometry& grid, double x, double y) {
+CellPoint worldToCell(const core::OccupancyGrid& grid, double x, double y) {
   // The origin may carry a yaw (map_server allows it); undo it before scaling.
-  const double dx = x - grid.origin_x;
-  const double dy = y - grid.origin_y;
-  const double c = std::cos(grid.origin_theta);
-  const double s = std::sin(grid.origin_theta);
+  const double dx = x - grid.origin.x;
+  const double dy = y - grid.origin.y;
+  const double c = std::cos(grid.origin.theta);
+  const double s = std::sin(grid.origin.theta);
   return {(c * dx + s * dy) / grid.resolution, (-s * dx + c * dy) / grid.resolution};
 }
 
@@ -44,7 +44,7 @@ Axis makeAxis(double start, double delta) {
 
 }  // namespace
 
-void traceRay(const GridGeometry& grid, CellPoint from, CellPoint to,
+void traceRay(const core::OccupancyGrid& grid, CellPoint from, CellPoint to,
               const std::function<void(int cx, int cy)>& visit) {
   Axis ax = makeAxis(from.u, to.u - from.u);
   Axis ay = makeAxis(from.v, to.v - from.v);
@@ -53,7 +53,7 @@ void traceRay(const GridGeometry& grid, CellPoint from, CellPoint to,
   // A bound on the number of cells crossed guards against any floating-point surprise looping forever.
   const long max_steps = std::abs(end_x - ax.cell) + std::abs(end_y - ay.cell) + 2;
   for (long i = 0; i < max_steps; ++i) {
-    if (!grid.contains(ax.cell, ay.cell)) {
+    if (!grid.inBounds(ax.cell, ay.cell)) {
       return;
     }
     visit(ax.cell, ay.cell);

@@ -16,6 +16,8 @@
 #include <string>
 #include <vector>
 
+#include "dtrrt/core/occupancy_grid.hpp"
+#include "dtrrt/core/types.hpp"
 #include "dtrrt/mapping/grid_types.hpp"
 #include "dtrrt/mapping/ray_trace.hpp"
 #include "dtrrt/mapping/update_regions.hpp"
@@ -64,18 +66,20 @@ struct ScanResult {
 
 class ObstacleLayer {
  public:
-  // Throws std::invalid_argument when the geometry is empty or static_cells has the wrong size: that is a
-  // programming error, since map loading validates the map before it gets here.
-  ObstacleLayer(GridGeometry grid, std::vector<std::int8_t> static_cells, LayerParams params = {});
+  // The grid's cells are the static map. Throws std::invalid_argument when the grid is empty or its cells
+  // have the wrong size: that is a programming error, since map loading validates the map before it gets
+  // here.
+  explicit ObstacleLayer(core::OccupancyGrid static_map, LayerParams params = {});
 
   // Checks the scan and pose, then folds the scan in. A rejected scan changes nothing.
-  ScanResult addScan(const Scan& scan, const Pose2D& sensor_pose);
+  ScanResult addScan(const Scan& scan, const core::Pose2& sensor_pose);
 
-  const GridGeometry& geometry() const { return grid_; }
+  // The static map as given: its geometry is the published one, its cells never see a scan.
+  const core::OccupancyGrid& geometry() const { return grid_; }
   // The merged map as published: static occupied, else dynamic occupied, else the static value.
   const std::vector<std::int8_t>& merged() const { return merged_; }
-  std::int8_t value(int cx, int cy) const { return merged_[grid_.index(cx, cy)]; }
-  bool isStaticObstacle(int cx, int cy) const { return static_obstacle_[grid_.index(cx, cy)] != 0; }
+  std::int8_t value(int cx, int cy) const { return merged_[indexOf(cx, cy)]; }
+  bool isStaticObstacle(int cx, int cy) const { return static_obstacle_[indexOf(cx, cy)] != 0; }
 
   bool hasChanges() const { return !changed_.empty(); }
   // The regions changed since the last call, with their current values; forgets them.
@@ -84,14 +88,14 @@ class ObstacleLayer {
   GridPatch extract(const CellBox& box) const;
 
  private:
-  ScanStatus validate(const Scan& scan, const Pose2D& pose) const;
+  int indexOf(int cx, int cy) const { return cy * grid_.width + cx; }
+  ScanStatus validate(const Scan& scan, const core::Pose2& pose) const;
   void collectBeam(const CellPoint& origin, double angle, double range, const Scan& scan, double clear_limit);
   void applyEvidence(ScanResult& result);
   void setDynamic(int index, bool occupied, ScanResult& result);
 
-  GridGeometry grid_;
+  core::OccupancyGrid grid_;  // its cells are the static map
   LayerParams params_;
-  std::vector<std::int8_t> static_cells_;
   std::vector<std::uint8_t> static_obstacle_;
   std::vector<std::uint8_t> evidence_;
   std::vector<std::uint8_t> dynamic_;

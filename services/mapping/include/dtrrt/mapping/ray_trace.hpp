@@ -3,7 +3,7 @@
 
 #include <functional>
 
-#include "dtrrt/mapping/grid_types.hpp"
+#include "dtrrt/core/occupancy_grid.hpp"
 
 namespace dtrrt::mapping {
 
@@ -13,12 +13,13 @@ struct CellPoint {
   double v = 0.0;
 };
 
-CellPoint worldToCell(const GridGeometry& grid, double x, double y);
+// Only the grid's geometry is used here, never its cells (they may be empty).
+CellPoint worldToCell(const core::OccupancyGrid& grid, double x, double y);
 
 // Calls visit(cx, cy) for every cell the segment from `from` to `to` passes through, in order, from the
 // cell containing `from` to the cell containing `to`. Stops early, without visiting it, at the first cell
 // outside the grid, because everything beyond is unknown to the map anyway. `from` must lie inside.
-void traceRay(const GridGeometry& grid, CellPoint from, CellPoint to,
+void traceRay(const core::OccupancyGrid& grid, CellPoint from, CellPoint to,
               const std::function<void(int cx, int cy)>& visit);
 
 }  // namespace dtrrt::mapping
