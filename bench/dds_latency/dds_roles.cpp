@@ -69,7 +69,7 @@ class PingLoop {
   void sendLocked() {
     msg_.header.stamp.nanosec = ++seq_;
     sent_at_ = Clock::now();
-    if (auto s = pub_->publish(msg_); !s) spdlog::warn("ping: {}", s.message());
+    if (auto s = pub_->publish(msg_); !s) spdlog::warn("ping: {}", s.error());
   }
 
   transport::Publisher<Grid>* pub_;
@@ -95,14 +95,14 @@ bool waitMatched(const auto& pub, const auto& sub, std::chrono::seconds timeout)
 
 int runDdsPong(const transport::TransportOptions& options) {
   auto p = transport::Participant::create(options);
-  if (!p) return std::printf("FAIL %s\n", p.message().c_str()), 1;
+  if (!p) return std::printf("FAIL %s\n", p.error().c_str()), 1;
   auto pub = p.value()->createPublisher<Grid>("bench/pong", benchQos());
-  if (!pub) return std::printf("FAIL %s\n", pub.message().c_str()), 1;
+  if (!pub) return std::printf("FAIL %s\n", pub.error().c_str()), 1;
   auto* echo = pub.value().get();
   auto sub = p.value()->createSubscriber<Grid>("bench/ping", benchQos(), [echo](const Grid& g) {
-    if (auto s = echo->publish(g); !s) spdlog::warn("pong: {}", s.message());
+    if (auto s = echo->publish(g); !s) spdlog::warn("pong: {}", s.error());
   });
-  if (!sub) return std::printf("FAIL %s\n", sub.message().c_str()), 1;
+  if (!sub) return std::printf("FAIL %s\n", sub.error().c_str()), 1;
   std::printf("READY\n");
   std::fflush(stdout);
   for (;;) std::this_thread::sleep_for(1h);  // the bench kills this process
@@ -110,13 +110,13 @@ int runDdsPong(const transport::TransportOptions& options) {
 
 int runDdsPing(const transport::TransportOptions& options, const PingConfig& config) {
   auto p = transport::Participant::create(options);
-  if (!p) return std::printf("FAIL %s\n", p.message().c_str()), 1;
+  if (!p) return std::printf("FAIL %s\n", p.error().c_str()), 1;
   auto pub = p.value()->createPublisher<Grid>("bench/ping", benchQos());
-  if (!pub) return std::printf("FAIL %s\n", pub.message().c_str()), 1;
+  if (!pub) return std::printf("FAIL %s\n", pub.error().c_str()), 1;
   PingLoop loop(pub.value().get());
   auto sub =
       p.value()->createSubscriber<Grid>("bench/pong", benchQos(), [&](const Grid& g) { loop.onReply(g); });
-  if (!sub) return std::printf("FAIL %s\n", sub.message().c_str()), 1;
+  if (!sub) return std::printf("FAIL %s\n", sub.error().c_str()), 1;
   if (!waitMatched(*pub.value(), *sub.value(), 15s)) return std::printf("FAIL no match in 15 s\n"), 1;
 
   Grid msg;

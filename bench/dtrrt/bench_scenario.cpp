@@ -8,7 +8,7 @@
 namespace dtrrt::bench {
 namespace {
 
-using Result = core::Expected<PreparedScenario>;
+using Result = Expected<PreparedScenario>;
 
 /// --robot, else robot.yaml next to the scenario, else the defaults. Empty string = defaults.
 std::string robotFileFor(const std::string& scenarioPath, const BenchOptions& o) {
@@ -49,7 +49,7 @@ std::string checkProblem(const PreparedScenario& s) {
 
 }  // namespace
 
-core::Expected<PreparedScenario> prepareScenario(const std::string& path, const BenchOptions& o) {
+Expected<PreparedScenario> prepareScenario(const std::string& path, const BenchOptions& o) {
   auto loaded = core::loadScenarioWithMap(path);
   if (!loaded) return Result::failure(loaded.error());
   PreparedScenario s;

@@ -3,7 +3,7 @@
 #include <string>
 
 #include "bench_options.hpp"
-#include "dtrrt/core/expected.hpp"
+#include "dtrrt/expected.hpp"
 #include "dtrrt/core/scenario.hpp"
 #include "dtrrt/eval/lower_bound.hpp"
 #include "dtrrt/eval/run.hpp"
@@ -19,6 +19,6 @@ struct PreparedScenario {
 
 /// Loads and checks everything; the error names the file or field at fault (missing file, bad YAML, start or
 /// goal in an obstacle or outside the map, unreachable goal).
-core::Expected<PreparedScenario> prepareScenario(const std::string& path, const BenchOptions& options);
+Expected<PreparedScenario> prepareScenario(const std::string& path, const BenchOptions& options);
 
 }  // namespace dtrrt::bench

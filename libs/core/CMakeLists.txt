@@ -24,6 +24,6 @@ add_library(dtrrt_core
 add_library(dtrrt::core ALIAS dtrrt_core)
 target_include_directories(dtrrt_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(dtrrt_core
-  PUBLIC Eigen3::Eigen
+  PUBLIC dtrrt::base Eigen3::Eigen
   PRIVATE dtrrt::warnings yaml-cpp PNG::PNG nanoflann::nanoflann)
 set_target_properties(dtrrt_core PROPERTIES POSITION_INDEPENDENT_CODE ON)

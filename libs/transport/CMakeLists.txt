@@ -6,7 +6,7 @@ find_package(CLI11 REQUIRED)
 foreach(vendor cyclonedds fastdds)
   add_library(dtrrt_transport_${vendor} STATIC)
   target_include_directories(dtrrt_transport_${vendor} PRIVATE include)
-  target_link_libraries(dtrrt_transport_${vendor} PRIVATE dtrrt::idl_${vendor} dtrrt::idl_app spdlog::spdlog
+  target_link_libraries(dtrrt_transport_${vendor} PRIVATE dtrrt::base dtrrt::idl_${vendor} dtrrt::idl_app spdlog::spdlog
     dtrrt::warnings)
   set_target_properties(dtrrt_transport_${vendor} PROPERTIES POSITION_INDEPENDENT_CODE ON)
 endforeach()
@@ -16,7 +16,7 @@ target_sources(dtrrt_transport_fastdds PRIVATE src/fastdds/backend.cpp src/fastd
 add_library(dtrrt_transport STATIC src/options.cpp src/qos.cpp src/participant.cpp)
 target_include_directories(dtrrt_transport PUBLIC include)
 target_link_libraries(dtrrt_transport
-  PUBLIC dtrrt::idl_app spdlog::spdlog CLI11::CLI11
+  PUBLIC dtrrt::base dtrrt::idl_app spdlog::spdlog CLI11::CLI11
   PRIVATE dtrrt_transport_fastdds dtrrt_transport_cyclonedds dtrrt::warnings)
 set_target_properties(dtrrt_transport PROPERTIES POSITION_INDEPENDENT_CODE ON)
 add_library(dtrrt::transport ALIAS dtrrt_transport)

@@ -1,6 +1,6 @@
 #pragma once
 // The mission client's one conversion point between wire types and core types.
-#include "dtrrt/core/expected.hpp"
+#include "dtrrt/expected.hpp"
 #include "dtrrt/core/occupancy_grid.hpp"
 #include "dtrrt/core/planner.hpp"
 #include "dtrrt/services/grid_msgs.hpp"

@@ -19,9 +19,9 @@ namespace {
 using services::wallSeconds;
 
 template <typename T>
-std::shared_ptr<void> keep(transport::Result<std::unique_ptr<T>>&& r, std::string& err, const char* what) {
+std::shared_ptr<void> keep(Expected<std::unique_ptr<T>>&& r, std::string& err, const char* what) {
   if (!r) {
-    err += std::string(what) + ": " + r.message() + "; ";
+    err += std::string(what) + ": " + r.error() + "; ";
     return nullptr;
   }
   return std::shared_ptr<T>(std::move(r).value());
@@ -29,9 +29,9 @@ std::shared_ptr<void> keep(transport::Result<std::unique_ptr<T>>&& r, std::strin
 
 }  // namespace
 
-core::Expected<std::unique_ptr<MissionNode>> MissionNode::create(
+Expected<std::unique_ptr<MissionNode>> MissionNode::create(
     const MissionParams& params, const transport::TransportOptions& transport) {
-  using R = core::Expected<std::unique_ptr<MissionNode>>;
+  using R = Expected<std::unique_ptr<MissionNode>>;
   core::RobotLimits limits;
   if (!params.robot_file.empty()) {
     auto loaded = core::loadRobotLimits(params.robot_file);
@@ -50,12 +50,12 @@ MissionNode::MissionNode(MissionParams params, core::RobotLimits limits)
 
 std::string MissionNode::connect(const transport::TransportOptions& transport) {
   auto participant = transport::Participant::create(transport);
-  if (!participant) return "DDS participant: " + participant.message();
+  if (!participant) return "DDS participant: " + participant.error();
   participant_ = std::move(participant.value());
   auto& p = *participant_;
   using transport::QosProfile;
   auto goal = p.createPublisher<msgs::geometry_msgs::PoseStamped>("goal_pose", QosProfile::kGoal);
-  if (!goal) return "goal_pose: " + goal.message();
+  if (!goal) return "goal_pose: " + goal.error();
   goalPub_ = std::move(goal.value());
 
   std::string err;
@@ -260,7 +260,7 @@ int MissionNode::run() {
   if (!params_.send_goal) {
     spdlog::info("watching for arrival; the goal comes from elsewhere");
   } else if (auto st = goalPub_->publish(goalMsg); !st) {
-    spdlog::error("goal not sent: {}", st.message());
+    spdlog::error("goal not sent: {}", st.error());
   } else {
     spdlog::info("goal sent");
   }

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "dtrrt/core/expected.hpp"
+#include "dtrrt/expected.hpp"
 #include "dtrrt/core/occupancy_grid.hpp"
 #include "dtrrt/core/types.hpp"
 #include "dtrrt/services/motion_gate.hpp"
@@ -24,7 +24,7 @@ enum ExitCode { kReached = 0, kFailed = 1, kRejected = 3 };
 
 class MissionNode {
  public:
-  static core::Expected<std::unique_ptr<MissionNode>> create(const MissionParams& params,
+  static Expected<std::unique_ptr<MissionNode>> create(const MissionParams& params,
                                                              const transport::TransportOptions& transport);
   int run();
 

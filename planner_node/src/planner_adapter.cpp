@@ -15,9 +15,9 @@ bool finite(const msgs::geometry_msgs::Pose& p) {
 
 }  // namespace
 
-core::Expected<core::Goal> goalFromMsg(const msgs::geometry_msgs::PoseStamped& msg, double radius,
+Expected<core::Goal> goalFromMsg(const msgs::geometry_msgs::PoseStamped& msg, double radius,
                                        const std::string& frame) {
-  using R = core::Expected<core::Goal>;
+  using R = Expected<core::Goal>;
   if (!finite(msg.pose)) return R::failure("goal pose holds a NaN or infinite value");
   double yaw = 0.0;
   if (std::string e = services::unitYaw(msg.pose.orientation, yaw); !e.empty()) return R::failure("goal " + e);
@@ -27,8 +27,8 @@ core::Expected<core::Goal> goalFromMsg(const msgs::geometry_msgs::PoseStamped& m
   return core::Goal{msg.pose.position.x, msg.pose.position.y, radius};
 }
 
-core::Expected<RobotFeedback> feedbackFromMsg(const msgs::nav_msgs::Odometry& msg) {
-  using R = core::Expected<RobotFeedback>;
+Expected<RobotFeedback> feedbackFromMsg(const msgs::nav_msgs::Odometry& msg) {
+  using R = Expected<RobotFeedback>;
   const auto& tw = msg.twist.twist;
   if (!finite(msg.pose.pose) || !std::isfinite(tw.linear.x) || !std::isfinite(tw.angular.z)) {
     return R::failure("odometry holds a NaN or infinite value");
@@ -42,8 +42,8 @@ core::Expected<RobotFeedback> feedbackFromMsg(const msgs::nav_msgs::Odometry& ms
   return f;
 }
 
-core::Expected<PoseEstimate> poseFromMsg(const msgs::geometry_msgs::PoseWithCovarianceStamped& msg) {
-  using R = core::Expected<PoseEstimate>;
+Expected<PoseEstimate> poseFromMsg(const msgs::geometry_msgs::PoseWithCovarianceStamped& msg) {
+  using R = Expected<PoseEstimate>;
   if (!finite(msg.pose.pose)) return R::failure("pose holds a NaN or infinite value");
   double yaw = 0.0;
   if (std::string e = services::unitYaw(msg.pose.pose.orientation, yaw); !e.empty()) return R::failure("pose " + e);

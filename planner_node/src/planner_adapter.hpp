@@ -3,7 +3,7 @@
 // validated here; a message that does not hold usable values comes back as an error naming the field.
 #include <string>
 
-#include "dtrrt/core/expected.hpp"
+#include "dtrrt/expected.hpp"
 #include "dtrrt/core/occupancy_grid.hpp"
 #include "dtrrt/core/planner.hpp"
 #include "dtrrt/services/grid_msgs.hpp"
@@ -20,10 +20,10 @@ using services::checkUpdate;
 using services::gridFromMsg;
 /// A goal in another frame than `frame` (an empty frame is taken as `frame`), with a NaN, or with an
 /// orientation that is not a unit quaternion, is refused with the reason.
-core::Expected<core::Goal> goalFromMsg(const msgs::geometry_msgs::PoseStamped& msg, double radius,
+Expected<core::Goal> goalFromMsg(const msgs::geometry_msgs::PoseStamped& msg, double radius,
                                        const std::string& frame);
-core::Expected<RobotFeedback> feedbackFromMsg(const msgs::nav_msgs::Odometry& msg);
-core::Expected<PoseEstimate> poseFromMsg(const msgs::geometry_msgs::PoseWithCovarianceStamped& msg);
+Expected<RobotFeedback> feedbackFromMsg(const msgs::nav_msgs::Odometry& msg);
+Expected<PoseEstimate> poseFromMsg(const msgs::geometry_msgs::PoseWithCovarianceStamped& msg);
 
 /// Absolute-time trajectory -> message whose stamp is the first point's time.
 msgs::dtrrt_msgs::Trajectory trajectoryToMsg(const core::Trajectory& traj, std::uint64_t id,

@@ -26,17 +26,17 @@ double steadySeconds() {
 
 /// Moves a created endpoint into `out`, or returns why it could not be created.
 template <typename T>
-std::string created(transport::Result<std::unique_ptr<T>>&& r, std::unique_ptr<T>& out, const char* what) {
-  if (!r) return std::string(what) + ": " + r.message() + "; ";
+std::string created(Expected<std::unique_ptr<T>>&& r, std::unique_ptr<T>& out, const char* what) {
+  if (!r) return std::string(what) + ": " + r.error() + "; ";
   out = std::move(r).value();
   return {};
 }
 
 }  // namespace
 
-core::Expected<std::unique_ptr<PlannerNode>> PlannerNode::create(
+Expected<std::unique_ptr<PlannerNode>> PlannerNode::create(
     const PlannerNodeParams& params, const transport::TransportOptions& transport) {
-  using R = core::Expected<std::unique_ptr<PlannerNode>>;
+  using R = Expected<std::unique_ptr<PlannerNode>>;
   core::RobotLimits limits;
   if (!params.robot_file.empty()) {
     auto loaded = core::loadRobotLimits(params.robot_file);
@@ -69,7 +69,7 @@ PlannerNode::PlannerNode(PlannerNodeParams params, core::RobotLimits limits,
 
 std::string PlannerNode::connect(const transport::TransportOptions& transport) {
   auto participant = transport::Participant::create(transport);
-  if (!participant) return "DDS participant: " + participant.message();
+  if (!participant) return "DDS participant: " + participant.error();
   participant_ = std::move(participant.value());
   auto& p = *participant_;
   using transport::QosProfile;
@@ -237,17 +237,17 @@ void PlannerNode::publish(double now, const std::optional<core::Trajectory>& tra
   if (traj) {
     const auto msg = trajectoryToMsg(*traj, ++trajectoryId_, status.planId, params_.frame_id);
     if (auto st = trajPub_->publish(msg); !st) {
-      spdlog::error("trajectory not sent: {}", st.message());
+      spdlog::error("trajectory not sent: {}", st.error());
     } else if (pendingPoseArrival_ >= 0.0) {
       poseToTrajectoryMs_.push_back(1e3 * (steadySeconds() - pendingPoseArrival_));
       pendingPoseArrival_ = -1.0;
     }
     if (auto st = pathPub_->publish(pathToMsg(*traj, params_.frame_id)); !st) {
-      badInput_.warn("path", "path not sent: " + st.message());
+      badInput_.warn("path", "path not sent: " + st.error());
     }
   }
   if (auto st = statusPub_->publish(statusToMsg(status, now, extras)); !st) {
-    badInput_.warn("status", "status not sent: " + st.message());
+    badInput_.warn("status", "status not sent: " + st.error());
   }
 }
 
@@ -284,7 +284,7 @@ int PlannerNode::run() {
       const auto trees = treesToMsg(exec_.trees(), exec_.status().planId, params_.frame_id, now,
                                     static_cast<std::size_t>(params_.trees_max_edge_points));
       if (auto st = treesPub_->publish(trees); !st)
-        badInput_.warn("trees", "trees not sent: " + st.message());
+        badInput_.warn("trees", "trees not sent: " + st.error());
     }
     next += period;
     if (Clock::now() > next + 5 * period) next = Clock::now();

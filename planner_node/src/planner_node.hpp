@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "dtrrt/core/expected.hpp"
+#include "dtrrt/expected.hpp"
 #include "dtrrt/services/motion_gate.hpp"
 #include "dtrrt/services/throttled_log.hpp"
 #include "dtrrt/transport/transport.hpp"
@@ -19,7 +19,7 @@ namespace dtrrt::planner {
 
 class PlannerNode {
  public:
-  static core::Expected<std::unique_ptr<PlannerNode>> create(const PlannerNodeParams& params,
+  static Expected<std::unique_ptr<PlannerNode>> create(const PlannerNodeParams& params,
                                                              const transport::TransportOptions& transport);
   int run();
 

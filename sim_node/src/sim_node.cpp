@@ -26,12 +26,12 @@ using services::wallSeconds;
 
 /// The planner's map plus the obstacles of a second map (looked up by world position, so the two grids
 /// may differ in size and resolution).
-core::Expected<core::OccupancyGrid> loadWorldGrid(const WorldDescription& w) {
+Expected<core::OccupancyGrid> loadWorldGrid(const WorldDescription& w) {
   auto base = core::loadMap(w.mapPath);
   if (!base) return base;
   if (w.extraMapPath.empty()) return base;
   auto extra = core::loadMap(w.extraMapPath);
-  if (!extra) return core::Expected<core::OccupancyGrid>::failure("extra_map: " + extra.error());
+  if (!extra) return Expected<core::OccupancyGrid>::failure("extra_map: " + extra.error());
   core::OccupancyGrid grid = std::move(base.value());
   for (int j = 0; j < grid.height; ++j) {
     for (int i = 0; i < grid.width; ++i) {
@@ -46,9 +46,9 @@ core::Expected<core::OccupancyGrid> loadWorldGrid(const WorldDescription& w) {
 
 }  // namespace
 
-core::Expected<std::unique_ptr<SimNode>> SimNode::create(const SimParams& params,
+Expected<std::unique_ptr<SimNode>> SimNode::create(const SimParams& params,
                                                          const transport::TransportOptions& transport) {
-  using R = core::Expected<std::unique_ptr<SimNode>>;
+  using R = Expected<std::unique_ptr<SimNode>>;
   core::RobotLimits limits;
   if (!params.robot_file.empty()) {
     auto loaded = core::loadRobotLimits(params.robot_file);
@@ -81,7 +81,7 @@ SimNode::SimNode(SimParams params, core::RobotLimits limits, World world)
 
 std::string SimNode::connect(const transport::TransportOptions& transport) {
   auto participant = transport::Participant::create(transport);
-  if (!participant) return "DDS participant: " + participant.message();
+  if (!participant) return "DDS participant: " + participant.error();
   participant_ = std::move(participant.value());
   auto odom = participant_->createPublisher<msgs::nav_msgs::Odometry>("odom", transport::QosProfile::kSensor);
   auto truth =
@@ -91,8 +91,8 @@ std::string SimNode::connect(const transport::TransportOptions& transport) {
   auto status = participant_->createPublisher<msgs::dtrrt_msgs::SimStatus>("sim_status",
                                                                            transport::QosProfile::kSensor);
   if (!odom || !truth || !scan || !status) {
-    return "cannot create publishers: " + odom.message() + truth.message() + scan.message() +
-           status.message();
+    return "cannot create publishers: " + odom.error() + truth.error() + scan.error() +
+           status.error();
   }
   odomPub_ = std::move(odom.value());
   truthPub_ = std::move(truth.value());
@@ -126,7 +126,7 @@ std::string SimNode::connect(const transport::TransportOptions& transport) {
         inbox_ = fromMsg(msg);
       },
       events);
-  if (!sub) return "cannot subscribe to trajectory: " + sub.message();
+  if (!sub) return "cannot subscribe to trajectory: " + sub.error();
   trajSub_ = std::move(sub.value());
   return {};
 }
@@ -203,7 +203,7 @@ void SimNode::publishScan(double now) {
     scan.ranges[k] =
         r >= params_.scan_range_max ? std::numeric_limits<float>::infinity() : static_cast<float>(r);
   }
-  if (auto st = scanPub_->publish(scan); !st) spdlog::warn("scan not sent: {}", st.message());
+  if (auto st = scanPub_->publish(scan); !st) spdlog::warn("scan not sent: {}", st.error());
 }
 
 void SimNode::publishStatus(double now) {
@@ -229,7 +229,7 @@ void SimNode::publishStatus(double now) {
   }
   s.refused_trajectories = refusedTrajectories_;
   s.last_refusal = lastRefusal_.substr(0, 255);
-  if (auto st = statusPub_->publish(s); !st) spdlog::warn("status not sent: {}", st.message());
+  if (auto st = statusPub_->publish(s); !st) spdlog::warn("status not sent: {}", st.error());
 }
 
 std::string SimNode::summaryJson() const {

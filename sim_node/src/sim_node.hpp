@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "dtrrt/core/expected.hpp"
+#include "dtrrt/expected.hpp"
 #include "dtrrt/services/throttled_log.hpp"
 #include "dtrrt/transport/transport.hpp"
 #include "onboard_controller.hpp"
@@ -19,7 +19,7 @@ namespace dtrrt::sim {
 
 class SimNode {
  public:
-  static core::Expected<std::unique_ptr<SimNode>> create(const SimParams& params,
+  static Expected<std::unique_ptr<SimNode>> create(const SimParams& params,
                                                          const transport::TransportOptions& transport);
   /// Runs until a stop is requested; returns the process exit code.
   int run();

@@ -56,18 +56,18 @@ std::string validate(const SimParams& p) {
 
 namespace {
 
-core::Expected<core::Point2> readPoint(const YAML::Node& n, const std::string& where) {
+Expected<core::Point2> readPoint(const YAML::Node& n, const std::string& where) {
   if (!n.IsSequence() || n.size() != 2)
-    return core::Expected<core::Point2>::failure(where + " must be [x, y]");
+    return Expected<core::Point2>::failure(where + " must be [x, y]");
   const core::Point2 p{n[0].as<double>(), n[1].as<double>()};
   if (!std::isfinite(p.x) || !std::isfinite(p.y)) {
-    return core::Expected<core::Point2>::failure(where + " is not finite");
+    return Expected<core::Point2>::failure(where + " is not finite");
   }
   return p;
 }
 
-core::Expected<Shape> readShape(const YAML::Node& n, std::size_t index) {
-  using R = core::Expected<Shape>;
+Expected<Shape> readShape(const YAML::Node& n, std::size_t index) {
+  using R = Expected<Shape>;
   const std::string where = "obstacles[" + std::to_string(index) + "]";
   Shape s;
   s.name = n["name"] ? n["name"].as<std::string>() : where;
@@ -105,8 +105,8 @@ core::Expected<Shape> readShape(const YAML::Node& n, std::size_t index) {
 
 }  // namespace
 
-core::Expected<WorldDescription> loadWorldDescription(const std::string& path) {
-  using R = core::Expected<WorldDescription>;
+Expected<WorldDescription> loadWorldDescription(const std::string& path) {
+  using R = Expected<WorldDescription>;
   try {
     if (!std::filesystem::exists(path)) return R::failure("world file " + path + " does not exist");
     const YAML::Node root = YAML::LoadFile(path);

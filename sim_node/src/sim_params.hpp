@@ -3,7 +3,7 @@
 #include <string>
 #include <vector>
 
-#include "dtrrt/core/expected.hpp"
+#include "dtrrt/expected.hpp"
 #include "dtrrt/services/param_binder.hpp"
 #include "world.hpp"
 
@@ -44,6 +44,6 @@ struct WorldDescription {
   std::string extraMapPath;
   std::vector<Shape> shapes;
 };
-core::Expected<WorldDescription> loadWorldDescription(const std::string& path);
+Expected<WorldDescription> loadWorldDescription(const std::string& path);
 
 }  // namespace dtrrt::sim

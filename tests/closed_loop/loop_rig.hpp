@@ -128,7 +128,7 @@ class LoopRig {
   }
 
   core::RobotLimits limits_;
-  core::Expected<core::LoadedScenario> loaded_;
+  Expected<core::LoadedScenario> loaded_;
   planner::Executive exec_;
   std::shared_ptr<core::DistanceField> field_;
   std::unique_ptr<sim::World> world_;

@@ -60,15 +60,15 @@ class LocalizationReplayTest : public ::testing::Test {
     options.domain = kDomain;
     options.participant_name = "test_localization_replay";
     auto participant = tp::Participant::create(options);
-    ASSERT_TRUE(participant) << participant.message();
+    ASSERT_TRUE(participant) << participant.error();
     participant_ = std::move(participant.value());
     auto truth =
         participant_->createPublisher<msgs::nav_msgs::Odometry>("ground_truth", tp::QosProfile::kSensor);
-    ASSERT_TRUE(truth) << truth.message();
+    ASSERT_TRUE(truth) << truth.error();
     truth_pub_ = std::move(truth.value());
     auto sub = participant_->createSubscriber<PoseMsg>("pose", tp::QosProfile::kSensor,
                                                        [this](const PoseMsg& m) { received_.add(m); });
-    ASSERT_TRUE(sub) << sub.message();
+    ASSERT_TRUE(sub) << sub.error();
     pose_sub_ = std::move(sub.value());
   }
   void TearDown() override { std::filesystem::remove_all(dir_); }
@@ -118,7 +118,7 @@ class LocalizationReplayTest : public ::testing::Test {
     EXPECT_GE(pose_sub_->matchedCount(), 1) << "collector never matched the replay\n" << node.output();
     auto gate =
         participant_->createSubscriber<PoseMsg>("pose", tp::QosProfile::kSensor, [](const PoseMsg&) {});
-    EXPECT_TRUE(gate) << gate.message();
+    EXPECT_TRUE(gate) << gate.error();
     if (gate) gate_ = std::move(gate.value());
   }
 

@@ -130,7 +130,7 @@ class MappingNodeTest : public ::testing::Test {
     options.domain = kDomain;
     options.participant_name = "test_mapping_node";
     auto participant = tp::Participant::create(options);
-    ASSERT_TRUE(participant) << participant.message();
+    ASSERT_TRUE(participant) << participant.error();
     participant_ = std::move(participant.value());
   }
   void TearDown() override { std::filesystem::remove_all(dir_); }
@@ -145,13 +145,13 @@ class MappingNodeTest : public ::testing::Test {
   template <typename T>
   std::unique_ptr<tp::Publisher<T>> publisher(const char* topic) {
     auto pub = participant_->createPublisher<T>(topic, tp::QosProfile::kSensor);
-    EXPECT_TRUE(pub) << pub.message();
+    EXPECT_TRUE(pub) << pub.error();
     return pub ? std::move(pub.value()) : nullptr;
   }
   template <typename T>
   std::unique_ptr<tp::Subscriber<T>> subscriber(const char* topic, tp::QosSettings qos, Inbox<T>& inbox) {
     auto sub = participant_->createSubscriber<T>(topic, qos, [&inbox](const T& m) { inbox.add(m); });
-    EXPECT_TRUE(sub) << sub.message();
+    EXPECT_TRUE(sub) << sub.error();
     return sub ? std::move(sub.value()) : nullptr;
   }
 

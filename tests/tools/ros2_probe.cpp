@@ -35,7 +35,7 @@ bool matched(Pub& pub) {
 int sendGoal(tr::Participant& p, double x, double y, double qx, double qy, double qz, double qw,
              const std::string& frame, int repeat) {
   auto pub = p.createPublisher<msgs::geometry_msgs::PoseStamped>("goal_pose", tr::ros2::defaultProfile());
-  if (!pub) return std::printf("FAIL %s\n", pub.message().c_str()), 1;
+  if (!pub) return std::printf("FAIL %s\n", pub.error().c_str()), 1;
   if (!matched(*pub.value())) return 1;
   msgs::geometry_msgs::PoseStamped goal;
   goal.header.frame_id = frame;
@@ -44,7 +44,7 @@ int sendGoal(tr::Participant& p, double x, double y, double qx, double qy, doubl
   goal.pose.orientation = {qx, qy, qz, qw};
   for (int k = 0; k < repeat; ++k) {
     goal.header.stamp = dtrrt::services::wallNow();
-    if (auto st = pub.value()->publish(goal); !st) return std::printf("FAIL %s\n", st.message().c_str()), 1;
+    if (auto st = pub.value()->publish(goal); !st) return std::printf("FAIL %s\n", st.error().c_str()), 1;
     std::this_thread::sleep_for(100ms);
   }
   std::printf("SENT goal (%g, %g) q=(%g, %g, %g, %g) x%d\n", x, y, qx, qy, qz, qw, repeat);
@@ -81,7 +81,7 @@ int odomJump(tr::Participant& p, double dx) {
   msgs::nav_msgs::Odometry jump = *from;
   jump.pose.pose.position.x += dx;
   jump.header.stamp = dtrrt::services::wallNow();
-  if (auto st = pub.value()->publish(jump); !st) return std::printf("FAIL %s\n", st.message().c_str()), 1;
+  if (auto st = pub.value()->publish(jump); !st) return std::printf("FAIL %s\n", st.error().c_str()), 1;
   std::printf("SENT odometry %g m away\n", dx);
   std::fflush(stdout);
   std::this_thread::sleep_for(500ms);
@@ -113,7 +113,7 @@ int main(int argc, char** argv) {
   jump->fallthrough();
   CLI11_PARSE(app, argc, argv);
   auto participant = tr::Participant::create(dds);
-  if (!participant) return std::printf("FAIL %s\n", participant.message().c_str()), 1;
+  if (!participant) return std::printf("FAIL %s\n", participant.error().c_str()), 1;
   if (*goal) return sendGoal(*participant.value(), x, y, qx, qy, qz, qw, frame, repeat);
   return odomJump(*participant.value(), dx);
 }

@@ -54,7 +54,7 @@ struct Outcome {
 std::unique_ptr<Participant> open(const PeerArgs& a) {
   auto p = Participant::create(a.transport);
   if (!p) {
-    say("FAIL " + p.message());
+    say("FAIL " + p.error());
     return nullptr;
   }
   return std::move(p.value());
@@ -71,9 +71,9 @@ int roundtrip(const PeerArgs& a, Participant& p) {
 #define DTRRT_PUB_(pkg, T)                                                                  \
   {                                                                                         \
     auto pub = p.createPublisher<msgs::pkg::T>("roundtrip/" #pkg "/" #T, QosProfile::kMap); \
-    if (!pub) return say("FAIL " + pub.message()), 1;                                       \
+    if (!pub) return say("FAIL " + pub.error()), 1;                                       \
     if (auto s = pub.value()->publish(makeSample<msgs::pkg::T>(a.seed)); !s)                \
-      return say("FAIL " + s.message()), 1;                                                 \
+      return say("FAIL " + s.error()), 1;                                                 \
     keep.emplace_back(std::move(pub.value()));                                              \
   }
     DTRRT_MESSAGE_TYPES(DTRRT_PUB_)
@@ -98,7 +98,7 @@ int roundtrip(const PeerArgs& a, Participant& p) {
           pending.erase(#pkg "/" #T);                                                             \
           if (pending.empty()) out.finish(true, "all " + std::to_string(total) + " types equal"); \
         });                                                                                       \
-    if (!sub) return say("FAIL " + sub.message()), 1;                                             \
+    if (!sub) return say("FAIL " + sub.error()), 1;                                             \
     keep.emplace_back(std::move(sub.value()));                                                    \
   }
   DTRRT_MESSAGE_TYPES(DTRRT_SUB_)
@@ -129,9 +129,9 @@ int lateMap(const PeerArgs& a, Participant& p) {
   constexpr uint32_t kSide = 1024;  // 1 Mi cells, fragmented on the wire
   if (a.role == "pub") {
     auto pub = p.createPublisher<msgs::nav_msgs::OccupancyGrid>("map", QosProfile::kMap);
-    if (!pub) return say("FAIL " + pub.message()), 1;
+    if (!pub) return say("FAIL " + pub.error()), 1;
     for (uint64_t s : {a.seed, a.seed + 1}) {
-      if (auto st = pub.value()->publish(makeMap(s, kSide)); !st) return say("FAIL " + st.message()), 1;
+      if (auto st = pub.value()->publish(makeMap(s, kSide)); !st) return say("FAIL " + st.error()), 1;
     }
     say("PUBLISHED");
     sleepForever();
@@ -143,7 +143,7 @@ int lateMap(const PeerArgs& a, Participant& p) {
         const auto diff = firstDifference(expected, got);
         out.finish(diff.empty(), diff.empty() ? "got the last map" : "not the last map: " + diff);
       });
-  if (!sub) return say("FAIL " + sub.message()), 1;
+  if (!sub) return say("FAIL " + sub.error()), 1;
   say("READY");
   return out.wait(a.timeout_s - 2);
 }
@@ -160,12 +160,12 @@ int deadline(const PeerArgs& a, Participant& p) {
   constexpr uint64_t kCount = 20;
   if (a.role == "pub") {
     auto pub = p.createPublisher<msgs::dtrrt_msgs::Trajectory>("trajectory", deadlineQos());
-    if (!pub) return say("FAIL " + pub.message()), 1;
+    if (!pub) return say("FAIL " + pub.error()), 1;
     while (pub.value()->matchedCount() == 0) std::this_thread::sleep_for(10ms);
     for (uint64_t i = 1; i <= kCount; ++i) {
       auto t = makeSample<msgs::dtrrt_msgs::Trajectory>(a.seed);
       t.id = i;
-      if (auto s = pub.value()->publish(t); !s) return say("FAIL " + s.message()), 1;
+      if (auto s = pub.value()->publish(t); !s) return say("FAIL " + s.error()), 1;
       std::this_thread::sleep_for(50ms);
     }
     say("STOPPED");
@@ -181,7 +181,7 @@ int deadline(const PeerArgs& a, Participant& p) {
   };
   auto sub = p.createSubscriber<msgs::dtrrt_msgs::Trajectory>(
       "trajectory", deadlineQos(), [&](const msgs::dtrrt_msgs::Trajectory& t) { last = t.id; }, ev);
-  if (!sub) return say("FAIL " + sub.message()), 1;
+  if (!sub) return say("FAIL " + sub.error()), 1;
   say("READY");
   return out.wait(a.timeout_s - 2);
 }
@@ -192,7 +192,7 @@ int liveliness(const PeerArgs& a, Participant& p) {
   q.liveliness_lease = 500ms;
   if (a.role == "pub") {
     auto pub = p.createPublisher<msgs::nav_msgs::Odometry>("odom", q);
-    if (!pub) return say("FAIL " + pub.message()), 1;
+    if (!pub) return say("FAIL " + pub.error()), 1;
     say("PUBLISHING");
     for (;;) {
       (void)pub.value()->publish(makeSample<msgs::nav_msgs::Odometry>(a.seed));
@@ -210,7 +210,7 @@ int liveliness(const PeerArgs& a, Participant& p) {
   };
   auto sub = p.createSubscriber<msgs::nav_msgs::Odometry>(
       "odom", q, [](const msgs::nav_msgs::Odometry&) {}, ev);
-  if (!sub) return say("FAIL " + sub.message()), 1;
+  if (!sub) return say("FAIL " + sub.error()), 1;
   say("READY");
   return out.wait(a.timeout_s - 2);
 }
@@ -221,7 +221,7 @@ int domain(const PeerArgs& a, Participant& p) {
   auto q = transport::qos(QosProfile::kCommand);
   if (a.role == "pub") {
     auto pub = p.createPublisher<msgs::std_msgs::Header>("crosstalk", q);
-    if (!pub) return say("FAIL " + pub.message()), 1;
+    if (!pub) return say("FAIL " + pub.error()), 1;
     say("PUBLISHING");
     msgs::std_msgs::Header h;
     h.frame_id = mine;
@@ -240,7 +240,7 @@ int domain(const PeerArgs& a, Participant& p) {
     else
       foreign.insert(h.frame_id);
   });
-  if (!sub) return say("FAIL " + sub.message()), 1;
+  if (!sub) return say("FAIL " + sub.error()), 1;
   say("READY");
   std::this_thread::sleep_for(std::chrono::duration<double>(a.timeout_s / 2));  // listen for a while
   std::lock_guard l(m);

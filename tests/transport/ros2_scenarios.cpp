@@ -67,7 +67,7 @@ std::shared_ptr<void> listen(transport::Participant& p, const std::string& topic
                              Heard& heard, int& failures) {
   auto sub = p.createSubscriber<T>(topic, q, [&heard, topic](const T&) { heard.add(topic); });
   if (!sub) {
-    say("FAIL " + sub.message());
+    say("FAIL " + sub.error());
     ++failures;
     return nullptr;
   }
@@ -79,7 +79,7 @@ std::shared_ptr<transport::Publisher<T>> writer(transport::Participant& p, const
                                                 const QosSettings& q) {
   auto pub = p.createPublisher<T>(topic, q);
   if (!pub) {
-    say("FAIL " + pub.message());
+    say("FAIL " + pub.error());
     return nullptr;
   }
   return std::shared_ptr<transport::Publisher<T>>(std::move(pub.value()));

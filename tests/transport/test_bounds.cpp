@@ -20,7 +20,7 @@ TEST_P(BoundsTest, OverlongSequenceIsRefusedAtTheSender) {
   o.vendor = GetParam();
   o.domain = GetParam() == Vendor::kFastDds ? 36 : 37;
   auto p = Participant::create(o);
-  ASSERT_TRUE(p) << p.message();
+  ASSERT_TRUE(p) << p.error();
   std::atomic<int> received{0};
   std::atomic<std::size_t> last_size{0};
   auto sub = p.value()->createSubscriber<msgs::nav_msgs::Path>("plan", QosProfile::kMap,
@@ -28,23 +28,23 @@ TEST_P(BoundsTest, OverlongSequenceIsRefusedAtTheSender) {
                                                                  last_size = path.poses.size();
                                                                  ++received;
                                                                });
-  ASSERT_TRUE(sub) << sub.message();
+  ASSERT_TRUE(sub) << sub.error();
   auto pub = p.value()->createPublisher<msgs::nav_msgs::Path>("plan", QosProfile::kMap);
-  ASSERT_TRUE(pub) << pub.message();
+  ASSERT_TRUE(pub) << pub.error();
 
   msgs::nav_msgs::Path path;
   path.poses.resize(65537);
-  const Status too_long = pub.value()->publish(path);
+  const Expected<void> too_long = pub.value()->publish(path);
   ASSERT_FALSE(too_long);
-  EXPECT_NE(too_long.message().find("nav_msgs/msg/Path.poses"), std::string::npos) << too_long.message();
-  EXPECT_NE(too_long.message().find("65536"), std::string::npos) << too_long.message();
+  EXPECT_NE(too_long.error().find("nav_msgs/msg/Path.poses"), std::string::npos) << too_long.error();
+  EXPECT_NE(too_long.error().find("65536"), std::string::npos) << too_long.error();
 
   path.poses.resize(3);
   path.poses[2].header.frame_id = std::string(256, 'x');
-  const Status long_name = pub.value()->publish(path);
+  const Expected<void> long_name = pub.value()->publish(path);
   ASSERT_FALSE(long_name);
-  EXPECT_NE(long_name.message().find("poses[2].header.frame_id"), std::string::npos) << long_name.message();
-  EXPECT_NE(long_name.message().find("255"), std::string::npos) << long_name.message();
+  EXPECT_NE(long_name.error().find("poses[2].header.frame_id"), std::string::npos) << long_name.error();
+  EXPECT_NE(long_name.error().find("255"), std::string::npos) << long_name.error();
 
   // At the bound is fine, and it is the only thing the reader ever sees.
   path.poses[2].header.frame_id = std::string(255, 'x');

@@ -22,7 +22,7 @@ TEST(TopicName, RejectsBadNames) {
   EXPECT_FALSE(topicName("", ""));
   EXPECT_FALSE(topicName("robot 1", "map"));
   EXPECT_FALSE(topicName("", "a//b"));
-  EXPECT_NE(topicName("r", "m-ap").message().find("m-ap"), std::string::npos);
+  EXPECT_NE(topicName("r", "m-ap").error().find("m-ap"), std::string::npos);
 }
 
 TEST(TypeNames, FollowRos2) {
@@ -35,7 +35,7 @@ TEST(TypeNames, FollowRos2) {
 TEST(Options, ValidateNamesTheProblem) {
   TransportOptions o;
   o.domain = 300;
-  EXPECT_NE(validate(o).message().find("300"), std::string::npos);
+  EXPECT_NE(validate(o).error().find("300"), std::string::npos);
   o.domain = 5;
   EXPECT_TRUE(validate(o));
   EXPECT_EQ(parseVendor("cyclonedds"), Vendor::kCycloneDds);

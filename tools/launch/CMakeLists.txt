@@ -12,7 +12,7 @@ add_library(dtrrt_launch_lib STATIC
   supervisor.cpp)
 add_library(dtrrt::launch ALIAS dtrrt_launch_lib)
 target_include_directories(dtrrt_launch_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(dtrrt_launch_lib PUBLIC yaml-cpp spdlog::spdlog PRIVATE dtrrt::warnings)
+target_link_libraries(dtrrt_launch_lib PUBLIC dtrrt::base yaml-cpp spdlog::spdlog PRIVATE dtrrt::warnings)
 
 add_executable(dtrrt_launch main.cpp)
 target_link_libraries(dtrrt_launch PRIVATE dtrrt::launch CLI11::CLI11 dtrrt::warnings)

@@ -79,7 +79,7 @@ int waitForExec(int status_fd) {
 
 }  // namespace
 
-Result<Child> spawnChild(const PlannedNode& node) {
+Expected<Child> spawnChild(const PlannedNode& node) {
   std::vector<std::string> args = node.argv;
   std::vector<std::string> env = childEnvironment(node);
   const std::vector<char*> argv = cStrings(args);
@@ -87,7 +87,7 @@ Result<Child> spawnChild(const PlannedNode& node) {
   Pipe out, err, status;
   if (!openPipe(out) || !openPipe(err) || !openPipe(status)) {
     for (int* fd : {&out.read, &out.write, &err.read, &err.write, &status.read, &status.write}) closeFd(*fd);
-    return Result<Child>::failure(std::string("cannot create pipes: ") + std::strerror(errno));
+    return Expected<Child>::failure(std::string("cannot create pipes: ") + std::strerror(errno));
   }
   const pid_t launcher = ::getpid();
   const pid_t pid = ::fork();
@@ -96,7 +96,7 @@ Result<Child> spawnChild(const PlannedNode& node) {
   for (int* fd : {&out.write, &err.write, &status.write}) closeFd(*fd);
   if (pid < 0) {
     for (int* fd : {&out.read, &err.read, &status.read}) closeFd(*fd);
-    return Result<Child>::failure(std::string("fork failed: ") + std::strerror(fork_errno));
+    return Expected<Child>::failure(std::string("fork failed: ") + std::strerror(fork_errno));
   }
   ::setpgid(pid, pid);  // also here, so that the group exists before we might signal it
   const int exec_errno = waitForExec(status.read);
@@ -104,7 +104,7 @@ Result<Child> spawnChild(const PlannedNode& node) {
   if (exec_errno != 0) {
     ::waitpid(pid, nullptr, 0);
     for (int* fd : {&out.read, &err.read}) closeFd(*fd);
-    return Result<Child>::failure("cannot exec " + node.exec_path.string() + ": " +
+    return Expected<Child>::failure("cannot exec " + node.exec_path.string() + ": " +
                                   std::strerror(exec_errno));
   }
   for (int fd : {out.read, err.read}) ::fcntl(fd, F_SETFL, ::fcntl(fd, F_GETFL) | O_NONBLOCK);

@@ -3,7 +3,7 @@
 #include <sys/types.h>
 
 #include "launch_plan.hpp"
-#include "result.hpp"
+#include "dtrrt/expected.hpp"
 
 namespace dtrrt::launch {
 
@@ -16,7 +16,7 @@ struct Child {
 // Starts the node with stdin on /dev/null, the launcher's environment plus node.env, the default disposition
 // for every signal and an empty signal mask. It gets SIGKILL if the launcher dies (PR_SET_PDEATHSIG), as a
 // backstop. Fails, naming the reason, when exec fails (the node never ran).
-Result<Child> spawnChild(const PlannedNode& node);
+Expected<Child> spawnChild(const PlannedNode& node);
 
 // Sends sig to the node's whole process group (its children too); false when the group is gone.
 bool signalGroup(pid_t pgid, int sig);

@@ -26,22 +26,22 @@ std::vector<fs::path> pathDirs() {
 }
 
 // Applies --domain/--namespace/--dds/--grace/--set to a copy of the file's settings.
-Result<NodeSet> applyOverrides(NodeSet set, const Overrides& overrides) {
+Expected<NodeSet> applyOverrides(NodeSet set, const Overrides& overrides) {
   if (overrides.domain) set.domain = *overrides.domain;
   if (overrides.ns) set.ns = *overrides.ns;
   if (overrides.dds) set.dds = *overrides.dds;
   if (overrides.grace_period_s) set.grace_period_s = *overrides.grace_period_s;
   if (set.domain < 0 || set.domain > kMaxDomain) {
-    return Result<NodeSet>::failure("domain " + std::to_string(set.domain) + " is outside 0.." +
+    return Expected<NodeSet>::failure("domain " + std::to_string(set.domain) + " is outside 0.." +
                                     std::to_string(kMaxDomain));
   }
   if (!isKnownVendor(set.dds)) {
-    return Result<NodeSet>::failure("dds must be fastdds or cyclonedds, got '" + set.dds + "'");
+    return Expected<NodeSet>::failure("dds must be fastdds or cyclonedds, got '" + set.dds + "'");
   }
   for (const auto& kv : overrides.sets) {
     const auto eq = kv.find('=');
     if (eq == std::string::npos || eq == 0) {
-      return Result<NodeSet>::failure("--set expects key=value, got '" + kv + "'");
+      return Expected<NodeSet>::failure("--set expects key=value, got '" + kv + "'");
     }
     const std::string key = kv.substr(0, eq);
     if (!set.vars.count(key)) set.warnings.push_back("--set " + key + ": not declared under 'vars:'");
@@ -59,14 +59,14 @@ Variables builtinVariables(const NodeSet& set, const fs::path& bin_dir) {
 }
 
 // The variables every string of the file may use: the built-ins, then `vars` (each substituted once).
-Result<Variables> globalVariables(const NodeSet& set, const fs::path& bin_dir) {
+Expected<Variables> globalVariables(const NodeSet& set, const fs::path& bin_dir) {
   const Variables builtins = builtinVariables(set, bin_dir);
   Variables vars = builtins;
   for (const auto& [name, value] : set.vars) {
     if (builtins.count(name))
-      return Result<Variables>::failure("'vars' may not redefine built-in ${" + name + "}");
+      return Expected<Variables>::failure("'vars' may not redefine built-in ${" + name + "}");
     auto expanded = substitute(value, builtins);
-    if (!expanded.ok()) return Result<Variables>::failure("vars." + name + ": " + expanded.error());
+    if (!expanded.ok()) return Expected<Variables>::failure("vars." + name + ": " + expanded.error());
     vars[name] = std::move(expanded).value();
   }
   return vars;
@@ -121,12 +121,12 @@ std::string planReadiness(const NodeSpec& spec, PlannedNode& node) {
 
 }  // namespace
 
-Result<fs::path> findExecutable(const std::string& exec, const fs::path& bin_dir, const fs::path& yaml_dir) {
-  if (exec.empty()) return Result<fs::path>::failure("'exec' is empty");
+Expected<fs::path> findExecutable(const std::string& exec, const fs::path& bin_dir, const fs::path& yaml_dir) {
+  if (exec.empty()) return Expected<fs::path>::failure("'exec' is empty");
   const fs::path as_written(exec);
   if (as_written.is_absolute()) {
     if (isExecutableFile(as_written)) return as_written;
-    return Result<fs::path>::failure("executable '" + exec + "' not found or not executable");
+    return Expected<fs::path>::failure("executable '" + exec + "' not found or not executable");
   }
   std::vector<fs::path> candidates{bin_dir / as_written};
   if (exec.find('/') == std::string::npos) {
@@ -136,7 +136,7 @@ Result<fs::path> findExecutable(const std::string& exec, const fs::path& bin_dir
   for (const auto& candidate : candidates) {
     if (isExecutableFile(candidate)) return fs::absolute(candidate).lexically_normal();
   }
-  return Result<fs::path>::failure("executable '" + exec + "' not found in " + bin_dir.string() +
+  return Expected<fs::path>::failure("executable '" + exec + "' not found in " + bin_dir.string() +
                                    (exec.find('/') == std::string::npos ? ", on PATH" : "") + " or in " +
                                    yaml_dir.string());
 }
@@ -147,13 +147,13 @@ fs::path ownBinDir() {
   return ec ? fs::current_path() : exe.parent_path();
 }
 
-Result<LaunchPlan> makePlan(const NodeSet& file_set, const Overrides& overrides, const fs::path& bin_dir) {
+Expected<LaunchPlan> makePlan(const NodeSet& file_set, const Overrides& overrides, const fs::path& bin_dir) {
   NodeSet copy = file_set;
   copy.warnings.clear();  // the caller has the file's warnings already; the plan adds only its own
   auto set = applyOverrides(std::move(copy), overrides);
-  if (!set.ok()) return Result<LaunchPlan>::failure(set.error());
+  if (!set.ok()) return Expected<LaunchPlan>::failure(set.error());
   auto vars = globalVariables(set.value(), bin_dir);
-  if (!vars.ok()) return Result<LaunchPlan>::failure(vars.error());
+  if (!vars.ok()) return Expected<LaunchPlan>::failure(vars.error());
   LaunchPlan plan;
   plan.domain = set.value().domain;
   plan.ns = set.value().ns;
@@ -165,7 +165,7 @@ Result<LaunchPlan> makePlan(const NodeSet& file_set, const Overrides& overrides,
     PlannedNode node;
     std::string error = planNode(spec, set.value(), vars.value(), bin_dir, node);
     if (error.empty()) error = planReadiness(spec, node);
-    if (!error.empty()) return Result<LaunchPlan>::failure(error);
+    if (!error.empty()) return Expected<LaunchPlan>::failure(error);
     for (const auto& dep : spec.after) node.after.push_back(index.at(dep));
     plan.nodes.push_back(std::move(node));
   }

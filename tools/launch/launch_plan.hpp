@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "node_set.hpp"
-#include "result.hpp"
+#include "dtrrt/expected.hpp"
 
 namespace dtrrt::launch {
 
@@ -46,11 +46,11 @@ struct LaunchPlan {
 
 inline constexpr int kMaxDomain = 232;  // the largest id both vendors map to ports
 
-Result<LaunchPlan> makePlan(const NodeSet& set, const Overrides& overrides,
+Expected<LaunchPlan> makePlan(const NodeSet& set, const Overrides& overrides,
                             const std::filesystem::path& bin_dir);
 
 // Looks for `exec`: as is when absolute; else in bin_dir, then on PATH (bare names only), then in yaml_dir.
-Result<std::filesystem::path> findExecutable(const std::string& exec, const std::filesystem::path& bin_dir,
+Expected<std::filesystem::path> findExecutable(const std::string& exec, const std::filesystem::path& bin_dir,
                                              const std::filesystem::path& yaml_dir);
 
 // The directory of the running executable (build/bin for the launcher).

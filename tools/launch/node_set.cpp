@@ -206,27 +206,27 @@ std::string findCycle(const std::vector<NodeSpec>& nodes) {
   return "";
 }
 
-Result<NodeSet> parseNodeSet(const std::string& text, const std::filesystem::path& yaml_dir) {
+Expected<NodeSet> parseNodeSet(const std::string& text, const std::filesystem::path& yaml_dir) {
   try {
     return parseRoot(YAML::Load(text), yaml_dir);
   } catch (const YAML::Exception& e) {
-    return Result<NodeSet>::failure(describeYamlError(e, text));
+    return Expected<NodeSet>::failure(describeYamlError(e, text));
   } catch (const SpecError& e) {
-    return Result<NodeSet>::failure(e.what());
+    return Expected<NodeSet>::failure(e.what());
   }
 }
 
-Result<NodeSet> loadNodeSet(const std::filesystem::path& file) {
+Expected<NodeSet> loadNodeSet(const std::filesystem::path& file) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(file, ec)) {
-    return Result<NodeSet>::failure("node-set file '" + file.string() + "' does not exist or is not a file");
+    return Expected<NodeSet>::failure("node-set file '" + file.string() + "' does not exist or is not a file");
   }
   std::ifstream in(file);
-  if (!in) return Result<NodeSet>::failure("cannot read node-set file '" + file.string() + "'");
+  if (!in) return Expected<NodeSet>::failure("cannot read node-set file '" + file.string() + "'");
   std::stringstream text;
   text << in.rdbuf();
   auto set = parseNodeSet(text.str(), std::filesystem::absolute(file).parent_path());
-  if (!set.ok()) return Result<NodeSet>::failure(file.string() + ": " + set.error());
+  if (!set.ok()) return Expected<NodeSet>::failure(file.string() + ": " + set.error());
   return set;
 }
 

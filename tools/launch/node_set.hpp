@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "result.hpp"
+#include "dtrrt/expected.hpp"
 
 namespace dtrrt::launch {
 
@@ -37,10 +37,10 @@ struct NodeSet {
 };
 
 // Reads and checks a node-set file: structure, types, duplicate names, `after` naming known nodes, no cycle.
-Result<NodeSet> loadNodeSet(const std::filesystem::path& file);
+Expected<NodeSet> loadNodeSet(const std::filesystem::path& file);
 
 // The same from text (tests); `yaml_dir` stands for the file's directory.
-Result<NodeSet> parseNodeSet(const std::string& text, const std::filesystem::path& yaml_dir);
+Expected<NodeSet> parseNodeSet(const std::string& text, const std::filesystem::path& yaml_dir);
 
 // Empty when `after` has no cycle, else the names along one cycle, e.g. "a -> b -> a".
 std::string findCycle(const std::vector<NodeSpec>& nodes);

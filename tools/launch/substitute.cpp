@@ -2,7 +2,7 @@
 
 namespace dtrrt::launch {
 
-Result<std::string> substitute(const std::string& text, const Variables& vars) {
+Expected<std::string> substitute(const std::string& text, const Variables& vars) {
   std::string out;
   std::size_t pos = 0;
   while (pos < text.size()) {
@@ -24,12 +24,12 @@ Result<std::string> substitute(const std::string& text, const Variables& vars) {
     }
     const std::size_t close = text.find('}', dollar + 2);
     if (close == std::string::npos) {
-      return Result<std::string>::failure("unclosed '${' in '" + text + "'");
+      return Expected<std::string>::failure("unclosed '${' in '" + text + "'");
     }
     const std::string name = text.substr(dollar + 2, close - dollar - 2);
     const auto it = vars.find(name);
     if (it == vars.end()) {
-      return Result<std::string>::failure("unknown variable '${" + name + "}' in '" + text +
+      return Expected<std::string>::failure("unknown variable '${" + name + "}' in '" + text +
                                           "' (define it under 'vars:' or pass --set " + name + "=...)");
     }
     out += it->second;

@@ -3,13 +3,13 @@
 #include <map>
 #include <string>
 
-#include "result.hpp"
+#include "dtrrt/expected.hpp"
 
 namespace dtrrt::launch {
 
 using Variables = std::map<std::string, std::string>;
 
 // Replaces every ${name} with its value; an unknown name or an unclosed "${" is an error naming it.
-Result<std::string> substitute(const std::string& text, const Variables& vars);
+Expected<std::string> substitute(const std::string& text, const Variables& vars);
 
 }  // namespace dtrrt::launch

@@ -7,7 +7,7 @@
 
 namespace dtrrt::transport::detail {
 
-Result<std::shared_ptr<Backend>> makeFastDdsBackend(const TransportOptions& options);
-Result<std::shared_ptr<Backend>> makeCycloneDdsBackend(const TransportOptions& options);
+Expected<std::shared_ptr<Backend>> makeFastDdsBackend(const TransportOptions& options);
+Expected<std::shared_ptr<Backend>> makeCycloneDdsBackend(const TransportOptions& options);
 
 }  // namespace dtrrt::transport::detail

@@ -31,7 +31,7 @@ std::string_view trimSlashes(std::string_view s) {
 
 }  // namespace
 
-Result<std::string> topicName(std::string_view ns, std::string_view name) {
+Expected<std::string> topicName(std::string_view ns, std::string_view name) {
   const auto n = trimSlashes(ns);
   const auto t = trimSlashes(name);
   if (t.empty()) return Error{"topic name is empty"};
@@ -42,17 +42,17 @@ Result<std::string> topicName(std::string_view ns, std::string_view name) {
   return n.empty() ? "rt/" + std::string(t) : "rt/" + std::string(n) + "/" + std::string(t);
 }
 
-Status validate(const TransportOptions& options) {
+Expected<void> validate(const TransportOptions& options) {
   if (options.domain < 0 || options.domain > 232)
     return Error{"domain id " + std::to_string(options.domain) + " is outside 0..232"};
-  if (auto t = topicName(options.ns, "x"); !t) return Error{t.message()};
+  if (auto t = topicName(options.ns, "x"); !t) return Error{t.error()};
   for (const auto& i : options.interfaces) {
     if (i.empty()) return Error{"an empty network interface name was given"};
   }
   for (const auto& p : options.peers) {
     if (p.empty()) return Error{"an empty peer address was given"};
   }
-  return Status::ok();
+  return success();
 }
 
 }  // namespace dtrrt::transport

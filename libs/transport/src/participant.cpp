@@ -10,21 +10,21 @@
 
 namespace dtrrt::transport {
 
-Result<std::unique_ptr<Participant>> Participant::create(const TransportOptions& options) {
-  if (auto s = validate(options); !s) return Error{"transport options: " + s.message()};
+Expected<std::unique_ptr<Participant>> Participant::create(const TransportOptions& options) {
+  if (auto s = validate(options); !s) return Error{"transport options: " + s.error()};
   auto backend = options.vendor == Vendor::kFastDds ? detail::makeFastDdsBackend(options)
                                                     : detail::makeCycloneDdsBackend(options);
-  if (!backend) return Error{std::string(toString(options.vendor)) + ": " + backend.message()};
+  if (!backend) return Error{std::string(toString(options.vendor)) + ": " + backend.error()};
   spdlog::debug("transport: {} participant on domain {}, namespace '{}', {}", toString(options.vendor),
                 options.domain, options.ns,
                 options.interfaces.empty() ? "loopback only" : "extra interfaces");
   return std::unique_ptr<Participant>(new Participant(options, std::move(backend.value())));
 }
 
-Result<detail::EndpointSpec> Participant::makeSpec(msgs::MessageType type, std::string_view name,
+Expected<detail::EndpointSpec> Participant::makeSpec(msgs::MessageType type, std::string_view name,
                                                    const QosSettings& q) const {
   auto topic = topicName(name);
-  if (!topic) return Error{topic.message()};
+  if (!topic) return Error{topic.error()};
   if (q.depth < 1) return Error{"QoS depth must be at least 1 on " + topic.value()};
   if (q.deadline && q.deadline->count() <= 0)
     return Error{"QoS deadline must be positive on " + topic.value()};
@@ -33,7 +33,7 @@ Result<detail::EndpointSpec> Participant::makeSpec(msgs::MessageType type, std::
   return detail::EndpointSpec{type, std::move(topic.value()), q};
 }
 
-Result<std::unique_ptr<detail::ReaderBase>> Participant::makeReader(const detail::EndpointSpec& spec,
+Expected<std::unique_ptr<detail::ReaderBase>> Participant::makeReader(const detail::EndpointSpec& spec,
                                                                     detail::SampleCallback on_sample,
                                                                     ReaderEvents events) {
   if (spec.qos.durability != Durability::kAny) return backend_->makeReader(spec, on_sample, events, {});
@@ -41,11 +41,11 @@ Result<std::unique_ptr<detail::ReaderBase>> Participant::makeReader(const detail
   detail::EndpointSpec volatileSpec = spec;
   volatileSpec.qos.durability = Durability::kVolatile;
   auto anyWriter = backend_->makeReader(volatileSpec, on_sample, std::move(events), once);
-  if (!anyWriter) return Error{anyWriter.message()};
+  if (!anyWriter) return Error{anyWriter.error()};
   detail::EndpointSpec historySpec = spec;
   historySpec.qos.durability = Durability::kTransientLocal;
   auto history = backend_->makeReader(historySpec, std::move(on_sample), {}, once);
-  if (!history) return Error{history.message()};
+  if (!history) return Error{history.error()};
   return std::unique_ptr<detail::ReaderBase>(
       new detail::EitherDurabilityReader(std::move(anyWriter.value()), std::move(history.value())));
 }

@@ -15,8 +15,8 @@ bool finite(const msgs::geometry_msgs::Pose& p) {
 
 }  // namespace
 
-core::Expected<core::OccupancyGrid> gridFromMsg(const msgs::nav_msgs::OccupancyGrid& msg) {
-  using R = core::Expected<core::OccupancyGrid>;
+Expected<core::OccupancyGrid> gridFromMsg(const msgs::nav_msgs::OccupancyGrid& msg) {
+  using R = Expected<core::OccupancyGrid>;
   const auto& info = msg.info;
   if (!(std::isfinite(info.resolution) && info.resolution > 0.0f))
     return R::failure("map resolution must be > 0");

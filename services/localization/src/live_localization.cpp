@@ -39,13 +39,13 @@ std::string LiveLocalization::start() {
   auto pub = participant_->createPublisher<msgs::geometry_msgs::PoseWithCovarianceStamped>(
       params_.pose_topic, transport::QosProfile::kSensor);
   if (!pub) {
-    return "cannot create pose publisher: " + pub.message();
+    return "cannot create pose publisher: " + pub.error();
   }
   pose_pub_ = std::move(pub.value());
   auto sub = participant_->createSubscriber<msgs::nav_msgs::Odometry>(
       params_.truth_topic, transport::QosProfile::kSensor, [this](const auto& msg) { onTruth(msg); });
   if (!sub) {
-    return "cannot create ground-truth subscriber: " + sub.message();
+    return "cannot create ground-truth subscriber: " + sub.error();
   }
   truth_sub_ = std::move(sub.value());
   spdlog::info("ready: live, {} -> {} ({}){}", truth_sub_->topic(), pose_pub_->topic(),
@@ -68,7 +68,7 @@ void LiveLocalization::onTruth(const msgs::nav_msgs::Odometry& msg) {
 
 void LiveLocalization::publish(const PoseSample& sample) {
   if (const auto status = pose_pub_->publish(toPoseMessage(sample)); !status) {
-    warnings_.warn("publish", "publishing a pose failed: " + status.message());
+    warnings_.warn("publish", "publishing a pose failed: " + status.error());
     return;
   }
   ++published_;

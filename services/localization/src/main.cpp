@@ -42,7 +42,7 @@ int run(int argc, char** argv) {
   }
   auto participant = transport::Participant::create(transport_options);
   if (!participant) {
-    spdlog::error("cannot start DDS: {}", participant.message());
+    spdlog::error("cannot start DDS: {}", participant.error());
     return 3;
   }
   spdlog::info("dds {}, domain {}, namespace '{}'", transport::toString(transport_options.vendor),

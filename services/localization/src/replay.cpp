@@ -49,7 +49,7 @@ int runReplay(const LocalizationParams& params, transport::Participant& particip
   auto pub = participant.createPublisher<msgs::geometry_msgs::PoseWithCovarianceStamped>(
       params.pose_topic, transport::QosProfile::kSensor);
   if (!pub) {
-    spdlog::error("cannot create pose publisher: {}", pub.message());
+    spdlog::error("cannot create pose publisher: {}", pub.error());
     return 3;
   }
   const std::vector<std::int64_t> offsets = replayOffsets(log.samples, params.replay_rate);
@@ -69,7 +69,7 @@ int runReplay(const LocalizationParams& params, transport::Participant& particip
       break;
     }
     if (const auto status = pub.value()->publish(toPoseMessage(log.samples[i], shift)); !status) {
-      spdlog::warn("publishing replayed sample {} failed: {}", i, status.message());
+      spdlog::warn("publishing replayed sample {} failed: {}", i, status.error());
       continue;
     }
     ++sent;

@@ -48,7 +48,7 @@ int run(int argc, char** argv) {
   }
   auto participant = transport::Participant::create(transport_options);
   if (!participant) {
-    spdlog::error("cannot start DDS: {}", participant.message());
+    spdlog::error("cannot start DDS: {}", participant.error());
     return 3;
   }
   spdlog::info("map {}, dds {}, domain {}, namespace '{}', hits_to_mark {}, update_period_s {}",

@@ -77,7 +77,7 @@ class Writer final : public detail::WriterBase {
     if (writer_ > 0) dds_delete(writer_);
   }
 
-  Status open(dds_entity_t participant, dds_entity_t topic, const QosSettings& q) {
+  Expected<void> open(dds_entity_t participant, dds_entity_t topic, const QosSettings& q) {
     dds_listener_t* l = dds_create_listener(this);
     dds_lset_publication_matched(l, [](dds_entity_t, const dds_publication_matched_status_t s, void* arg) {
       auto* self = static_cast<Writer*>(arg);
@@ -104,10 +104,10 @@ class Writer final : public detail::WriterBase {
     dds_delete_qos(qos);
     dds_delete_listener(l);
     if (writer_ < 0) return Error{err(("creating the writer on " + topic_).c_str(), writer_)};
-    return Status::ok();
+    return success();
   }
 
-  Status write(const void* msg) override {
+  Expected<void> write(const void* msg) override {
     const auto& app = *static_cast<const A*>(msg);
     if (auto e = detail::checkBounds(app); !e.empty()) return Error{e + "; not published on " + topic_};
     typename CType<A>::type sample{};
@@ -115,7 +115,7 @@ class Writer final : public detail::WriterBase {
     toC(app, sample, arena);
     const dds_return_t rc = dds_write(writer_, &sample);
     if (rc != DDS_RETCODE_OK) return Error{err(("write on " + topic_).c_str(), rc)};
-    return Status::ok();
+    return success();
   }
 
   int matchedCount() const override {
@@ -141,7 +141,7 @@ class Reader final : public detail::ReaderBase {
     if (reader_ > 0) dds_delete(reader_);  // waits for a running listener callback
   }
 
-  Status open(dds_entity_t participant, dds_entity_t topic, const QosSettings& q) {
+  Expected<void> open(dds_entity_t participant, dds_entity_t topic, const QosSettings& q) {
     dds_listener_t* l = dds_create_listener(this);
     dds_lset_data_available(l, [](dds_entity_t rd, void* arg) { static_cast<Reader*>(arg)->takeAll(rd); });
     dds_lset_subscription_matched(l, [](dds_entity_t, const dds_subscription_matched_status_t s, void* arg) {
@@ -172,7 +172,7 @@ class Reader final : public detail::ReaderBase {
     dds_delete_qos(qos);
     dds_delete_listener(l);
     if (reader_ < 0) return Error{err(("creating the reader on " + topic_).c_str(), reader_)};
-    return Status::ok();
+    return success();
   }
 
   int matchedCount() const override {
@@ -221,7 +221,7 @@ class CycloneBackend final : public detail::Backend {
     if (domain_ > 0) dds_delete(domain_);
   }
 
-  Status open(const TransportOptions& o) {
+  Expected<void> open(const TransportOptions& o) {
     const std::string config = domainConfig(o);
     domain_ = dds_create_domain(static_cast<dds_domainid_t>(o.domain), config.c_str());
     // A second participant in this process on the same domain shares the domain (and its config).
@@ -229,10 +229,10 @@ class CycloneBackend final : public detail::Backend {
     if (domain_ < 0) return Error{err(("creating the domain (config " + config + ")").c_str(), domain_)};
     participant_ = dds_create_participant(static_cast<dds_domainid_t>(o.domain), nullptr, nullptr);
     if (participant_ < 0) return Error{err("creating the participant", participant_)};
-    return Status::ok();
+    return success();
   }
 
-  Result<std::unique_ptr<detail::WriterBase>> makeWriter(const EndpointSpec& spec,
+  Expected<std::unique_ptr<detail::WriterBase>> makeWriter(const EndpointSpec& spec,
                                                          WriterEvents events) override {
     switch (spec.type) {
 #define DTRRT_CASE_(pkg, T)          \
@@ -244,7 +244,7 @@ class CycloneBackend final : public detail::Backend {
     return Error{"unknown message type"};
   }
 
-  Result<std::unique_ptr<detail::ReaderBase>> makeReader(const EndpointSpec& spec, detail::SampleCallback cb,
+  Expected<std::unique_ptr<detail::ReaderBase>> makeReader(const EndpointSpec& spec, detail::SampleCallback cb,
                                                          ReaderEvents events,
                                                          detail::SampleFilter filter) override {
     switch (spec.type) {
@@ -259,7 +259,7 @@ class CycloneBackend final : public detail::Backend {
 
  private:
   template <class A>
-  Result<dds_entity_t> topicFor(const std::string& name) {
+  Expected<dds_entity_t> topicFor(const std::string& name) {
     std::lock_guard lock(mutex_);
     const dds_entity_t t =
         dds_create_topic(participant_, CType<A>::descriptor(), name.c_str(), nullptr, nullptr);
@@ -268,21 +268,21 @@ class CycloneBackend final : public detail::Backend {
   }
 
   template <class A>
-  Result<std::unique_ptr<detail::WriterBase>> makeWriterT(const EndpointSpec& spec, WriterEvents events) {
+  Expected<std::unique_ptr<detail::WriterBase>> makeWriterT(const EndpointSpec& spec, WriterEvents events) {
     auto topic = topicFor<A>(spec.topic);
-    if (!topic) return Error{topic.message()};
+    if (!topic) return Error{topic.error()};
     auto w = std::make_unique<Writer<A>>(spec.topic, std::move(events));
-    if (auto s = w->open(participant_, topic.value(), spec.qos); !s) return Error{s.message()};
+    if (auto s = w->open(participant_, topic.value(), spec.qos); !s) return Error{s.error()};
     return std::unique_ptr<detail::WriterBase>(std::move(w));
   }
 
   template <class A>
-  Result<std::unique_ptr<detail::ReaderBase>> makeReaderT(const EndpointSpec& spec, detail::SampleCallback cb,
+  Expected<std::unique_ptr<detail::ReaderBase>> makeReaderT(const EndpointSpec& spec, detail::SampleCallback cb,
                                                           ReaderEvents events, detail::SampleFilter filter) {
     auto topic = topicFor<A>(spec.topic);
-    if (!topic) return Error{topic.message()};
+    if (!topic) return Error{topic.error()};
     auto r = std::make_unique<Reader<A>>(spec.topic, std::move(cb), std::move(events), std::move(filter));
-    if (auto s = r->open(participant_, topic.value(), spec.qos); !s) return Error{s.message()};
+    if (auto s = r->open(participant_, topic.value(), spec.qos); !s) return Error{s.error()};
     return std::unique_ptr<detail::ReaderBase>(std::move(r));
   }
 
@@ -296,9 +296,9 @@ class CycloneBackend final : public detail::Backend {
 
 namespace dtrrt::transport::detail {
 
-Result<std::shared_ptr<Backend>> makeCycloneDdsBackend(const TransportOptions& options) {
+Expected<std::shared_ptr<Backend>> makeCycloneDdsBackend(const TransportOptions& options) {
   auto backend = std::make_shared<cyclone::CycloneBackend>();
-  if (auto s = backend->open(options); !s) return Error{s.message()};
+  if (auto s = backend->open(options); !s) return Error{s.error()};
   return std::shared_ptr<Backend>(std::move(backend));
 }
 

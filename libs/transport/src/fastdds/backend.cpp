@@ -64,7 +64,7 @@ class Writer final : public detail::WriterBase, public fdds::DataWriterListener 
     }
   }
 
-  Status open(fdds::Publisher* publisher, fdds::Topic* topic, const QosSettings& s) {
+  Expected<void> open(fdds::Publisher* publisher, fdds::Topic* topic, const QosSettings& s) {
     publisher_ = publisher;
     fdds::DataWriterQos q = fdds::DATAWRITER_QOS_DEFAULT;
     applyCommon(q, s);
@@ -74,10 +74,10 @@ class Writer final : public detail::WriterBase, public fdds::DataWriterListener 
     q.reliable_writer_qos().times.nackResponseDelay = toDuration(std::chrono::milliseconds(1));
     writer_ = publisher->create_datawriter(topic, q, this, fdds::StatusMask::all());
     if (writer_ == nullptr) return Error{"creating the writer on " + topic_ + " failed (see Fast DDS log)"};
-    return Status::ok();
+    return success();
   }
 
-  Status write(const void* msg) override {
+  Expected<void> write(const void* msg) override {
     const auto& app = *static_cast<const A*>(msg);
     if (auto e = detail::checkBounds(app); !e.empty()) return Error{e + "; not published on " + topic_};
     typename FType<A>::type sample;
@@ -89,7 +89,7 @@ class Writer final : public detail::WriterBase, public fdds::DataWriterListener 
     } catch (const std::exception& e) {
       return Error{"write on " + topic_ + " failed: " + e.what()};
     }
-    return Status::ok();
+    return success();
   }
 
   int matchedCount() const override {
@@ -135,14 +135,14 @@ class Reader final : public detail::ReaderBase, public fdds::DataReaderListener 
     }
   }
 
-  Status open(fdds::Subscriber* subscriber, fdds::Topic* topic, const QosSettings& s) {
+  Expected<void> open(fdds::Subscriber* subscriber, fdds::Topic* topic, const QosSettings& s) {
     subscriber_ = subscriber;
     fdds::DataReaderQos q = fdds::DATAREADER_QOS_DEFAULT;
     applyCommon(q, s);
     q.reliable_reader_qos().times.heartbeatResponseDelay = toDuration(std::chrono::milliseconds(1));
     reader_ = subscriber->create_datareader(topic, q, this, fdds::StatusMask::all());
     if (reader_ == nullptr) return Error{"creating the reader on " + topic_ + " failed (see Fast DDS log)"};
-    return Status::ok();
+    return success();
   }
 
   int matchedCount() const override {
@@ -211,19 +211,19 @@ class FastBackend final : public detail::Backend {
     fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
   }
 
-  Status open(const TransportOptions& o) {
+  Expected<void> open(const TransportOptions& o) {
     auto pq = participantQos(o);
-    if (!pq) return Error{pq.message()};
+    if (!pq) return Error{pq.error()};
     participant_ = fdds::DomainParticipantFactory::get_instance()->create_participant(o.domain, pq.value());
     if (participant_ == nullptr) return Error{"creating the participant failed (see Fast DDS log)"};
     publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
     subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
     if (publisher_ == nullptr || subscriber_ == nullptr)
       return Error{"creating the publisher/subscriber failed"};
-    return Status::ok();
+    return success();
   }
 
-  Result<std::unique_ptr<detail::WriterBase>> makeWriter(const EndpointSpec& spec,
+  Expected<std::unique_ptr<detail::WriterBase>> makeWriter(const EndpointSpec& spec,
                                                          WriterEvents events) override {
     switch (spec.type) {
 #define DTRRT_CASE_(pkg, T)          \
@@ -235,7 +235,7 @@ class FastBackend final : public detail::Backend {
     return Error{"unknown message type"};
   }
 
-  Result<std::unique_ptr<detail::ReaderBase>> makeReader(const EndpointSpec& spec, detail::SampleCallback cb,
+  Expected<std::unique_ptr<detail::ReaderBase>> makeReader(const EndpointSpec& spec, detail::SampleCallback cb,
                                                          ReaderEvents events,
                                                          detail::SampleFilter filter) override {
     switch (spec.type) {
@@ -251,7 +251,7 @@ class FastBackend final : public detail::Backend {
  private:
   // Registers the type once and creates each topic once (Fast DDS refuses a second topic of the same name).
   template <class A>
-  Result<fdds::Topic*> topicFor(const std::string& name) {
+  Expected<fdds::Topic*> topicFor(const std::string& name) {
     std::lock_guard lock(mutex_);
     const std::string type_name(msgs::MessageTraits<A>::kDdsTypeName);
     if (!registered_.count(type_name)) {
@@ -269,21 +269,21 @@ class FastBackend final : public detail::Backend {
   }
 
   template <class A>
-  Result<std::unique_ptr<detail::WriterBase>> makeWriterT(const EndpointSpec& spec, WriterEvents events) {
+  Expected<std::unique_ptr<detail::WriterBase>> makeWriterT(const EndpointSpec& spec, WriterEvents events) {
     auto topic = topicFor<A>(spec.topic);
-    if (!topic) return Error{topic.message()};
+    if (!topic) return Error{topic.error()};
     auto w = std::make_unique<Writer<A>>(spec.topic, std::move(events));
-    if (auto s = w->open(publisher_, topic.value(), spec.qos); !s) return Error{s.message()};
+    if (auto s = w->open(publisher_, topic.value(), spec.qos); !s) return Error{s.error()};
     return std::unique_ptr<detail::WriterBase>(std::move(w));
   }
 
   template <class A>
-  Result<std::unique_ptr<detail::ReaderBase>> makeReaderT(const EndpointSpec& spec, detail::SampleCallback cb,
+  Expected<std::unique_ptr<detail::ReaderBase>> makeReaderT(const EndpointSpec& spec, detail::SampleCallback cb,
                                                           ReaderEvents events, detail::SampleFilter filter) {
     auto topic = topicFor<A>(spec.topic);
-    if (!topic) return Error{topic.message()};
+    if (!topic) return Error{topic.error()};
     auto r = std::make_unique<Reader<A>>(spec.topic, std::move(cb), std::move(events), std::move(filter));
-    if (auto s = r->open(subscriber_, topic.value(), spec.qos); !s) return Error{s.message()};
+    if (auto s = r->open(subscriber_, topic.value(), spec.qos); !s) return Error{s.error()};
     return std::unique_ptr<detail::ReaderBase>(std::move(r));
   }
 
@@ -300,9 +300,9 @@ class FastBackend final : public detail::Backend {
 
 namespace dtrrt::transport::detail {
 
-Result<std::shared_ptr<Backend>> makeFastDdsBackend(const TransportOptions& options) {
+Expected<std::shared_ptr<Backend>> makeFastDdsBackend(const TransportOptions& options) {
   auto backend = std::make_shared<fast::FastBackend>();
-  if (auto s = backend->open(options); !s) return Error{s.message()};
+  if (auto s = backend->open(options); !s) return Error{s.error()};
   return std::shared_ptr<Backend>(std::move(backend));
 }
 

@@ -18,7 +18,7 @@ bool isIpv4(const std::string& s) {
 }
 
 // Fast DDS 2.9 whitelists addresses, so interface names are turned into their IPv4 address.
-Result<std::string> interfaceAddress(const std::string& name) {
+Expected<std::string> interfaceAddress(const std::string& name) {
   if (isIpv4(name)) return name;
   ifaddrs* list = nullptr;
   if (getifaddrs(&list) != 0) return Error{"cannot list network interfaces"};
@@ -66,7 +66,7 @@ void addPeers(eprosima::fastdds::dds::DomainParticipantQos& pq, const TransportO
 
 }  // namespace
 
-Result<eprosima::fastdds::dds::DomainParticipantQos> participantQos(const TransportOptions& o) {
+Expected<eprosima::fastdds::dds::DomainParticipantQos> participantQos(const TransportOptions& o) {
   using namespace eprosima::fastdds::rtps;
   eprosima::fastdds::dds::DomainParticipantQos pq;
   pq.name(o.participant_name);
@@ -80,7 +80,7 @@ Result<eprosima::fastdds::dds::DomainParticipantQos> participantQos(const Transp
   udp->interfaceWhiteList.emplace_back("127.0.0.1");
   for (const auto& i : o.interfaces) {
     auto addr = interfaceAddress(i);
-    if (!addr) return Error{addr.message()};
+    if (!addr) return Error{addr.error()};
     udp->interfaceWhiteList.push_back(addr.value());
   }
   // Maps arrive as bursts of 64 KB fragments; small socket buffers drop them and wait for repair.

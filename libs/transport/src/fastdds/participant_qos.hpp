@@ -13,6 +13,6 @@ inline eprosima::fastrtps::Duration_t toDuration(std::chrono::nanoseconds ns) {
   return {static_cast<int32_t>(s.count()), static_cast<uint32_t>((ns - s).count())};
 }
 
-Result<eprosima::fastdds::dds::DomainParticipantQos> participantQos(const TransportOptions& options);
+Expected<eprosima::fastdds::dds::DomainParticipantQos> participantQos(const TransportOptions& options);
 
 }  // namespace dtrrt::transport::fast

@@ -3,7 +3,7 @@
 #include <cstdint>
 #include <string>
 
-#include "dtrrt/core/expected.hpp"
+#include "dtrrt/expected.hpp"
 #include "dtrrt/core/types.hpp"
 
 namespace dtrrt::core {

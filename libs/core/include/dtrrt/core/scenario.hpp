@@ -2,7 +2,7 @@
 // Benchmark scenarios (../shared/scenarios format).
 #include <string>
 
-#include "dtrrt/core/expected.hpp"
+#include "dtrrt/expected.hpp"
 #include "dtrrt/core/occupancy_grid.hpp"
 #include "dtrrt/core/types.hpp"
 

@@ -6,7 +6,7 @@
 #include <string_view>
 #include <vector>
 
-#include "dtrrt/transport/result.hpp"
+#include "dtrrt/expected.hpp"
 
 namespace dtrrt::transport {
 
@@ -28,9 +28,9 @@ struct TransportOptions {
 };
 
 // Checks ranges and names; the message names the bad field.
-Status validate(const TransportOptions& options);
+Expected<void> validate(const TransportOptions& options);
 
 // "rt/<ns>/<name>" with the namespace's leading and trailing slashes trimmed; an error names what is wrong.
-Result<std::string> topicName(std::string_view ns, std::string_view name);
+Expected<std::string> topicName(std::string_view ns, std::string_view name);
 
 }  // namespace dtrrt::transport

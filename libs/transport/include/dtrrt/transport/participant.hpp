@@ -14,7 +14,7 @@
 #include "dtrrt/transport/message_fields.hpp"
 #include "dtrrt/transport/options.hpp"
 #include "dtrrt/transport/qos.hpp"
-#include "dtrrt/transport/result.hpp"
+#include "dtrrt/expected.hpp"
 
 namespace dtrrt::transport {
 
@@ -29,7 +29,7 @@ struct EndpointSpec {
 class WriterBase {
  public:
   virtual ~WriterBase() = default;
-  virtual Status write(const void* msg) = 0;  // msg points at the app type named in the spec
+  virtual Expected<void> write(const void* msg) = 0;  // msg points at the app type named in the spec
   virtual int matchedCount() const = 0;
 };
 
@@ -47,8 +47,8 @@ using SampleFilter = std::function<bool(const SampleInfo& info)>;
 class Backend {
  public:
   virtual ~Backend() = default;
-  virtual Result<std::unique_ptr<WriterBase>> makeWriter(const EndpointSpec& spec, WriterEvents events) = 0;
-  virtual Result<std::unique_ptr<ReaderBase>> makeReader(const EndpointSpec& spec, SampleCallback on_sample,
+  virtual Expected<std::unique_ptr<WriterBase>> makeWriter(const EndpointSpec& spec, WriterEvents events) = 0;
+  virtual Expected<std::unique_ptr<ReaderBase>> makeReader(const EndpointSpec& spec, SampleCallback on_sample,
                                                          ReaderEvents events, SampleFilter filter) = 0;
 };
 
@@ -90,7 +90,7 @@ class Publisher {
       : backend_(std::move(backend)), writer_(std::move(writer)), topic_(std::move(topic)) {}
 
   // Refuses (with a message naming the field and its bound) a message that does not fit the IDL bounds.
-  Status publish(const T& msg) { return writer_->write(&msg); }
+  Expected<void> publish(const T& msg) { return writer_->write(&msg); }
   int matchedCount() const { return writer_->matchedCount(); }
   // Matched on this side only: the remote reader may not have matched yet (see DDS-NOTES).
   bool waitForMatch(std::chrono::milliseconds timeout, int count = 1) const {
@@ -126,47 +126,47 @@ class Subscriber {
 class Participant {
  public:
   // Fails with a readable message (bad options, DDS refused to start), never crashes.
-  static Result<std::unique_ptr<Participant>> create(const TransportOptions& options);
+  static Expected<std::unique_ptr<Participant>> create(const TransportOptions& options);
 
   const TransportOptions& options() const { return options_; }
   // rt/<namespace>/<name>
-  Result<std::string> topicName(std::string_view name) const {
+  Expected<std::string> topicName(std::string_view name) const {
     return transport::topicName(options_.ns, name);
   }
 
   template <msgs::Message T>
-  Result<std::unique_ptr<Publisher<T>>> createPublisher(std::string_view name, const QosSettings& qos,
+  Expected<std::unique_ptr<Publisher<T>>> createPublisher(std::string_view name, const QosSettings& qos,
                                                         WriterEvents events = {}) {
     auto spec = makeSpec(msgs::MessageTraits<T>::kType, name, qos);
-    if (!spec) return Error{spec.message()};
+    if (!spec) return Error{spec.error()};
     if (qos.durability == Durability::kAny)
       return Error{"durability 'any' is for readers; a writer on " + spec.value().topic + " must choose"};
     auto writer = backend_->makeWriter(spec.value(), std::move(events));
-    if (!writer) return Error{writer.message()};
+    if (!writer) return Error{writer.error()};
     return std::make_unique<Publisher<T>>(backend_, std::move(writer.value()), spec.value().topic);
   }
   template <msgs::Message T>
-  Result<std::unique_ptr<Publisher<T>>> createPublisher(std::string_view name, QosProfile profile,
+  Expected<std::unique_ptr<Publisher<T>>> createPublisher(std::string_view name, QosProfile profile,
                                                         WriterEvents events = {}) {
     return createPublisher<T>(name, qos(profile), std::move(events));
   }
 
   // on_sample runs on a DDS thread, once per received sample; `info` says which writer sent it.
   template <msgs::Message T>
-  Result<std::unique_ptr<Subscriber<T>>> createSubscriber(
+  Expected<std::unique_ptr<Subscriber<T>>> createSubscriber(
       std::string_view name, const QosSettings& qos,
       std::function<void(const T&, const SampleInfo&)> on_sample, ReaderEvents events = {}) {
     auto spec = makeSpec(msgs::MessageTraits<T>::kType, name, qos);
-    if (!spec) return Error{spec.message()};
+    if (!spec) return Error{spec.error()};
     detail::SampleCallback erased = [cb = std::move(on_sample)](const void* msg, const SampleInfo& info) {
       if (cb) cb(*static_cast<const T*>(msg), info);
     };
     auto reader = makeReader(spec.value(), std::move(erased), std::move(events));
-    if (!reader) return Error{reader.message()};
+    if (!reader) return Error{reader.error()};
     return std::make_unique<Subscriber<T>>(backend_, std::move(reader.value()), spec.value().topic);
   }
   template <msgs::Message T>
-  Result<std::unique_ptr<Subscriber<T>>> createSubscriber(std::string_view name, const QosSettings& qos,
+  Expected<std::unique_ptr<Subscriber<T>>> createSubscriber(std::string_view name, const QosSettings& qos,
                                                           std::function<void(const T&)> on_sample,
                                                           ReaderEvents events = {}) {
     return createSubscriber<T>(
@@ -179,13 +179,13 @@ class Participant {
   }
   // A profile gives the reader side of it: readerQos(profile).
   template <msgs::Message T>
-  Result<std::unique_ptr<Subscriber<T>>> createSubscriber(std::string_view name, QosProfile profile,
+  Expected<std::unique_ptr<Subscriber<T>>> createSubscriber(std::string_view name, QosProfile profile,
                                                           std::function<void(const T&)> on_sample,
                                                           ReaderEvents events = {}) {
     return createSubscriber<T>(name, readerQos(profile), std::move(on_sample), std::move(events));
   }
   template <msgs::Message T>
-  Result<std::unique_ptr<Subscriber<T>>> createSubscriber(
+  Expected<std::unique_ptr<Subscriber<T>>> createSubscriber(
       std::string_view name, QosProfile profile, std::function<void(const T&, const SampleInfo&)> on_sample,
       ReaderEvents events = {}) {
     return createSubscriber<T>(name, readerQos(profile), std::move(on_sample), std::move(events));
@@ -194,9 +194,9 @@ class Participant {
  private:
   Participant(TransportOptions options, std::shared_ptr<detail::Backend> backend)
       : options_(std::move(options)), backend_(std::move(backend)) {}
-  Result<detail::EndpointSpec> makeSpec(msgs::MessageType type, std::string_view name,
+  Expected<detail::EndpointSpec> makeSpec(msgs::MessageType type, std::string_view name,
                                         const QosSettings& qos) const;
-  Result<std::unique_ptr<detail::ReaderBase>> makeReader(const detail::EndpointSpec& spec,
+  Expected<std::unique_ptr<detail::ReaderBase>> makeReader(const detail::EndpointSpec& spec,
                                                          detail::SampleCallback on_sample, ReaderEvents events);
 
   TransportOptions options_;

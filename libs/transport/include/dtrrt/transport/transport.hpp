@@ -7,4 +7,4 @@
 #include "dtrrt/transport/options.hpp"
 #include "dtrrt/transport/participant.hpp"
 #include "dtrrt/transport/qos.hpp"
-#include "dtrrt/transport/result.hpp"
+#include "dtrrt/expected.hpp"

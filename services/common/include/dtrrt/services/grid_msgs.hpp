@@ -4,14 +4,14 @@
 
 #include <string>
 
-#include "dtrrt/core/expected.hpp"
+#include "dtrrt/expected.hpp"
 #include "dtrrt/core/occupancy_grid.hpp"
 #include "dtrrt/transport/messages.hpp"
 
 namespace dtrrt::services {
 
 /// Resolution > 0 and finite, width * height == data size, a finite, unrotated origin.
-core::Expected<core::OccupancyGrid> gridFromMsg(const msgs::nav_msgs::OccupancyGrid& msg);
+Expected<core::OccupancyGrid> gridFromMsg(const msgs::nav_msgs::OccupancyGrid& msg);
 /// "" when width * height matches the data; else why not. (Bounds against a grid are the grid's to check.)
 std::string checkUpdate(const msgs::map_msgs::OccupancyGridUpdate& msg);
 /// checkUpdate, then the patch; "" when applied.
