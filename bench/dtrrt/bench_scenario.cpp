@@ -17,22 +17,22 @@ std::string robotFileFor(const std::string& scenarioPath, const BenchOptions& o)
   return std::filesystem::exists(beside) ? beside.string() : std::string();
 }
 
-std::string loadRobotAndParams(const std::string& robotFile, const BenchOptions& o, eval::BenchProblem& p) {
+Expected<void> loadRobotAndParams(const std::string& robotFile, const BenchOptions& o, eval::BenchProblem& p) {
   if (!robotFile.empty()) {
     auto limits = core::loadRobotLimits(robotFile);
-    if (!limits) return "robot: " + limits.error();
+    if (!limits) return Error{"robot: " + limits.error()};
     p.limits = *limits;
   }
   const std::string paramsFile = !o.paramsFile.empty() ? o.paramsFile : robotFile;
   if (!paramsFile.empty()) {
     auto params = core::loadPlannerParams(paramsFile);
-    if (!params) return "planner parameters: " + params.error();
+    if (!params) return Error{"planner parameters: " + params.error()};
     p.params = *params;
   }
   return {};
 }
 
-std::string checkProblem(const PreparedScenario& s) {
+Expected<void> checkProblem(const PreparedScenario& s) {
   const auto& sc = s.loaded.scenario;
   std::string message;
   const core::PlanStatus st =
@@ -44,7 +44,7 @@ std::string checkProblem(const PreparedScenario& s) {
   } else if (st == core::PlanStatus::StartInCollision || st == core::PlanStatus::StartOutsideMap) {
     what += " (field 'start': x " + std::to_string(sc.start.x) + ", y " + std::to_string(sc.start.y) + ")";
   }
-  return sc.path + ": " + what + (message.empty() ? "" : ": " + message);
+  return Error{sc.path + ": " + what + (message.empty() ? "" : ": " + message)};
 }
 
 }  // namespace
@@ -58,8 +58,8 @@ Expected<PreparedScenario> prepareScenario(const std::string& path, const BenchO
   eval::BenchProblem& p = s.problem;
   const std::string robotFile = robotFileFor(path, o);
   s.robotSource = robotFile.empty() ? "core defaults" : robotFile;
-  if (std::string err = loadRobotAndParams(robotFile, o, p); !err.empty())
-    return Result::failure(path + ": " + err);
+  if (auto err = loadRobotAndParams(robotFile, o, p); !err)
+    return Result::failure(path + ": " + err.error());
   p.name = sc.name;
   p.timeLimitS = sc.timeLimitS;
   p.request.start = {sc.start.x, sc.start.y, sc.start.theta, 0.0, 0.0};
@@ -67,7 +67,7 @@ Expected<PreparedScenario> prepareScenario(const std::string& path, const BenchO
   if (s.loaded.grid.origin.theta != 0.0)
     return Result::failure(sc.mapPath + ": rotated map origins are not supported");
   p.field = std::make_shared<const core::DistanceField>(s.loaded.grid);
-  if (std::string err = checkProblem(s); !err.empty()) return Result::failure(err);
+  if (auto err = checkProblem(s); !err) return Result::failure(err.error());
   s.lowerBound = eval::lowerBound(*p.field, {sc.start.x, sc.start.y}, sc.goal, p.limits.radius, p.limits.maxV,
                                   p.limits.maxAccel);
   if (s.lowerBound.status != eval::LowerBoundStatus::Ok) {

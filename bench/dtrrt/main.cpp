@@ -55,8 +55,8 @@ void writePicture(const PreparedScenario& s, const eval::RunRecord& run,
                 run.travelTimeS, run.planTimeS);
   scene.title = title;
   const auto file = std::filesystem::path(o.svgDir) / (s.loaded.scenario.name + "_" + run.planner + ".svg");
-  if (std::string err = eval::writeSvg(file.string(), scene); !err.empty())
-    std::cerr << "warning: " << err << "\n";
+  if (auto err = eval::writeSvg(file.string(), scene); !err)
+    std::cerr << "warning: " << err.error() << "\n";
 }
 
 std::vector<eval::RunRecord> runPlanner(const PreparedScenario& s, core::PlannerKind kind,

@@ -39,7 +39,7 @@ Expected<std::unique_ptr<MissionNode>> MissionNode::create(
     limits = *loaded;
   }
   std::unique_ptr<MissionNode> node(new MissionNode(params, limits));
-  if (std::string err = node->connect(transport); !err.empty()) return R::failure(err);
+  if (auto err = node->connect(transport); !err) return R::failure(err.error());
   return node;
 }
 
@@ -48,14 +48,14 @@ MissionNode::MissionNode(MissionParams params, core::RobotLimits limits)
       limits_(limits),
       goal_{params_.goal_x, params_.goal_y, params_.goal_radius} {}
 
-std::string MissionNode::connect(const transport::TransportOptions& transport) {
+Expected<void> MissionNode::connect(const transport::TransportOptions& transport) {
   auto participant = transport::Participant::create(transport);
-  if (!participant) return "DDS participant: " + participant.error();
+  if (!participant) return Error{"DDS participant: " + participant.error()};
   participant_ = std::move(participant.value());
   auto& p = *participant_;
   using transport::QosProfile;
   auto goal = p.createPublisher<msgs::geometry_msgs::PoseStamped>("goal_pose", QosProfile::kGoal);
-  if (!goal) return "goal_pose: " + goal.error();
+  if (!goal) return Error{"goal_pose: " + goal.error()};
   goalPub_ = std::move(goal.value());
 
   std::string err;
@@ -69,18 +69,18 @@ std::string MissionNode::connect(const transport::TransportOptions& transport) {
   subscriptions_.push_back(keep(p.createSubscriber<nav_msgs::Odometry>(
                                     "odom", QosProfile::kSensor,
                                     [this](const nav_msgs::Odometry& msg) {
-                                      double yaw = 0.0;
                                       const auto& pose = msg.pose.pose;
-                                      std::string bad = services::unitYaw(pose.orientation, yaw);
+                                      const auto yaw = services::unitYaw(pose.orientation);
+                                      std::string bad = yaw.error();
                                       std::lock_guard<std::mutex> lock(mutex_);
-                                      if (bad.empty()) {
-                                        const auto gate = odomGate_.check(pose.position.x, pose.position.y, yaw,
+                                      if (yaw) {
+                                        const auto gate = odomGate_.check(pose.position.x, pose.position.y, *yaw,
                                                                           services::toSeconds(msg.header.stamp));
                                         if (!gate.accepted()) bad = gate.reason;
                                       }
                                       if (!bad.empty()) {
                                         refusals_.warn("odom", "odometry ignored: " + bad);
-                                        return;
+                                        return ;
                                       }
                                       inbox_.odom = msg;
                                     }),
@@ -120,7 +120,7 @@ std::string MissionNode::connect(const transport::TransportOptions& transport) {
                                                           inbox_.updates.push_back(msg);
                                                         }),
       err, "map_updates"));
-  return err;
+  return failIfAny(err);
 }
 
 void MissionNode::absorb(double now) {
@@ -195,8 +195,8 @@ void MissionNode::writePicture() const {
   scene.title = "dtrrt demo: executed path (orange) over the planner's final trees";
   std::error_code ec;
   std::filesystem::create_directories(std::filesystem::path(params_.svg_file).parent_path(), ec);
-  if (std::string err = eval::writeSvg(params_.svg_file, scene); !err.empty()) {
-    spdlog::error("{}", err);
+  if (auto err = eval::writeSvg(params_.svg_file, scene); !err) {
+    spdlog::error("{}", err.error());
   } else {
     spdlog::info("picture written to {}", params_.svg_file);
   }

@@ -40,7 +40,7 @@ class MissionNode {
   };
 
   explicit MissionNode(MissionParams params, core::RobotLimits limits);
-  std::string connect(const transport::TransportOptions& transport);
+  Expected<void> connect(const transport::TransportOptions& transport);
   void absorb(double now);
   void printProgress(double now) const;
   int finish(double now, const std::string& outcome, int code);

@@ -20,7 +20,7 @@ void bindParams(services::ParamBinder& b, MissionParams& p) {
   b.add("log_level", p.log_level, "trace, debug, info, warn or error");
 }
 
-std::string validate(const MissionParams& p) {
+Expected<void> validate(const MissionParams& p) {
   std::string out;
   auto need = [&out](bool ok, const char* what) {
     if (!ok) out += std::string(out.empty() ? "" : "; ") + what;
@@ -28,7 +28,7 @@ std::string validate(const MissionParams& p) {
   need(p.goal_radius > 0.0, "goal_radius must be > 0");
   need(p.timeout_s > 0.0, "timeout_s must be > 0");
   need(p.progress_period_s > 0.0, "progress_period_s must be > 0");
-  return out;
+  return failIfAny(out);
 }
 
 }  // namespace dtrrt::mission

@@ -1,4 +1,6 @@
 #pragma once
+
+#include "dtrrt/expected.hpp"
 // Every parameter of the mission client, with its default, in one struct.
 #include <string>
 
@@ -24,6 +26,6 @@ struct MissionParams {
 };
 
 void bindParams(services::ParamBinder& binder, MissionParams& p);
-std::string validate(const MissionParams& p);
+Expected<void> validate(const MissionParams& p);
 
 }  // namespace dtrrt::mission

@@ -81,14 +81,14 @@ Executive::Executive(const core::RobotLimits& limits, const core::PlannerParams&
       exec_(exec),
       planner_(std::make_unique<core::DtRrtPlanner>(limits_, params, seed)) {}
 
-std::string Executive::setMap(const core::OccupancyGrid& grid) {
-  std::string err = planner_->setMap(grid);
-  if (err.empty()) hasMap_ = true;
-  return err;
+Expected<void> Executive::setMap(const core::OccupancyGrid& grid) {
+  auto set = planner_->setMap(grid);
+  if (set) hasMap_ = true;
+  return set;
 }
 
-std::string Executive::applyPatch(int x0, int y0, int w, int h, const std::vector<std::int8_t>& data) {
-  if (!hasMap_) return "map update before any map";
+Expected<void> Executive::applyPatch(int x0, int y0, int w, int h, const std::vector<std::int8_t>& data) {
+  if (!hasMap_) return Error{"map update before any map"};
   return planner_->applyMapPatch(x0, y0, w, h, data);
 }
 

@@ -1,4 +1,6 @@
 #pragma once
+
+#include "dtrrt/expected.hpp"
 // The planner node's logic, without DDS: it owns the DT-RRT planner and the timeline of the trajectory the
 // robot is executing, and turns map, goal and robot feedback into the trajectory to publish at each control
 // cycle (Algorithm II at a control-cycle cadence).
@@ -92,8 +94,8 @@ class Executive {
   Executive(const core::RobotLimits& limits, const core::PlannerParams& params, ExecutiveParams exec,
             std::uint64_t seed);
 
-  std::string setMap(const core::OccupancyGrid& grid);
-  std::string applyPatch(int x0, int y0, int w, int h, const std::vector<std::int8_t>& data);
+  Expected<void> setMap(const core::OccupancyGrid& grid);
+  Expected<void> applyPatch(int x0, int y0, int w, int h, const std::vector<std::int8_t>& data);
   /// Takes a new goal request; it is checked against the map at the next cycle. A goal that fails the check
   /// is refused like one that could not be read, and the goal in force stays.
   void setGoal(const core::Goal& goal, std::uint64_t requestId, double now);

@@ -19,8 +19,7 @@ Expected<core::Goal> goalFromMsg(const msgs::geometry_msgs::PoseStamped& msg, do
                                        const std::string& frame) {
   using R = Expected<core::Goal>;
   if (!finite(msg.pose)) return R::failure("goal pose holds a NaN or infinite value");
-  double yaw = 0.0;
-  if (std::string e = services::unitYaw(msg.pose.orientation, yaw); !e.empty()) return R::failure("goal " + e);
+  if (auto yaw = services::unitYaw(msg.pose.orientation); !yaw) return R::failure("goal " + yaw.error());
   if (!msg.header.frame_id.empty() && msg.header.frame_id != frame) {
     return R::failure("goal is in frame '" + msg.header.frame_id + "', the planner plans in '" + frame + "'");
   }
@@ -33,11 +32,10 @@ Expected<RobotFeedback> feedbackFromMsg(const msgs::nav_msgs::Odometry& msg) {
   if (!finite(msg.pose.pose) || !std::isfinite(tw.linear.x) || !std::isfinite(tw.angular.z)) {
     return R::failure("odometry holds a NaN or infinite value");
   }
-  double yaw = 0.0;
-  if (std::string e = services::unitYaw(msg.pose.pose.orientation, yaw); !e.empty())
-    return R::failure("odometry " + e);
+  const auto yaw = services::unitYaw(msg.pose.pose.orientation);
+  if (!yaw) return R::failure("odometry " + yaw.error());
   RobotFeedback f;
-  f.state = {msg.pose.pose.position.x, msg.pose.pose.position.y, yaw, tw.linear.x, tw.angular.z};
+  f.state = {msg.pose.pose.position.x, msg.pose.pose.position.y, *yaw, tw.linear.x, tw.angular.z};
   f.stamp = toSeconds(msg.header.stamp);
   return f;
 }
@@ -45,9 +43,9 @@ Expected<RobotFeedback> feedbackFromMsg(const msgs::nav_msgs::Odometry& msg) {
 Expected<PoseEstimate> poseFromMsg(const msgs::geometry_msgs::PoseWithCovarianceStamped& msg) {
   using R = Expected<PoseEstimate>;
   if (!finite(msg.pose.pose)) return R::failure("pose holds a NaN or infinite value");
-  double yaw = 0.0;
-  if (std::string e = services::unitYaw(msg.pose.pose.orientation, yaw); !e.empty()) return R::failure("pose " + e);
-  return PoseEstimate{{msg.pose.pose.position.x, msg.pose.pose.position.y, yaw}, toSeconds(msg.header.stamp)};
+  const auto yaw = services::unitYaw(msg.pose.pose.orientation);
+  if (!yaw) return R::failure("pose " + yaw.error());
+  return PoseEstimate{{msg.pose.pose.position.x, msg.pose.pose.position.y, *yaw}, toSeconds(msg.header.stamp)};
 }
 
 msgs::dtrrt_msgs::Trajectory trajectoryToMsg(const core::Trajectory& traj, std::uint64_t id,

@@ -49,10 +49,10 @@ Expected<std::unique_ptr<PlannerNode>> PlannerNode::create(
     if (!loaded) return R::failure(loaded.error());
     plannerParams = *loaded;
   }
-  if (std::string err = plannerParams.validate(); !err.empty())
-    return R::failure("planner parameters: " + err);
+  if (auto err = plannerParams.validate(); !err)
+    return R::failure("planner parameters: " + err.error());
   std::unique_ptr<PlannerNode> node(new PlannerNode(params, limits, plannerParams));
-  if (std::string err = node->connect(transport); !err.empty()) return R::failure(err);
+  if (auto err = node->connect(transport); !err) return R::failure(err.error());
   return node;
 }
 
@@ -67,9 +67,9 @@ PlannerNode::PlannerNode(PlannerNodeParams params, core::RobotLimits limits,
   poseGate_ = services::MotionGate(gate);
 }
 
-std::string PlannerNode::connect(const transport::TransportOptions& transport) {
+Expected<void> PlannerNode::connect(const transport::TransportOptions& transport) {
   auto participant = transport::Participant::create(transport);
-  if (!participant) return "DDS participant: " + participant.error();
+  if (!participant) return Error{"DDS participant: " + participant.error()};
   participant_ = std::move(participant.value());
   auto& p = *participant_;
   using transport::QosProfile;
@@ -120,7 +120,7 @@ std::string PlannerNode::connect(const transport::TransportOptions& transport) {
                        std::lock_guard<std::mutex> lock(inboxMutex_);
                        if (!f) {
                          inbox_.refusals.push_back("odom: " + f.error());
-                         return;
+                         return ;
                        }
                        const auto gate = odomGate_.check(f->state.x, f->state.y, f->state.theta, f->stamp);
                        if (!gate.reason.empty()) inbox_.refusals.push_back("odom: " + gate.reason);
@@ -138,7 +138,7 @@ std::string PlannerNode::connect(const transport::TransportOptions& transport) {
                                                [this](const PoseMsg& msg) { onPose(msg, true); }),
                    poseAliasSub_, "pose alias");
   }
-  return err;
+  return failIfAny(err);
 }
 
 void PlannerNode::onPose(const msgs::geometry_msgs::PoseWithCovarianceStamped& msg, bool alias) {
@@ -197,19 +197,17 @@ void PlannerNode::drainInbox(double now) {
     auto grid = gridFromMsg(*in.map);
     if (!grid) {
       spdlog::error("map refused: {}", grid.error());
-    } else if (std::string err = exec_.setMap(*grid); !err.empty()) {
-      spdlog::error("map refused: {}", err);
+    } else if (auto err = exec_.setMap(*grid); !err) {
+      spdlog::error("map refused: {}", err.error());
     } else {
       spdlog::info("map: {}x{} cells at {} m", grid->width, grid->height, grid->resolution);
     }
   }
   for (const auto& u : in.updates) {
-    std::string err = checkUpdate(u);
-    if (err.empty()) {
-      err = exec_.applyPatch(u.x, u.y, static_cast<int>(u.width), static_cast<int>(u.height), u.data);
-    }
-    if (!err.empty()) {
-      noteRefusal("map_updates", err);
+    auto err = checkUpdate(u);
+    if (err) err = exec_.applyPatch(u.x, u.y, static_cast<int>(u.width), static_cast<int>(u.height), u.data);
+    if (!err) {
+      noteRefusal("map_updates", err.error());
     } else {
       spdlog::info("map update {}x{} at ({}, {})", u.width, u.height, u.x, u.y);
     }

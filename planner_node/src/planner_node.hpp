@@ -35,7 +35,7 @@ class PlannerNode {
   };
 
   PlannerNode(PlannerNodeParams params, core::RobotLimits limits, core::PlannerParams plannerParams);
-  std::string connect(const transport::TransportOptions& transport);
+  Expected<void> connect(const transport::TransportOptions& transport);
   void drainInbox(double now);
   void publish(double now, const std::optional<core::Trajectory>& traj);
   void takeGoal(const msgs::geometry_msgs::PoseStamped& msg, double now);

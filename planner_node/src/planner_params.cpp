@@ -36,7 +36,7 @@ void bindParams(services::ParamBinder& b, PlannerNodeParams& p) {
   b.add("log_level", p.log_level, "trace, debug, info, warn or error");
 }
 
-std::string validate(const PlannerNodeParams& p) {
+Expected<void> validate(const PlannerNodeParams& p) {
   std::string out;
   auto need = [&out](bool ok, const char* what) {
     if (!ok) out += std::string(out.empty() ? "" : "; ") + what;
@@ -52,7 +52,7 @@ std::string validate(const PlannerNodeParams& p) {
   need(p.exec.turn_margin > 0.1 && p.exec.turn_margin <= 1.0, "exec.turn_margin must be in (0.1, 1]");
   need(p.exec.accel_margin > 0.1 && p.exec.accel_margin <= 1.0, "exec.accel_margin must be in (0.1, 1]");
   need(p.exec.start_delay_s >= 0.0, "exec.start_delay_s must be >= 0");
-  return out;
+  return failIfAny(out);
 }
 
 }  // namespace dtrrt::planner

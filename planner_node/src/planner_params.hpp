@@ -1,4 +1,6 @@
 #pragma once
+
+#include "dtrrt/expected.hpp"
 // Every parameter of the planner node, with its default, in one struct.
 #include <cstdint>
 #include <string>
@@ -28,6 +30,6 @@ struct PlannerNodeParams {
 };
 
 void bindParams(services::ParamBinder& binder, PlannerNodeParams& p);
-std::string validate(const PlannerNodeParams& p);
+Expected<void> validate(const PlannerNodeParams& p);
 
 }  // namespace dtrrt::planner

@@ -11,21 +11,21 @@ bool finitePoint(const core::TrajectoryPoint& p) {
          std::isfinite(p.v) && std::isfinite(p.omega);
 }
 
-std::string checkTrajectory(const core::Trajectory& traj, const core::RobotLimits& limits) {
-  if (traj.points.empty()) return "trajectory has no points";
+Expected<void> checkTrajectory(const core::Trajectory& traj, const core::RobotLimits& limits) {
+  if (traj.points.empty()) return Error{"trajectory has no points"};
   constexpr double kSlack = 1e-6;
   for (std::size_t k = 0; k < traj.points.size(); ++k) {
     const core::TrajectoryPoint& p = traj.points[k];
-    if (!finitePoint(p)) return "trajectory point " + std::to_string(k) + " is not finite";
+    if (!finitePoint(p)) return Error{"trajectory point " + std::to_string(k) + " is not finite"};
     if (p.v < -kSlack || p.v > limits.maxV + kSlack) {
-      return "trajectory point " + std::to_string(k) + " has v=" + std::to_string(p.v) +
-             " outside [0, v_max]";
+      return Error{"trajectory point " + std::to_string(k) + " has v=" + std::to_string(p.v) +
+             " outside [0, v_max]"};
     }
     if (std::abs(p.omega) > limits.maxOmega + kSlack) {
-      return "trajectory point " + std::to_string(k) + " has |omega| above omega_max";
+      return Error{"trajectory point " + std::to_string(k) + " has |omega| above omega_max"};
     }
     if (k > 0 && !(p.t > traj.points[k - 1].t)) {
-      return "trajectory times are not increasing at point " + std::to_string(k);
+      return Error{"trajectory times are not increasing at point " + std::to_string(k)};
     }
   }
   return {};
@@ -47,11 +47,11 @@ const char* toString(ControlMode mode) {
   return "?";
 }
 
-std::string OnboardController::accept(TimedTrajectory trajectory, const core::State& robot, double now) {
-  if (!std::isfinite(trajectory.start)) return "trajectory start time is not finite";
-  if (std::string err = checkTrajectory(trajectory.trajectory, params_.limits); !err.empty()) return err;
+Expected<void> OnboardController::accept(TimedTrajectory trajectory, const core::State& robot, double now) {
+  if (!std::isfinite(trajectory.start)) return Error{"trajectory start time is not finite"};
+  if (auto err = checkTrajectory(trajectory.trajectory, params_.limits); !err) return err;
   const auto& pts = trajectory.trajectory.points;
-  if (trajectory.start + pts.back().t < now) return "trajectory ended before it arrived";
+  if (trajectory.start + pts.back().t < now) return Error{"trajectory ended before it arrived"};
   TimedTrajectory previous = std::move(current_);
   const bool wasActive = active_;
   current_ = std::move(trajectory);
@@ -60,7 +60,7 @@ std::string OnboardController::accept(TimedTrajectory trajectory, const core::St
   if (std::hypot(ref.x - robot.x, ref.y - robot.y) > params_.maxPositionJump) {
     current_ = std::move(previous);
     active_ = wasActive;
-    return "trajectory is more than " + std::to_string(params_.maxPositionJump) + " m from the robot";
+    return Error{"trajectory is more than " + std::to_string(params_.maxPositionJump) + " m from the robot"};
   }
   lastReceived_ = now;
   return {};

@@ -1,4 +1,6 @@
 #pragma once
+
+#include "dtrrt/expected.hpp"
 // The robot's onboard controller: tracks the last received trajectory with the Kanayama controller, and
 // brakes within the limits to a stop when there is nothing valid to track. It is the part that stays on the
 // robot when the planner runs offboard, so it trusts nothing it receives.
@@ -33,7 +35,7 @@ class OnboardController {
 
   /// Validates and adopts a trajectory received at `now`. Returns an empty string, or why it was refused
   /// (the previous trajectory stays in force then).
-  std::string accept(TimedTrajectory trajectory, const core::State& robot, double now);
+  Expected<void> accept(TimedTrajectory trajectory, const core::State& robot, double now);
   /// The planner is gone (liveliness lost) or late (deadline missed): brake until a new trajectory arrives.
   void plannerLost(const std::string& reason);
 

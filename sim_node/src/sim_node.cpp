@@ -63,7 +63,7 @@ Expected<std::unique_ptr<SimNode>> SimNode::create(const SimParams& params,
   auto field = std::make_shared<core::DistanceField>(*grid);
   World world(field, description->shapes);
   std::unique_ptr<SimNode> node(new SimNode(params, limits, std::move(world)));
-  if (std::string err = node->connect(transport); !err.empty()) return R::failure(err);
+  if (auto err = node->connect(transport); !err) return R::failure(err.error());
   return node;
 }
 
@@ -79,9 +79,9 @@ SimNode::SimNode(SimParams params, core::RobotLimits limits, World world)
   state_ = {params_.start_x, params_.start_y, params_.start_theta, 0.0, 0.0};
 }
 
-std::string SimNode::connect(const transport::TransportOptions& transport) {
+Expected<void> SimNode::connect(const transport::TransportOptions& transport) {
   auto participant = transport::Participant::create(transport);
-  if (!participant) return "DDS participant: " + participant.error();
+  if (!participant) return Error{"DDS participant: " + participant.error()};
   participant_ = std::move(participant.value());
   auto odom = participant_->createPublisher<msgs::nav_msgs::Odometry>("odom", transport::QosProfile::kSensor);
   auto truth =
@@ -91,8 +91,8 @@ std::string SimNode::connect(const transport::TransportOptions& transport) {
   auto status = participant_->createPublisher<msgs::dtrrt_msgs::SimStatus>("sim_status",
                                                                            transport::QosProfile::kSensor);
   if (!odom || !truth || !scan || !status) {
-    return "cannot create publishers: " + odom.error() + truth.error() + scan.error() +
-           status.error();
+    return Error{"cannot create publishers: " + odom.error() + truth.error() + scan.error() +
+           status.error()};
   }
   odomPub_ = std::move(odom.value());
   truthPub_ = std::move(truth.value());
@@ -121,12 +121,12 @@ std::string SimNode::connect(const transport::TransportOptions& transport) {
         if (!binding_.admit(info.writer, wallSeconds())) {
           ignoredWriterNotice_ = "ignoring trajectory " + std::to_string(msg.id) + " of writer " +
                                  info.writer.str() + ": the robot follows another planner";
-          return;
+          return ;
         }
         inbox_ = fromMsg(msg);
       },
       events);
-  if (!sub) return "cannot subscribe to trajectory: " + sub.error();
+  if (!sub) return Error{"cannot subscribe to trajectory: " + sub.error()};
   trajSub_ = std::move(sub.value());
   return {};
 }
@@ -151,9 +151,9 @@ void SimNode::takeInbox(double now) {
   }
   if (received) {
     const std::uint64_t id = received->id;
-    if (std::string err = controller_.accept(std::move(*received), state_, now); !err.empty()) {
+    if (auto err = controller_.accept(std::move(*received), state_, now); !err) {
       ++refusedTrajectories_;
-      lastRefusal_ = "refused trajectory " + std::to_string(id) + ": " + err;
+      lastRefusal_ = "refused trajectory " + std::to_string(id) + ": " + err.error();
       refusals_.warn("refused", lastRefusal_);
     }
   }

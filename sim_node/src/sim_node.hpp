@@ -26,7 +26,7 @@ class SimNode {
 
  private:
   SimNode(SimParams params, core::RobotLimits limits, World world);
-  std::string connect(const transport::TransportOptions& transport);
+  Expected<void> connect(const transport::TransportOptions& transport);
   void step(double now, double dt);
   void takeInbox(double now);
   void publishScan(double now);

@@ -33,7 +33,7 @@ void bindParams(services::ParamBinder& b, SimParams& p) {
   b.add("summary_file", p.summary_file, "Write a JSON summary here on exit");
 }
 
-std::string validate(const SimParams& p) {
+Expected<void> validate(const SimParams& p) {
   std::string out;
   auto need = [&out](bool ok, const char* what) {
     if (!ok) out += std::string(out.empty() ? "" : "; ") + what;
@@ -51,7 +51,7 @@ std::string validate(const SimParams& p) {
   need(p.stale_period_s > 0.0, "stale_period_s must be > 0");
   need(p.liveliness_lease_s > 0.0, "liveliness_lease_s must be > 0");
   need(p.max_position_jump > 0.0, "max_position_jump must be > 0");
-  return out;
+  return failIfAny(out);
 }
 
 namespace {

@@ -34,7 +34,7 @@ struct SimParams {
 };
 
 void bindParams(services::ParamBinder& binder, SimParams& p);
-std::string validate(const SimParams& p);
+Expected<void> validate(const SimParams& p);
 
 /// The world file: `map` (map_server YAML, relative to the world file), optional `extra_map` (a second map
 /// whose obstacles are added), and `obstacles`: a list of {name, circle: r | box: [w, h], at: [x, y] or

@@ -26,7 +26,7 @@ sim::Shape box(double cx, double cy, double halfX, double halfY) {
 }
 
 /// Occupied cells over [x0, x1] x [y0, y1], as mapping would send them in an OccupancyGridUpdate.
-std::string patchBox(LoopRig& rig, double x0, double y0, double x1, double y1) {
+dtrrt::Expected<void> patchBox(LoopRig& rig, double x0, double y0, double x1, double y1) {
   const auto& g = rig.grid();
   const int i0 = static_cast<int>((x0 - g.origin.x) / g.resolution);
   const int j0 = static_cast<int>((y0 - g.origin.y) / g.resolution);
@@ -59,7 +59,7 @@ TEST(ExecutivePhases, AnObstacleOnTheCommittedPartMakesTheRobotBrakeAndGoAround)
   const Goal goal = rig.scenario().goal;
   rig.exec().setGoal(goal, 1, rig.now);
   ASSERT_TRUE(rig.runUntil([&] { return rig.state.x > bx - 1.8 && rig.state.v > 0.8; }, 30.0)) << rig.lastStatus;
-  ASSERT_EQ(patchBox(rig, bx - 0.2, 4.6, bx + 0.2, 5.4), "");
+  ASSERT_TRUE(patchBox(rig, bx - 0.2, 4.6, bx + 0.2, 5.4).ok());
   rig.revealUnknown();
   bool braked = false;
   rig.runUntil(
@@ -105,7 +105,7 @@ TEST(ExecutivePhases, AMapReplacedUnderTheRobotIsCheckedAndPlannedAround) {
       if (std::abs(c.x - 9.0) <= 0.1 && c.y <= 7.5) walled.at(i, j) = 100;
     }
   }
-  ASSERT_EQ(rig.exec().setMap(walled), "");
+  ASSERT_TRUE(rig.exec().setMap(walled).ok());
   rig.revealUnknown();
   expectCleanArrival(rig, goal, 90.0);
 }

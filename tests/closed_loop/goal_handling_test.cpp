@@ -72,7 +72,7 @@ TEST(GoalHandling, AStartTooCloseToAnObstacleIsMovedClearFirst) {
   const double res = 0.025;
   const int x0 = static_cast<int>((start.x + 0.2) / res), y0 = static_cast<int>((start.y - 0.4) / res);
   const int w = 8, h = 32;
-  ASSERT_EQ(rig.exec().applyPatch(x0, y0, w, h, std::vector<std::int8_t>(w * h, 100)), "");
+  ASSERT_TRUE(rig.exec().applyPatch(x0, y0, w, h, std::vector<std::int8_t>(w * h, 100)).ok());
   // The robot's disc (0.25 m) reaches 0.05 m into the box.
   rig.exec().setGoal(rig.scenario().goal, 1, rig.now);
   rig.runUntil([] { return false; }, 1.0);

@@ -26,7 +26,7 @@ class LoopRig {
         robot_({limits_, {}, 1.0, 1.0}) {
     EXPECT_TRUE(loaded_.ok()) << loaded_.error();
     const auto& sc = loaded_->scenario;
-    EXPECT_EQ(exec_.setMap(loaded_->grid), "");
+    EXPECT_TRUE(exec_.setMap(loaded_->grid).ok());
     field_ = std::make_shared<core::DistanceField>(loaded_->grid);
     world_ = std::make_unique<sim::World>(field_, unknown);
     knownWorld_ = std::make_unique<sim::World>(field_, std::vector<sim::Shape>{});
@@ -123,8 +123,8 @@ class LoopRig {
     }
     lastTraj_ = *traj;
     sim::TimedTrajectory timed{*traj, 0.0, static_cast<std::uint64_t>(tick_)};
-    const std::string err = robot_.accept(timed, state, now);
-    EXPECT_EQ(err, "") << "at t=" << now - kT0;
+    const auto accepted = robot_.accept(timed, state, now);
+    EXPECT_TRUE(accepted.ok()) << accepted.error() << " at t=" << now - kT0;
   }
 
   core::RobotLimits limits_;

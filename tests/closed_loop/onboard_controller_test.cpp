@@ -51,25 +51,25 @@ TEST(OnboardController, RefusesMalformedTrajectories) {
   const core::State robot{};
   auto nan = straight(100.0, 1.0);
   nan.trajectory.points[3].x = std::nan("");
-  EXPECT_NE(c.accept(nan, robot, 100.0).find("not finite"), std::string::npos);
+  EXPECT_NE(c.accept(nan, robot, 100.0).error().find("not finite"), std::string::npos);
   auto backwards = straight(100.0, 1.0);
   backwards.trajectory.points[4].t = backwards.trajectory.points[3].t;
-  EXPECT_NE(c.accept(backwards, robot, 100.0).find("increasing"), std::string::npos);
+  EXPECT_NE(c.accept(backwards, robot, 100.0).error().find("increasing"), std::string::npos);
   auto fast = straight(100.0, 1.0);
   fast.trajectory.points[2].v = 1.5;
-  EXPECT_NE(c.accept(fast, robot, 100.0).find("v_max"), std::string::npos);
-  EXPECT_NE(c.accept(sim::TimedTrajectory{}, robot, 100.0).find("no points"), std::string::npos);
-  EXPECT_NE(c.accept(straight(100.0, 1.0), {5.0, 5.0, 0.0, 0.0, 0.0}, 100.0).find("from the robot"),
+  EXPECT_NE(c.accept(fast, robot, 100.0).error().find("v_max"), std::string::npos);
+  EXPECT_NE(c.accept(sim::TimedTrajectory{}, robot, 100.0).error().find("no points"), std::string::npos);
+  EXPECT_NE(c.accept(straight(100.0, 1.0), {5.0, 5.0, 0.0, 0.0, 0.0}, 100.0).error().find("from the robot"),
             std::string::npos);
-  EXPECT_NE(c.accept(straight(90.0, 1.0), robot, 100.0).find("ended"), std::string::npos);
+  EXPECT_NE(c.accept(straight(90.0, 1.0), robot, 100.0).error().find("ended"), std::string::npos);
   EXPECT_EQ(c.mode(), sim::ControlMode::Idle);
-  EXPECT_EQ(c.accept(straight(100.0, 1.0), robot, 100.0), "");
+  EXPECT_TRUE(c.accept(straight(100.0, 1.0), robot, 100.0).ok());
 }
 
 TEST(OnboardController, BrakesToRestWithinTheLimitsWhenTheTrajectoryEnds) {
   sim::OnboardController c({limits(), {}, 5.0, 1.0});
   Robot r;
-  ASSERT_EQ(c.accept(straight(r.now, 1.0), r.state, r.now), "");
+  ASSERT_TRUE(c.accept(straight(r.now, 1.0), r.state, r.now).ok());
   const double t = brakeToRest(c, r);
   c.update(r.state, r.now, 0.01);
   // One second of trajectory, then v_max / a_max of braking (1.67 s), plus a tick of slack.
@@ -81,7 +81,7 @@ TEST(OnboardController, BrakesToRestWithinTheLimitsWhenTheTrajectoryEnds) {
 TEST(OnboardController, BrakesWhenTheTrajectoryGoesStale) {
   sim::OnboardController c({limits(), {}, 0.5, 1.0});
   Robot r;
-  ASSERT_EQ(c.accept(straight(r.now, 10.0), r.state, r.now), "");
+  ASSERT_TRUE(c.accept(straight(r.now, 10.0), r.state, r.now).ok());
   const double t = brakeToRest(c, r);
   EXPECT_LE(t, 0.5 + limits().maxV / limits().maxAccel + 0.05);
   EXPECT_EQ(c.reason(), "trajectory is stale");
@@ -90,13 +90,13 @@ TEST(OnboardController, BrakesWhenTheTrajectoryGoesStale) {
 TEST(OnboardController, BrakesAtOnceWhenThePlannerIsLost) {
   sim::OnboardController c({limits(), {}, 5.0, 1.0});
   Robot r;
-  ASSERT_EQ(c.accept(straight(r.now, 10.0), r.state, r.now), "");
+  ASSERT_TRUE(c.accept(straight(r.now, 10.0), r.state, r.now).ok());
   c.plannerLost("planner liveliness lost");
   const double t = brakeToRest(c, r);
   EXPECT_LE(t, limits().maxV / limits().maxAccel + 0.05);
   EXPECT_EQ(c.reason(), "planner liveliness lost");
   // A new trajectory brings it back.
-  EXPECT_EQ(c.accept(straight(r.now, 2.0), {r.state.x, 0.0, 0.0, 0.0, 0.0}, r.now), "");
+  EXPECT_TRUE(c.accept(straight(r.now, 2.0), {r.state.x, 0.0, 0.0, 0.0, 0.0}, r.now).ok());
   c.update(r.state, r.now, 0.01);
   EXPECT_EQ(c.mode(), sim::ControlMode::Tracking);
 }

@@ -63,7 +63,7 @@ struct Fixture {
 
   std::unique_ptr<DtRrtPlanner> make(std::uint64_t seed) const {
     auto p = std::make_unique<DtRrtPlanner>(limits, params, seed);
-    EXPECT_TRUE(p->setMap(grid).empty());
+    EXPECT_TRUE(p->setMap(grid).ok());
     EXPECT_EQ(p->setProblem(request), PlanStatus::Solved);
     return p;
   }
@@ -193,7 +193,7 @@ TEST(DtRrt, MapChangeDeletesExactlyCollidingNodesAndDescendants) {
   // New obstacle: a 1 m x 1 m box in the middle of the left room.
   OccupancyGrid changed = f.grid;
   std::vector<std::int8_t> block(10 * 10, kOccupied);
-  ASSERT_TRUE(changed.applyPatch(15, 15, 10, 10, block).empty());
+  ASSERT_TRUE(changed.applyPatch(15, 15, 10, 10, block).ok());
   const DistanceField field(changed);
   const CollisionChecker checker(&field, f.limits, f.params.controlCycle);
   // Expected survivors, computed from the view: a node dies if its edge collides or it cannot stop, or an
@@ -220,7 +220,7 @@ TEST(DtRrt, MapChangeDeletesExactlyCollidingNodesAndDescendants) {
     }
   }
   ASSERT_GT(expectedDead, 0);
-  ASSERT_TRUE(p->applyMapPatch(15, 15, 10, 10, block).empty());
+  ASSERT_TRUE(p->applyMapPatch(15, 15, 10, 10, block).ok());
   EXPECT_EQ(p->deleteCollidingNodes(), static_cast<std::size_t>(expectedDead));
   const TreeView after = p->treeView();
   std::multiset<Key> actual;
@@ -340,7 +340,7 @@ TEST(DtRrt, RejectsBadInput) {
   DtRrtPlanner p(f.limits, f.params, 1);
   EXPECT_EQ(p.setProblem(f.request), PlanStatus::NoMap);
   EXPECT_EQ(p.solve(nullptr, {10, false}).status, PlanStatus::NoMap);
-  ASSERT_TRUE(p.setMap(f.grid).empty());
+  ASSERT_TRUE(p.setMap(f.grid).ok());
   EXPECT_EQ(p.solve(nullptr, {10, false}).status, PlanStatus::NoProblem);
   PlanRequest r = f.request;
   r.start.x = std::nan("");
@@ -361,8 +361,8 @@ TEST(DtRrt, RejectsBadInput) {
   EXPECT_EQ(p.setProblem(r), PlanStatus::InvalidInput);
   OccupancyGrid bad = f.grid;
   bad.cells.pop_back();
-  EXPECT_FALSE(p.setMap(bad).empty());
-  EXPECT_FALSE(p.applyMapPatch(-1, 0, 2, 2, {0, 0, 0, 0}).empty());
+  EXPECT_FALSE(p.setMap(bad).ok());
+  EXPECT_FALSE(p.applyMapPatch(-1, 0, 2, 2, {0, 0, 0, 0}).ok());
   EXPECT_EQ(p.setProblem(f.request), PlanStatus::Solved);
   EXPECT_EQ(p.updateTargetTrajectory({std::nan(""), 0, 0, 0, 0}).status, PlanStatus::InvalidInput);
 }

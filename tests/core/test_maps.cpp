@@ -182,10 +182,10 @@ TEST(DistanceField, ClearanceIsConservativeAndPatchUpdates) {
   EXPECT_FALSE(f.discFree(-0.1, 0.25, 0.01));  // outside the map
   EXPECT_FALSE(f.discFree(std::nan(""), 0.25, 0.01));
   // Clear the obstacle with a patch, add another one.
-  EXPECT_TRUE(f.applyPatch(4, 2, 1, 1, {kFree}).empty());
-  EXPECT_TRUE(f.applyPatch(0, 0, 1, 1, {kOccupied}).empty());
+  EXPECT_TRUE(f.applyPatch(4, 2, 1, 1, {kFree}).ok());
+  EXPECT_TRUE(f.applyPatch(0, 0, 1, 1, {kOccupied}).ok());
   EXPECT_GT(f.clearance(0.45, 0.25), 0.2);
   EXPECT_FALSE(f.discFree(0.05, 0.05, 0.01));
-  EXPECT_FALSE(f.applyPatch(9, 4, 2, 1, {kFree, kFree}).empty());  // outside
-  EXPECT_FALSE(f.applyPatch(0, 0, 2, 2, {kFree}).empty());         // wrong size
+  EXPECT_FALSE(f.applyPatch(9, 4, 2, 1, {kFree, kFree}).ok());  // outside
+  EXPECT_FALSE(f.applyPatch(0, 0, 2, 2, {kFree}).ok());         // wrong size
 }

@@ -22,8 +22,8 @@ TEST(Rrt, SolvesWithValidTreeAndRepeats) {
   const OccupancyGrid grid = smallRoom();
   const PlanRequest req{{1.0, 1.0, 0.0, 0.0, 0.0}, {5.0, 1.0, 0.4}};
   RrtPlanner a(l, p, 7), b(l, p, 7);
-  ASSERT_TRUE(a.setMap(grid).empty());
-  ASSERT_TRUE(b.setMap(grid).empty());
+  ASSERT_TRUE(a.setMap(grid).ok());
+  ASSERT_TRUE(b.setMap(grid).ok());
   ASSERT_EQ(a.setProblem(req), PlanStatus::Solved);
   ASSERT_EQ(b.setProblem(req), PlanStatus::Solved);
   const PlanResult ra = a.solve(nullptr, {20000, true});
@@ -43,7 +43,7 @@ TEST(Rrt, SolvesWithValidTreeAndRepeats) {
 TEST(Rrt, RejectsBadInput) {
   RrtPlanner p(RobotLimits{}, PlannerParams{}, 1);
   EXPECT_EQ(p.setProblem({}), PlanStatus::NoMap);
-  ASSERT_TRUE(p.setMap(smallRoom()).empty());
+  ASSERT_TRUE(p.setMap(smallRoom()).ok());
   EXPECT_EQ(p.setProblem({{3.05, 0.8, 0, 0, 0}, {5.0, 1.0, 0.4}}), PlanStatus::StartInCollision);
   EXPECT_EQ(p.setProblem({{1.0, 1.0, std::nan(""), 0, 0}, {5.0, 1.0, 0.4}}), PlanStatus::InvalidInput);
   EXPECT_EQ(p.solve(nullptr, {5, false}).status, PlanStatus::NoProblem);

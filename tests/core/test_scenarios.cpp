@@ -58,7 +58,7 @@ TEST(Scenarios, TreesStayValidOnARealMap) {
   const RobotLimits robot;
   const PlannerParams params;
   DtRrtPlanner planner(robot, params, 99);
-  ASSERT_TRUE(planner.setMap(loaded->grid).empty());
+  ASSERT_TRUE(planner.setMap(loaded->grid).ok());
   const Scenario& s = loaded->scenario;
   ASSERT_EQ(planner.setProblem({{s.start.x, s.start.y, s.start.theta, 0.0, 0.0}, s.goal}),
             PlanStatus::Solved);

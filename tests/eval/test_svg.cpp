@@ -122,10 +122,11 @@ TEST(Svg, DecimatesLargeTrees) {
 
 TEST(Svg, WriteReportsAnUnwritablePath) {
   eval::SvgScene scene;
-  const std::string err = eval::writeSvg("/nonexistent-dir/x/y.svg", scene);
-  EXPECT_NE(err.find("/nonexistent-dir/x/y.svg"), std::string::npos);
+  const auto failed = eval::writeSvg("/nonexistent-dir/x/y.svg", scene);
+  EXPECT_FALSE(failed.ok());
+  EXPECT_NE(failed.error().find("/nonexistent-dir/x/y.svg"), std::string::npos);
   const auto path = std::filesystem::temp_directory_path() / "dtrrt_eval_test_write.svg";
-  EXPECT_EQ(eval::writeSvg(path.string(), scene), "");
+  EXPECT_TRUE(eval::writeSvg(path.string(), scene).ok());
   EXPECT_GT(std::filesystem::file_size(path), 100U);
   std::filesystem::remove(path);
 }

@@ -41,9 +41,9 @@ TEST(GoalChecks, ANearlyUnitQuaternionIsTakenAsNormalised) {
   auto g = planner::goalFromMsg(goalMsg(0, 0, 1.05 * s, 1.05 * c), 0.5, "map");
   ASSERT_TRUE(g.ok()) << g.error();
   EXPECT_DOUBLE_EQ(g->x, 3.0);
-  double yaw = 0.0;
-  EXPECT_EQ(services::unitYaw({0, 0, 1.05 * s, 1.05 * c}, yaw), "");
-  EXPECT_NEAR(yaw, 0.5, 1e-9);
+  const auto yaw = services::unitYaw({0, 0, 1.05 * s, 1.05 * c});
+  ASSERT_TRUE(yaw.ok()) << yaw.error();
+  EXPECT_NEAR(*yaw, 0.5, 1e-9);
 }
 
 TEST(GoalChecks, AGoalInAnotherFrameIsRefused) {

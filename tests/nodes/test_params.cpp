@@ -32,7 +32,7 @@ class ParamsTest : public ::testing::Test {
     std::vector<const char*> argv;
     for (const auto& f : flags) argv.push_back(f.c_str());
     app.parse(static_cast<int>(argv.size()), argv.data());
-    const std::string error = binder.applyYaml(yaml);
+    const std::string error = binder.applyYaml(yaml).error();
     binder.applyFlags();
     return error;
   }
@@ -51,7 +51,7 @@ TEST_F(ParamsTest, YamlOverridesDefaultsAndFlagsOverrideYaml) {
   EXPECT_EQ(p.layer.max_evidence, 9);  // YAML wins over the default
   EXPECT_EQ(p.scan_topic, "s2");
   EXPECT_EQ(p.odom_topic, "odom");  // untouched default
-  EXPECT_EQ(mapping::validate(p), "");
+  EXPECT_TRUE(mapping::validate(p).ok());
 }
 
 TEST_F(ParamsTest, FlagsWithoutConfigOverrideDefaults) {
@@ -60,7 +60,7 @@ TEST_F(ParamsTest, FlagsWithoutConfigOverrideDefaults) {
   EXPECT_EQ(p.replay_file, "x.log");
   EXPECT_DOUBLE_EQ(p.replay_rate, 2.5);
   EXPECT_EQ(p.noise.seed, 99U);
-  EXPECT_EQ(localization::validate(p), "");
+  EXPECT_TRUE(localization::validate(p).ok());
 }
 
 TEST_F(ParamsTest, UnknownKeyAndWrongTypeAreNamed) {
@@ -81,14 +81,14 @@ TEST_F(ParamsTest, ValidationNamesBadValues) {
   mapping::MappingParams m;
   m.pose_source = "gps";
   m.update_period_s = 0.0;
-  const std::string why = mapping::validate(m);
+  const std::string why = mapping::validate(m).error();
   for (const char* key : {"map is required", "pose_source", "update_period_s"}) {
     EXPECT_NE(why.find(key), std::string::npos) << key << " in: " << why;
   }
   localization::LocalizationParams l;
   l.record_file = "a";
   l.replay_file = "b";
-  EXPECT_NE(localization::validate(l).find("exclude"), std::string::npos);
+  EXPECT_NE(localization::validate(l).error().find("exclude"), std::string::npos);
 }
 
 TEST_F(ParamsTest, ShippedConfigFilesLoadAndRestateTheDefaults) {

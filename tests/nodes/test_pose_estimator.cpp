@@ -133,13 +133,13 @@ TEST(PoseEstimator, NonFiniteTruthIsDropped) {
 }
 
 TEST(PoseEstimator, ValidateNamesEveryBadParameter) {
-  EXPECT_TRUE(validate(NoiseParams{}).empty());
+  EXPECT_TRUE(validate(NoiseParams{}).ok());
   NoiseParams p;
   p.sigma_xy = -1.0;
   p.latency_s = std::numeric_limits<double>::quiet_NaN();
   p.rate_hz = -5.0;
   p.frame_id.clear();
-  const std::string why = validate(p);
+  const std::string why = validate(p).error();
   for (const char* key : {"sigma_xy", "latency_s", "rate_hz", "frame_id"}) {
     EXPECT_NE(why.find(key), std::string::npos) << key << " missing in: " << why;
   }
@@ -175,11 +175,11 @@ TEST(ReplaySchedule, BackwardsStepCountsAsNoGap) {
 }
 
 TEST(ReplaySchedule, RejectsUnusableRates) {
-  EXPECT_TRUE(validateRate(1.0).empty());
-  EXPECT_TRUE(validateRate(0.01).empty());
+  EXPECT_TRUE(validateRate(1.0).ok());
+  EXPECT_TRUE(validateRate(0.01).ok());
   for (double bad :
        {0.0, -1.0, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(), 1e6}) {
-    EXPECT_FALSE(validateRate(bad).empty()) << bad;
+    EXPECT_FALSE(validateRate(bad).ok()) << bad;
   }
 }
 

@@ -89,10 +89,10 @@ void DistanceField::rebuild(const OccupancyGrid& grid) {
   }
 }
 
-std::string DistanceField::applyPatch(int x0, int y0, int w, int h, const std::vector<std::int8_t>& data) {
-  std::string err = grid_.applyPatch(x0, y0, w, h, data);
-  if (err.empty()) rebuild(grid_);
-  return err;
+Expected<void> DistanceField::applyPatch(int x0, int y0, int w, int h, const std::vector<std::int8_t>& data) {
+  auto patched = grid_.applyPatch(x0, y0, w, h, data);
+  if (patched) rebuild(grid_);
+  return patched;
 }
 
 double DistanceField::cellDistance(int i, int j) const {

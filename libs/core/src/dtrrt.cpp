@@ -38,9 +38,9 @@ DtRrtPlanner::DtRrtPlanner(const RobotLimits& limits, const PlannerParams& param
 
 DtRrtPlanner::~DtRrtPlanner() = default;
 
-std::string DtRrtPlanner::setMap(const OccupancyGrid& grid, DistanceFieldOptions options) {
-  if (!grid.valid()) return "map is invalid (size, resolution or cell count)";
-  if (grid.origin.theta != 0.0) return "maps with a rotated origin are not supported";
+Expected<void> DtRrtPlanner::setMap(const OccupancyGrid& grid, DistanceFieldOptions options) {
+  if (!grid.valid()) return Error{"map is invalid (size, resolution or cell count)"};
+  if (grid.origin.theta != 0.0) return Error{"maps with a rotated origin are not supported"};
   setMap(std::make_shared<const DistanceField>(grid, options));
   return {};
 }
@@ -57,11 +57,10 @@ void DtRrtPlanner::setMap(std::shared_ptr<const DistanceField> field) {
   mapDirty_ = true;
 }
 
-std::string DtRrtPlanner::applyMapPatch(int x0, int y0, int w, int h, const std::vector<std::int8_t>& data) {
-  if (!field_) return "no map to patch";
+Expected<void> DtRrtPlanner::applyMapPatch(int x0, int y0, int w, int h, const std::vector<std::int8_t>& data) {
+  if (!field_) return Error{"no map to patch"};
   auto patched = std::make_shared<DistanceField>(*field_);
-  std::string err = patched->applyPatch(x0, y0, w, h, data);
-  if (!err.empty()) return err;
+  if (auto err = patched->applyPatch(x0, y0, w, h, data); !err) return err;
   setMap(std::move(patched));
   return {};
 }

@@ -38,40 +38,40 @@ Expected<YAML::Node> loadYaml(const std::string& path) {
 
 }  // namespace
 
-std::string validate(const RobotLimits& l) {
-  if (!positive(l.radius)) return "radius must be > 0";
-  if (!positive(l.maxV)) return "max_linear_velocity must be > 0";
-  if (!positive(l.maxOmega)) return "max_angular_velocity must be > 0";
-  if (!positive(l.maxAccel)) return "max_linear_acceleration must be > 0";
-  if (!positive(l.maxAlpha)) return "max_angular_acceleration must be > 0";
+Expected<void> validate(const RobotLimits& l) {
+  if (!positive(l.radius)) return Error{"radius must be > 0"};
+  if (!positive(l.maxV)) return Error{"max_linear_velocity must be > 0"};
+  if (!positive(l.maxOmega)) return Error{"max_angular_velocity must be > 0"};
+  if (!positive(l.maxAccel)) return Error{"max_linear_acceleration must be > 0"};
+  if (!positive(l.maxAlpha)) return Error{"max_angular_acceleration must be > 0"};
   return {};
 }
 
-std::string PlannerParams::validate() const {
-  if (!positive(controlCycle) || controlCycle > 1.0) return "control_cycle must be in (0, 1] s";
-  if (!positive(extendRadius)) return "extend_radius must be > 0";
-  if (!(std::isfinite(reconnectRadius) && reconnectRadius >= 0.0)) return "reconnect_radius must be >= 0";
-  if (!positive(stepLength)) return "step_length must be > 0";
-  if (!(goalBias >= 0.0 && goalBias <= 1.0)) return "goal_bias must be in [0, 1]";
+Expected<void> PlannerParams::validate() const {
+  if (!positive(controlCycle) || controlCycle > 1.0) return Error{"control_cycle must be in (0, 1] s"};
+  if (!positive(extendRadius)) return Error{"extend_radius must be > 0"};
+  if (!(std::isfinite(reconnectRadius) && reconnectRadius >= 0.0)) return Error{"reconnect_radius must be >= 0"};
+  if (!positive(stepLength)) return Error{"step_length must be > 0"};
+  if (!(goalBias >= 0.0 && goalBias <= 1.0)) return Error{"goal_bias must be in [0, 1]"};
   if (!(goalFocusBias >= 0.0 && goalFocusBias + goalBias <= 1.0))
-    return "goal_focus_bias + goal_bias must be <= 1";
+    return Error{"goal_focus_bias + goal_bias must be <= 1"};
   if (!(bridgeBias >= 0.0 && pathBias >= 0.0 && bridgeBias + pathBias + goalBias + goalFocusBias <= 1.0)) {
-    return "goal_bias + goal_focus_bias + bridge_bias + path_bias must be <= 1";
+    return Error{"goal_bias + goal_focus_bias + bridge_bias + path_bias must be <= 1"};
   }
-  if (!positive(pathSigma)) return "path_sigma must be > 0";
-  if (!positive(bridgeSigma)) return "bridge_sigma must be > 0";
+  if (!positive(pathSigma)) return Error{"path_sigma must be > 0"};
+  if (!positive(bridgeSigma)) return Error{"bridge_sigma must be > 0"};
   if (!(stopNodeProbability >= 0.0 && stopNodeProbability <= 1.0))
-    return "stop_node_probability must be in [0, 1]";
-  if (!(std::isfinite(tightClearance) && tightClearance >= 0.0)) return "tight_clearance must be >= 0";
+    return Error{"stop_node_probability must be in [0, 1]"};
+  if (!(std::isfinite(tightClearance) && tightClearance >= 0.0)) return Error{"tight_clearance must be >= 0"};
   if (!(std::isfinite(goalConnectRadius) && goalConnectRadius >= 0.0))
-    return "goal_connect_radius must be >= 0";
-  if (!positive(segmentLength)) return "segment_length must be > 0";
-  if (!positive(maxEdgeDuration)) return "max_edge_duration must be > 0";
-  if (maxParentCandidates < 1) return "max_parent_candidates must be >= 1";
+    return Error{"goal_connect_radius must be >= 0"};
+  if (!positive(segmentLength)) return Error{"segment_length must be > 0"};
+  if (!positive(maxEdgeDuration)) return Error{"max_edge_duration must be > 0"};
+  if (maxParentCandidates < 1) return Error{"max_parent_candidates must be >= 1"};
   const ControllerGains& g = gains;
-  if (!positive(g.k1) || !positive(g.k2) || !positive(g.k3)) return "Aicardi gains k1, k2, k3 must be > 0";
+  if (!positive(g.k1) || !positive(g.k2) || !positive(g.k3)) return Error{"Aicardi gains k1, k2, k3 must be > 0"};
   if (!positive(g.kx) || !positive(g.ky) || !positive(g.ktheta))
-    return "Kanayama gains kx, ky, ktheta must be > 0";
+    return Error{"Kanayama gains kx, ky, ktheta must be > 0"};
   return {};
 }
 
@@ -90,8 +90,8 @@ Expected<RobotLimits> loadRobotLimits(const std::string& yamlPath) {
   }
   l.maxOmega = degToRad(omegaDeg);
   l.maxAlpha = degToRad(alphaDeg);
-  if (std::string err = validate(l); !err.empty())
-    return Expected<RobotLimits>::failure(yamlPath + ": " + err);
+  if (auto err = validate(l); !err)
+    return Expected<RobotLimits>::failure(yamlPath + ": " + err.error());
   return l;
 }
 
@@ -143,8 +143,8 @@ Expected<PlannerParams> loadPlannerParams(const std::string& yamlPath) {
     return Expected<PlannerParams>::failure(yamlPath +
                                             ": aicardi_factor must be sin_over_gamma or sin_cos_over_gamma");
   }
-  if (std::string err = p.validate(); !err.empty())
-    return Expected<PlannerParams>::failure(yamlPath + ": " + err);
+  if (auto err = p.validate(); !err)
+    return Expected<PlannerParams>::failure(yamlPath + ": " + err.error());
   return p;
 }
 

@@ -261,12 +261,12 @@ std::string renderSvg(const SvgScene& s, const SvgOptions& o) {
   return out.take();
 }
 
-std::string writeSvg(const std::string& path, const SvgScene& scene, const SvgOptions& options) {
+Expected<void> writeSvg(const std::string& path, const SvgScene& scene, const SvgOptions& options) {
   std::ofstream file(path, std::ios::binary | std::ios::trunc);
-  if (!file) return "cannot write SVG file " + path;
+  if (!file) return Error{"cannot write SVG file " + path};
   file << renderSvg(scene, options);
   file.close();
-  if (!file) return "error while writing SVG file " + path;
+  if (!file) return Error{"error while writing SVG file " + path};
   return {};
 }
 

@@ -37,16 +37,16 @@ Expected<core::OccupancyGrid> gridFromMsg(const msgs::nav_msgs::OccupancyGrid& m
   return g;
 }
 
-std::string checkUpdate(const msgs::map_msgs::OccupancyGridUpdate& msg) {
+Expected<void> checkUpdate(const msgs::map_msgs::OccupancyGridUpdate& msg) {
   if (static_cast<std::uint64_t>(msg.width) * msg.height != msg.data.size()) {
-    return "map update data holds " + std::to_string(msg.data.size()) + " cells, width*height is " +
-           std::to_string(static_cast<std::uint64_t>(msg.width) * msg.height);
+    return Error{"map update data holds " + std::to_string(msg.data.size()) + " cells, width*height is " +
+           std::to_string(static_cast<std::uint64_t>(msg.width) * msg.height)};
   }
   return {};
 }
 
-std::string applyUpdate(core::OccupancyGrid& grid, const msgs::map_msgs::OccupancyGridUpdate& msg) {
-  if (std::string err = checkUpdate(msg); !err.empty()) return err;
+Expected<void> applyUpdate(core::OccupancyGrid& grid, const msgs::map_msgs::OccupancyGridUpdate& msg) {
+  if (auto err = checkUpdate(msg); !err) return err;
   return grid.applyPatch(msg.x, msg.y, static_cast<int>(msg.width), static_cast<int>(msg.height), msg.data);
 }
 

@@ -123,15 +123,14 @@ double yawOf(const msgs::geometry_msgs::Quaternion& q) {
   return std::atan2(2.0 * (q.w * q.z + q.x * q.y), q.w * q.w + q.x * q.x - q.y * q.y - q.z * q.z);
 }
 
-std::string unitYaw(const msgs::geometry_msgs::Quaternion& q, double& yaw) {
+Expected<double> unitYaw(const msgs::geometry_msgs::Quaternion& q) {
   const double norm = std::sqrt(q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w);
-  if (!std::isfinite(norm)) return "orientation quaternion holds a NaN or infinite value";
+  if (!std::isfinite(norm)) return Error{"orientation quaternion holds a NaN or infinite value"};
   if (std::abs(norm - 1.0) > 0.1) {
-    return fmt::format("orientation quaternion has norm {:.3f}, not 1 (x={}, y={}, z={}, w={})", norm, q.x, q.y,
-                       q.z, q.w);
+    return Error{fmt::format("orientation quaternion has norm {:.3f}, not 1 (x={}, y={}, z={}, w={})", norm, q.x,
+                             q.y, q.z, q.w)};
   }
-  yaw = yawOf(q);
-  return {};
+  return yawOf(q);
 }
 
 msgs::geometry_msgs::Quaternion quaternionFromYaw(double yaw) {

@@ -47,7 +47,7 @@ void ParamBinder::collectLeaves(const YAML::Node& node, const std::string& prefi
   }
 }
 
-std::string ParamBinder::applyYaml(const std::string& path) {
+Expected<void> ParamBinder::applyYaml(const std::string& path) {
   if (path.empty()) {
     return {};
   }
@@ -55,19 +55,19 @@ std::string ParamBinder::applyYaml(const std::string& path) {
   try {
     root = YAML::LoadFile(path);
   } catch (const YAML::Exception& e) {
-    return "cannot read config " + path + ": " + e.what();
+    return Error{"cannot read config " + path + ": " + e.what()};
   }
   if (root.IsNull()) {
     return {};  // an empty file keeps the defaults
   }
   if (!root.IsMap()) {
-    return "config " + path + " is not a YAML mapping";
+    return Error{"config " + path + " is not a YAML mapping"};
   }
   std::vector<std::string> leaves;
   collectLeaves(root, "", leaves);
   for (const auto& leaf : leaves) {
     if (keys_.count(leaf) == 0) {
-      return "config " + path + ": unknown key '" + leaf + "'";
+      return Error{"config " + path + ": unknown key '" + leaf + "'"};
     }
   }
   for (const auto& b : bindings_) {
@@ -78,7 +78,7 @@ std::string ParamBinder::applyYaml(const std::string& path) {
     std::string error;
     b.from_yaml(node, error);
     if (!error.empty()) {
-      return "config " + path + ": " + error;
+      return Error{"config " + path + ": " + error};
     }
   }
   return {};

@@ -29,23 +29,23 @@ LiveLocalization::LiveLocalization(LocalizationParams params,
                                    std::unique_ptr<transport::Participant> participant)
     : params_(std::move(params)), participant_(std::move(participant)), estimator_(params_.noise) {}
 
-std::string LiveLocalization::start() {
+Expected<void> LiveLocalization::start() {
   if (!params_.record_file.empty()) {
     recorder_ = std::make_unique<PoseLogWriter>(params_.record_file, describe(params_.noise));
     if (!recorder_->ok()) {
-      return "cannot record: " + recorder_->error();
+      return Error{"cannot record: " + recorder_->error()};
     }
   }
   auto pub = participant_->createPublisher<msgs::geometry_msgs::PoseWithCovarianceStamped>(
       params_.pose_topic, transport::QosProfile::kSensor);
   if (!pub) {
-    return "cannot create pose publisher: " + pub.error();
+    return Error{"cannot create pose publisher: " + pub.error()};
   }
   pose_pub_ = std::move(pub.value());
   auto sub = participant_->createSubscriber<msgs::nav_msgs::Odometry>(
       params_.truth_topic, transport::QosProfile::kSensor, [this](const auto& msg) { onTruth(msg); });
   if (!sub) {
-    return "cannot create ground-truth subscriber: " + sub.error();
+    return Error{"cannot create ground-truth subscriber: " + sub.error()};
   }
   truth_sub_ = std::move(sub.value());
   spdlog::info("ready: live, {} -> {} ({}){}", truth_sub_->topic(), pose_pub_->topic(),

@@ -1,6 +1,8 @@
 // Live mode: ground truth in, a noisy, late, decimated estimate out on `pose`, optionally recorded.
 #pragma once
 
+#include "dtrrt/expected.hpp"
+
 #include <memory>
 #include <mutex>
 #include <string>
@@ -18,7 +20,7 @@ class LiveLocalization {
   LiveLocalization(LocalizationParams params, std::unique_ptr<transport::Participant> participant);
 
   // Opens the log (when recording) and creates the endpoints. Returns an error message, empty on success.
-  std::string start();
+  Expected<void> start();
   // Publishes estimates as they fall due, until a stop is requested.
   void run();
 

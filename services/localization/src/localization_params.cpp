@@ -27,14 +27,14 @@ void bindParams(services::ParamBinder& b, LocalizationParams& p) {
   b.add("log_level", p.log_level, "trace, debug, info, warn or error");
 }
 
-std::string validate(const LocalizationParams& p) {
+Expected<void> validate(const LocalizationParams& p) {
   std::ostringstream os;
-  os << validate(p.noise);
+  os << validate(p.noise).error();
   if (!p.record_file.empty() && !p.replay_file.empty()) {
     os << "--record and --replay exclude each other; ";
   }
-  if (const auto why = validateRate(p.replay_rate); !why.empty()) {
-    os << why << "; ";
+  if (const auto why = validateRate(p.replay_rate); !why) {
+    os << why.error() << "; ";
   }
   if (p.replay_min_subscribers < 0) {
     os << "replay_min_subscribers must be >= 0; ";
@@ -46,7 +46,7 @@ std::string validate(const LocalizationParams& p) {
   if (!seconds_ok(p.replay_settle_s)) {
     os << "replay_settle_s must be in [0, 3600]; ";
   }
-  return os.str();
+  return failIfAny(os.str());
 }
 
 }  // namespace dtrrt::localization

@@ -1,6 +1,8 @@
 // Every parameter of the localization process, with its default, in one struct.
 #pragma once
 
+#include "dtrrt/expected.hpp"
+
 #include <string>
 
 #include "dtrrt/localization/pose_estimator.hpp"
@@ -26,6 +28,6 @@ struct LocalizationParams {
 };
 
 void bindParams(services::ParamBinder& binder, LocalizationParams& p);
-std::string validate(const LocalizationParams& p);
+Expected<void> validate(const LocalizationParams& p);
 
 }  // namespace dtrrt::localization

@@ -28,16 +28,16 @@ int run(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   services::setupLogging("localization", "info");
-  if (const auto error = binder.applyYaml(config); !error.empty()) {
-    spdlog::error("{}", error);
+  if (const auto error = binder.applyYaml(config); !error) {
+    spdlog::error("{}", error.error());
     return 2;
   }
   binder.applyFlags();
   if (!services::setupLogging("localization", params.log_level)) {
     spdlog::warn("unknown log_level '{}'", params.log_level);
   }
-  if (const auto error = localization::validate(params); !error.empty()) {
-    spdlog::error("bad parameters: {}", error);
+  if (const auto error = localization::validate(params); !error) {
+    spdlog::error("bad parameters: {}", error.error());
     return 2;
   }
   auto participant = transport::Participant::create(transport_options);
@@ -51,8 +51,8 @@ int run(int argc, char** argv) {
     return localization::runReplay(params, *participant.value());
   }
   localization::LiveLocalization node(params, std::move(participant.value()));
-  if (const auto error = node.start(); !error.empty()) {
-    spdlog::error("{}", error);
+  if (const auto error = node.start(); !error) {
+    spdlog::error("{}", error.error());
     return 3;
   }
   node.run();

@@ -13,7 +13,7 @@ bool nonNegativeFinite(double v) {
 }
 }  // namespace
 
-std::string validate(const NoiseParams& p) {
+Expected<void> validate(const NoiseParams& p) {
   std::ostringstream os;
   if (!nonNegativeFinite(p.sigma_xy)) {
     os << "sigma_xy must be >= 0 and finite; ";
@@ -30,7 +30,7 @@ std::string validate(const NoiseParams& p) {
   if (p.frame_id.empty() || p.frame_id.size() > 256) {
     os << "frame_id must have 1..256 characters; ";
   }
-  return os.str();
+  return failIfAny(os.str());
 }
 
 double wrapAngle(double angle) {

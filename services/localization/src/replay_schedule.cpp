@@ -6,13 +6,13 @@
 
 namespace dtrrt::localization {
 
-std::string validateRate(double rate) {
+Expected<void> validateRate(double rate) {
   if (std::isfinite(rate) && rate > 0.0 && rate <= kMaxReplayRate) {
     return {};
   }
   std::ostringstream os;
   os << "replay rate " << rate << " must be > 0 and <= " << kMaxReplayRate;
-  return os.str();
+  return Error{os.str()};
 }
 
 std::vector<std::int64_t> replayOffsets(const std::vector<PoseSample>& samples, double rate) {

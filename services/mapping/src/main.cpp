@@ -29,16 +29,16 @@ int run(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   services::setupLogging("mapping", "info");
-  if (const auto error = binder.applyYaml(config); !error.empty()) {
-    spdlog::error("{}", error);
+  if (const auto error = binder.applyYaml(config); !error) {
+    spdlog::error("{}", error.error());
     return 2;
   }
   binder.applyFlags();
   if (!services::setupLogging("mapping", params.log_level)) {
     spdlog::warn("unknown log_level '{}'", params.log_level);
   }
-  if (const auto error = mapping::validate(params); !error.empty()) {
-    spdlog::error("bad parameters: {}", error);
+  if (const auto error = mapping::validate(params); !error) {
+    spdlog::error("bad parameters: {}", error.error());
     return 2;
   }
   auto grid = core::loadMap(params.map_yaml);
@@ -56,8 +56,8 @@ int run(int argc, char** argv) {
                transport_options.ns, params.layer.hits_to_mark, params.update_period_s);
   mapping::ObstacleLayer layer(std::move(grid.value()), params.layer);
   mapping::MappingNode node(params, std::move(layer), std::move(participant.value()));
-  if (const auto error = node.start(); !error.empty()) {
-    spdlog::error("{}", error);
+  if (const auto error = node.start(); !error) {
+    spdlog::error("{}", error.error());
     return 3;
   }
   node.run();

@@ -22,11 +22,11 @@ MappingNode::MappingNode(MappingParams params, ObstacleLayer layer,
       load_time_(services::wallNow()),
       layer_(std::move(layer)) {}
 
-std::string MappingNode::createEndpoints() {
+Expected<void> MappingNode::createEndpoints() {
   auto map_pub = participant_->createPublisher<msgs::nav_msgs::OccupancyGrid>(params_.map_topic,
                                                                               transport::QosProfile::kMap);
   if (!map_pub) {
-    return "cannot create map publisher: " + map_pub.error();
+    return Error{"cannot create map publisher: " + map_pub.error()};
   }
   map_pub_ = std::move(map_pub.value());
   // Updates are reliable and transient-local with some history, so that a subscriber that (re)starts after
@@ -36,14 +36,14 @@ std::string MappingNode::createEndpoints() {
   auto updates_pub =
       participant_->createPublisher<msgs::map_msgs::OccupancyGridUpdate>(params_.updates_topic, update_qos);
   if (!updates_pub) {
-    return "cannot create map_updates publisher: " + updates_pub.error();
+    return Error{"cannot create map_updates publisher: " + updates_pub.error()};
   }
   updates_pub_ = std::move(updates_pub.value());
 
   auto scan_sub = participant_->createSubscriber<msgs::sensor_msgs::LaserScan>(
       params_.scan_topic, transport::QosProfile::kSensor, [this](const auto& msg) { onScan(msg); });
   if (!scan_sub) {
-    return "cannot create scan subscriber: " + scan_sub.error();
+    return Error{"cannot create scan subscriber: " + scan_sub.error()};
   }
   scan_sub_ = std::move(scan_sub.value());
   if (params_.pose_source == "odom") {
@@ -51,7 +51,7 @@ std::string MappingNode::createEndpoints() {
         params_.odom_topic, transport::QosProfile::kSensor,
         [this](const auto& msg) { onRobotPose(msg.pose.pose, services::toSeconds(msg.header.stamp)); });
     if (!sub) {
-      return "cannot create odom subscriber: " + sub.error();
+      return Error{"cannot create odom subscriber: " + sub.error()};
     }
     odom_sub_ = std::move(sub.value());
   } else {
@@ -59,16 +59,15 @@ std::string MappingNode::createEndpoints() {
         params_.pose_topic, transport::QosProfile::kSensor,
         [this](const auto& msg) { onRobotPose(msg.pose.pose, services::toSeconds(msg.header.stamp)); });
     if (!sub) {
-      return "cannot create pose subscriber: " + sub.error();
+      return Error{"cannot create pose subscriber: " + sub.error()};
     }
     pose_sub_ = std::move(sub.value());
   }
   return {};
 }
 
-std::string MappingNode::start() {
-  std::string error = createEndpoints();
-  if (!error.empty()) {
+Expected<void> MappingNode::start() {
+  if (auto error = createEndpoints(); !error) {
     return error;
   }
   publishMap();

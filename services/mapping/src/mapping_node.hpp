@@ -1,6 +1,8 @@
 // The mapping process: publishes the static map, folds scans into the obstacle layer, publishes the changes.
 #pragma once
 
+#include "dtrrt/expected.hpp"
+
 #include <chrono>
 #include <cstdint>
 #include <memory>
@@ -22,14 +24,14 @@ class MappingNode {
   MappingNode(MappingParams params, ObstacleLayer layer, std::unique_ptr<transport::Participant> participant);
 
   // Creates the endpoints and publishes the map. Returns an error message, empty on success.
-  std::string start();
+  Expected<void> start();
   // Publishes update batches until a stop is requested.
   void run();
 
  private:
   using Clock = std::chrono::steady_clock;
 
-  std::string createEndpoints();
+  Expected<void> createEndpoints();
   void onRobotPose(const msgs::geometry_msgs::Pose& pose, double stamp);
   void onScan(const msgs::sensor_msgs::LaserScan& msg);
   void publishChanges();

@@ -34,7 +34,7 @@ void bindParams(services::ParamBinder& b, MappingParams& p) {
   b.add("log_level", p.log_level, "trace, debug, info, warn or error");
 }
 
-std::string validate(const MappingParams& p) {
+Expected<void> validate(const MappingParams& p) {
   std::ostringstream os;
   auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
   if (p.map_yaml.empty()) {
@@ -76,7 +76,7 @@ std::string validate(const MappingParams& p) {
   if (p.regions.tile_cells < 1 || p.regions.max_regions < 1 || p.regions.merge_slack_cells < 0) {
     os << "regions: tile_cells and max_regions must be >= 1, merge_slack_cells >= 0; ";
   }
-  return os.str();
+  return failIfAny(os.str());
 }
 
 }  // namespace dtrrt::mapping

@@ -1,6 +1,8 @@
 // Every parameter of the mapping process, with its default, in one struct.
 #pragma once
 
+#include "dtrrt/expected.hpp"
+
 #include <string>
 
 #include "dtrrt/mapping/obstacle_layer.hpp"
@@ -31,6 +33,6 @@ struct MappingParams {
 
 void bindParams(services::ParamBinder& binder, MappingParams& p);
 // Empty when usable, else every problem found.
-std::string validate(const MappingParams& p);
+Expected<void> validate(const MappingParams& p);
 
 }  // namespace dtrrt::mapping

@@ -58,4 +58,10 @@ inline Expected<void> success() {
   return {};
 }
 
+/// Problems collected one by one ("a; b"): success when there are none.
+inline Expected<void> failIfAny(std::string problems) {
+  if (problems.empty()) return {};
+  return Error{std::move(problems)};
+}
+
 }  // namespace dtrrt

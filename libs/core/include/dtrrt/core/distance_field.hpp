@@ -1,4 +1,6 @@
 #pragma once
+
+#include "dtrrt/expected.hpp"
 // Exact Euclidean distance field over the occupancy grid (Felzenszwalb-Huttenlocher), for O(1) disc checks.
 #include <vector>
 
@@ -26,7 +28,7 @@ class DistanceField {
   /// Recomputes everything (a 640x400 grid takes a few milliseconds).
   void rebuild(const OccupancyGrid& grid);
   /// Applies a patch to the owned grid and recomputes. Returns an error message (empty on success).
-  std::string applyPatch(int x0, int y0, int w, int h, const std::vector<std::int8_t>& data);
+  Expected<void> applyPatch(int x0, int y0, int w, int h, const std::vector<std::int8_t>& data);
 
   double clearance(double x, double y) const {
     const double fx = (x - ox_) * invRes_;

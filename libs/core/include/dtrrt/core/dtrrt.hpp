@@ -1,4 +1,6 @@
 #pragma once
+
+#include "dtrrt/expected.hpp"
 // DT-RRT (Moon & Chung): a workspace tree TW searched with a k-d tree, and a state tree TX of timed edges.
 // Algorithm I (BuildTree) runs inside solve(); Algorithm II is updateTargetTrajectory().
 #include <memory>
@@ -28,9 +30,9 @@ class DtRrtPlanner final : public Planner {
   ~DtRrtPlanner() override;
 
   const char* name() const override { return "dtrrt"; }
-  std::string setMap(const OccupancyGrid& grid, DistanceFieldOptions options = {}) override;
+  Expected<void> setMap(const OccupancyGrid& grid, DistanceFieldOptions options = {}) override;
   void setMap(std::shared_ptr<const DistanceField> field) override;
-  std::string applyMapPatch(int x0, int y0, int w, int h, const std::vector<std::int8_t>& data) override;
+  Expected<void> applyMapPatch(int x0, int y0, int w, int h, const std::vector<std::int8_t>& data) override;
   PlanStatus setProblem(const PlanRequest& request) override;
   PlanResult solve(const StopPredicate& stop, const SolveLimits& limits = {}) override;
   PlanResult bestSolution() const override;

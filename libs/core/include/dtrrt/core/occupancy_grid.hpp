@@ -1,4 +1,6 @@
 #pragma once
+
+#include "dtrrt/expected.hpp"
 // The core's occupancy grid, laid out like nav_msgs/OccupancyGrid so that the planner node converts 1:1.
 #include <cstdint>
 #include <string>
@@ -34,7 +36,7 @@ struct OccupancyGrid {
   /// Overwrites the w x h block whose lower-left cell is (x0, y0) with data (row-major, row 0 bottom),
   /// like map_msgs/OccupancyGridUpdate. Returns an error message (empty on success); the grid is
   /// unchanged on error.
-  std::string applyPatch(int x0, int y0, int w, int h, const std::vector<std::int8_t>& data);
+  Expected<void> applyPatch(int x0, int y0, int w, int h, const std::vector<std::int8_t>& data);
 };
 
 /// Builds a grid from ASCII rows, first string = TOP row (as drawn): '#' occupied, '.' or ' ' free,

@@ -55,7 +55,7 @@ struct PlannerParams {
   ControllerGains gains;
 
   /// Empty string when usable, else the first bad field.
-  std::string validate() const;
+  Expected<void> validate() const;
 };
 
 /// Reads the robot file (robot.yaml format: angular values in DEGREES there, SI/radians here).
@@ -64,6 +64,6 @@ Expected<RobotLimits> loadRobotLimits(const std::string& yamlPath);
 /// missing keys keep their defaults. Accepts the robot file too (planner keys may sit in it under
 /// `planner:`).
 Expected<PlannerParams> loadPlannerParams(const std::string& yamlPath);
-std::string validate(const RobotLimits& limits);
+Expected<void> validate(const RobotLimits& limits);
 
 }  // namespace dtrrt::core

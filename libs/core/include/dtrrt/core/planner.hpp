@@ -1,4 +1,6 @@
 #pragma once
+
+#include "dtrrt/expected.hpp"
 // What both planners (DT-RRT and the RRT baseline) share: requests, results, statuses, the tree view.
 #include <cstdint>
 #include <functional>
@@ -81,11 +83,11 @@ class Planner {
   virtual const char* name() const = 0;
 
   /// Replaces the map (the distance field is rebuilt; trees are re-checked at the next solve/update).
-  virtual std::string setMap(const OccupancyGrid& grid, DistanceFieldOptions options = {}) = 0;
+  virtual Expected<void> setMap(const OccupancyGrid& grid, DistanceFieldOptions options = {}) = 0;
   /// Shares an already built field (the benchmark reuses one per scenario).
   virtual void setMap(std::shared_ptr<const DistanceField> field) = 0;
   /// map_msgs/OccupancyGridUpdate. Error text on bad input (nothing changes then).
-  virtual std::string applyMapPatch(int x0, int y0, int w, int h, const std::vector<std::int8_t>& data) = 0;
+  virtual Expected<void> applyMapPatch(int x0, int y0, int w, int h, const std::vector<std::int8_t>& data) = 0;
 
   /// Resets the trees to a single root at request.start.
   virtual PlanStatus setProblem(const PlanRequest& request) = 0;

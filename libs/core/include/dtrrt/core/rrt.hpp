@@ -1,4 +1,6 @@
 #pragma once
+
+#include "dtrrt/expected.hpp"
 // The conventional kinodynamic RRT the paper compares against (DESIGN §2): one state tree, nearest node by a
 // state-space metric, extension only from that node with the same four edge types, rejection on failure.
 #include <memory>
@@ -15,9 +17,9 @@ class RrtPlanner final : public Planner {
   ~RrtPlanner() override;
 
   const char* name() const override { return "rrt"; }
-  std::string setMap(const OccupancyGrid& grid, DistanceFieldOptions options = {}) override;
+  Expected<void> setMap(const OccupancyGrid& grid, DistanceFieldOptions options = {}) override;
   void setMap(std::shared_ptr<const DistanceField> field) override;
-  std::string applyMapPatch(int x0, int y0, int w, int h, const std::vector<std::int8_t>& data) override;
+  Expected<void> applyMapPatch(int x0, int y0, int w, int h, const std::vector<std::int8_t>& data) override;
   PlanStatus setProblem(const PlanRequest& request) override;
   PlanResult solve(const StopPredicate& stop, const SolveLimits& limits = {}) override;
   PlanResult bestSolution() const override;

@@ -39,6 +39,6 @@ struct SvgOptions {
 std::string renderSvg(const SvgScene& scene, const SvgOptions& options = {});
 
 /// renderSvg into a file. Returns an error message naming the file, empty on success.
-std::string writeSvg(const std::string& path, const SvgScene& scene, const SvgOptions& options = {});
+Expected<void> writeSvg(const std::string& path, const SvgScene& scene, const SvgOptions& options = {});
 
 }  // namespace dtrrt::eval

@@ -13,8 +13,8 @@ namespace dtrrt::services {
 /// Resolution > 0 and finite, width * height == data size, a finite, unrotated origin.
 Expected<core::OccupancyGrid> gridFromMsg(const msgs::nav_msgs::OccupancyGrid& msg);
 /// "" when width * height matches the data; else why not. (Bounds against a grid are the grid's to check.)
-std::string checkUpdate(const msgs::map_msgs::OccupancyGridUpdate& msg);
+Expected<void> checkUpdate(const msgs::map_msgs::OccupancyGridUpdate& msg);
 /// checkUpdate, then the patch; "" when applied.
-std::string applyUpdate(core::OccupancyGrid& grid, const msgs::map_msgs::OccupancyGridUpdate& msg);
+Expected<void> applyUpdate(core::OccupancyGrid& grid, const msgs::map_msgs::OccupancyGridUpdate& msg);
 
 }  // namespace dtrrt::services

@@ -33,14 +33,14 @@ int runNodeMain(int argc, char** argv, const std::string& name, const std::strin
     transport.participant_name = name;
     transport::addTransportOptions(app, transport);
     CLI11_PARSE(app, argc, argv);
-    if (std::string err = binder.applyYaml(config); !err.empty()) {
-      spdlog::error("{}", err);
+    if (auto err = binder.applyYaml(config); !err) {
+      spdlog::error("{}", err.error());
       return 2;
     }
     binder.applyFlags();
     setupLogging(name, params.log_level);
-    if (std::string err = validate(params); !err.empty()) {
-      spdlog::error("bad parameters: {}", err);
+    if (auto err = validate(params); !err) {
+      spdlog::error("bad parameters: {}", err.error());
       return 2;
     }
     auto node = Node::create(params, transport);

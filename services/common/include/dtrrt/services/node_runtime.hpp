@@ -2,6 +2,8 @@
 // conversions between the wire types and plain numbers.
 #pragma once
 
+#include "dtrrt/expected.hpp"
+
 #include <chrono>
 #include <cstdint>
 #include <string>
@@ -36,7 +38,7 @@ msgs::builtin_interfaces::Time toStamp(double seconds);  // rounded to the nanos
 double yawOf(const msgs::geometry_msgs::Quaternion& q);  // NaN when q is not finite or has zero norm
 // The yaw of an orientation that must be a unit quaternion. A norm within 10 % of 1 is taken (as normalised);
 // anything else (a zero quaternion, NaN) is an error that names the norm. Returns "" when fine.
-std::string unitYaw(const msgs::geometry_msgs::Quaternion& q, double& yaw);
+Expected<double> unitYaw(const msgs::geometry_msgs::Quaternion& q);
 msgs::geometry_msgs::Quaternion quaternionFromYaw(double yaw);
 
 }  // namespace dtrrt::services

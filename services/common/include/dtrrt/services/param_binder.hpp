@@ -5,6 +5,8 @@
 // type are errors that name the key, so a typo in a config never silently falls back to a default.
 #pragma once
 
+#include "dtrrt/expected.hpp"
+
 #include <yaml-cpp/yaml.h>
 
 #include <CLI/CLI.hpp>
@@ -44,7 +46,7 @@ class ParamBinder {
   }
 
   // Reads the YAML file (if path is not empty) into the fields. Returns an error message, empty on success.
-  std::string applyYaml(const std::string& path);
+  Expected<void> applyYaml(const std::string& path);
   // Copies the values of the flags that were given over whatever the YAML set.
   void applyFlags();
 

@@ -4,6 +4,8 @@
 // test or a bug report can replay exactly the same outputs from the same inputs and seed.
 #pragma once
 
+#include "dtrrt/expected.hpp"
+
 #include <cstdint>
 #include <deque>
 #include <optional>
@@ -25,7 +27,7 @@ struct NoiseParams {
 };
 
 // Returns an empty string when the parameters are usable, else what is wrong.
-std::string validate(const NoiseParams& params);
+Expected<void> validate(const NoiseParams& params);
 
 struct TruthSample {
   std::int64_t stamp_ns = 0;

@@ -1,6 +1,8 @@
 // When each logged sample is republished during replay.
 #pragma once
 
+#include "dtrrt/expected.hpp"
+
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -12,7 +14,7 @@ namespace dtrrt::localization {
 inline constexpr double kMaxReplayRate = 1000.0;
 
 // Returns an empty string for a usable --rate (finite, > 0, <= kMaxReplayRate), else why not.
-std::string validateRate(double rate);
+Expected<void> validateRate(double rate);
 
 // Offset of each sample's publication from the first one's: the logged receive-time intervals divided by
 // rate. A receive time that goes backwards (the reader rejects such logs, but a caller may build samples
