@@ -1,5 +1,5 @@
 # mission: the goal-sending client that the demo and the integration tests end with.
-if(NOT TARGET dtrrt::transport OR NOT TARGET dtrrt::services_common OR NOT TARGET dtrrt::eval)
+if(NOT TARGET dtrrt::transport OR NOT TARGET dtrrt::runtime OR NOT TARGET dtrrt::eval)
   return()
 endif()
 find_package(spdlog REQUIRED)
@@ -10,5 +10,5 @@ add_executable(mission
   src/mission_params.cpp
   src/mission_adapter.cpp)
 target_include_directories(mission PRIVATE src)
-target_link_libraries(mission PRIVATE dtrrt::services_common dtrrt::transport dtrrt::eval dtrrt::core
+target_link_libraries(mission PRIVATE dtrrt::runtime dtrrt::transport dtrrt::eval dtrrt::core
   spdlog::spdlog CLI11::CLI11 dtrrt::warnings)

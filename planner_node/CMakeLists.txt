@@ -1,5 +1,5 @@
 # planner_node: DT-RRT over DDS.
-if(NOT TARGET dtrrt::transport OR NOT TARGET dtrrt::services_common)
+if(NOT TARGET dtrrt::transport OR NOT TARGET dtrrt::runtime)
   return()
 endif()
 find_package(spdlog REQUIRED)
@@ -14,12 +14,12 @@ target_link_libraries(dtrrt_planner_logic PUBLIC dtrrt::core PRIVATE dtrrt::warn
 # The one conversion point between wire and core types, on its own so that tests can feed it bad messages.
 add_library(dtrrt_planner_adapter src/planner_adapter.cpp)
 add_library(dtrrt::planner_adapter ALIAS dtrrt_planner_adapter)
-target_link_libraries(dtrrt_planner_adapter PUBLIC dtrrt::planner_logic dtrrt::services_common dtrrt::transport
+target_link_libraries(dtrrt_planner_adapter PUBLIC dtrrt::planner_logic dtrrt::runtime dtrrt::transport
   PRIVATE dtrrt::warnings)
 
 add_executable(planner_node
   src/main.cpp
   src/planner_node.cpp
   src/planner_params.cpp)
-target_link_libraries(planner_node PRIVATE dtrrt::eval dtrrt::planner_adapter dtrrt::planner_logic dtrrt::services_common
+target_link_libraries(planner_node PRIVATE dtrrt::eval dtrrt::planner_adapter dtrrt::planner_logic dtrrt::runtime
   dtrrt::transport spdlog::spdlog CLI11::CLI11 dtrrt::warnings)

@@ -1,5 +1,5 @@
 # sim_node: the robot simulator with its onboard controller.
-if(NOT TARGET dtrrt::transport OR NOT TARGET dtrrt::services_common)
+if(NOT TARGET dtrrt::transport OR NOT TARGET dtrrt::runtime)
   return()
 endif()
 find_package(spdlog REQUIRED)
@@ -19,5 +19,5 @@ add_executable(sim_node
   src/sim_node.cpp
   src/sim_params.cpp
   src/sim_adapter.cpp)
-target_link_libraries(sim_node PRIVATE dtrrt::eval dtrrt::sim_logic dtrrt::services_common dtrrt::transport yaml-cpp
+target_link_libraries(sim_node PRIVATE dtrrt::eval dtrrt::sim_logic dtrrt::runtime dtrrt::transport yaml-cpp
   spdlog::spdlog CLI11::CLI11 dtrrt::warnings)

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "dtrrt/services/node_runtime.hpp"
+#include "dtrrt/runtime/node_runtime.hpp"
 
 namespace dtrrt::mission {
 
@@ -43,10 +43,10 @@ core::Trajectory trajectoryFromMsg(const msgs::dtrrt_msgs::Trajectory& msg) {
 msgs::geometry_msgs::PoseStamped goalToMsg(double x, double y, double theta, const std::string& frame) {
   msgs::geometry_msgs::PoseStamped g;
   g.header.frame_id = frame;
-  g.header.stamp = services::wallNow();
+  g.header.stamp = runtime::wallNow();
   g.pose.position.x = x;
   g.pose.position.y = y;
-  g.pose.orientation = services::quaternionFromYaw(std::isfinite(theta) ? theta : 0.0);
+  g.pose.orientation = runtime::quaternionFromYaw(std::isfinite(theta) ? theta : 0.0);
   return g;
 }
 

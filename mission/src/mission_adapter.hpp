@@ -3,16 +3,16 @@
 #include "dtrrt/expected.hpp"
 #include "dtrrt/core/occupancy_grid.hpp"
 #include "dtrrt/core/planner.hpp"
-#include "dtrrt/services/grid_msgs.hpp"
-#include "dtrrt/services/node_runtime.hpp"
+#include "dtrrt/runtime/grid_msgs.hpp"
+#include "dtrrt/runtime/node_runtime.hpp"
 #include "dtrrt/transport/messages.hpp"
 
 namespace dtrrt::mission {
 
-using services::toSeconds;
-using services::toStamp;
-using services::applyUpdate;
-using services::gridFromMsg;
+using runtime::toSeconds;
+using runtime::toStamp;
+using runtime::applyUpdate;
+using runtime::gridFromMsg;
 core::TreeView treesFromMsg(const msgs::dtrrt_msgs::PlannerTrees& msg);
 core::Trajectory trajectoryFromMsg(const msgs::dtrrt_msgs::Trajectory& msg);
 msgs::geometry_msgs::PoseStamped goalToMsg(double x, double y, double theta, const std::string& frame);

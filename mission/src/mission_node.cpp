@@ -10,13 +10,13 @@
 #include "dtrrt/core/params.hpp"
 #include "dtrrt/eval/lower_bound.hpp"
 #include "dtrrt/eval/svg.hpp"
-#include "dtrrt/services/node_runtime.hpp"
+#include "dtrrt/runtime/node_runtime.hpp"
 #include "mission_adapter.hpp"
 
 namespace dtrrt::mission {
 namespace {
 
-using services::wallSeconds;
+using runtime::wallSeconds;
 
 template <typename T>
 std::shared_ptr<void> keep(Expected<std::unique_ptr<T>>&& r, std::string& err, const char* what) {
@@ -32,12 +32,9 @@ std::shared_ptr<void> keep(Expected<std::unique_ptr<T>>&& r, std::string& err, c
 Expected<std::unique_ptr<MissionNode>> MissionNode::create(
     const MissionParams& params, const transport::TransportOptions& transport) {
   using R = Expected<std::unique_ptr<MissionNode>>;
-  core::RobotLimits limits;
-  if (!params.robot_file.empty()) {
-    auto loaded = core::loadRobotLimits(params.robot_file);
-    if (!loaded) return R::failure(loaded.error());
-    limits = *loaded;
-  }
+  auto loaded = core::loadRobotLimits(params.robot_file);
+  if (!loaded) return R::failure(loaded.error());
+  const core::RobotLimits limits = *loaded;
   std::unique_ptr<MissionNode> node(new MissionNode(params, limits));
   if (auto err = node->connect(transport); !err) return R::failure(err.error());
   return node;
@@ -70,12 +67,12 @@ Expected<void> MissionNode::connect(const transport::TransportOptions& transport
                                     "odom", QosProfile::kSensor,
                                     [this](const nav_msgs::Odometry& msg) {
                                       const auto& pose = msg.pose.pose;
-                                      const auto yaw = services::unitYaw(pose.orientation);
+                                      const auto yaw = runtime::unitYaw(pose.orientation);
                                       std::string bad = yaw.error();
                                       std::lock_guard<std::mutex> lock(mutex_);
                                       if (yaw) {
                                         const auto gate = odomGate_.check(pose.position.x, pose.position.y, *yaw,
-                                                                          services::toSeconds(msg.header.stamp));
+                                                                          runtime::toSeconds(msg.header.stamp));
                                         if (!gate.accepted()) bad = gate.reason;
                                       }
                                       if (!bad.empty()) {
@@ -146,7 +143,7 @@ void MissionNode::absorb(double now) {
   latest_.odom = in.odom;
   const auto& pose = in.odom->pose.pose;
   const core::Point2 p{pose.position.x, pose.position.y};
-  if (!start_) start_ = core::Pose2{p.x, p.y, services::yawOf(pose.orientation)};
+  if (!start_) start_ = core::Pose2{p.x, p.y, runtime::yawOf(pose.orientation)};
   if (executed_.empty() || std::hypot(p.x - executed_.back().x, p.y - executed_.back().y) > 0.02) {
     executed_.push_back(p);
   }
@@ -249,13 +246,13 @@ int MissionNode::run() {
   spdlog::info("mission ready: goal ({:.2f}, {:.2f}) radius {:.2f}; waiting for odometry", goal_.x, goal_.y,
                goal_.radius);
   auto goalMsg = goalToMsg(params_.goal_x, params_.goal_y, params_.goal_theta, params_.frame_id);
-  for (auto waitUntil = Clock::now() + std::chrono::seconds(15); !services::stopRequested();) {
+  for (auto waitUntil = Clock::now() + std::chrono::seconds(15); !runtime::stopRequested();) {
     absorb(wallSeconds());
     if (latest_.odom || Clock::now() > waitUntil) break;
-    services::sleepUntil(Clock::now() + std::chrono::milliseconds(20));
+    runtime::sleepUntil(Clock::now() + std::chrono::milliseconds(20));
   }
   if (!latest_.odom) spdlog::warn("no odometry after 15 s: sending the goal anyway");
-  goalMsg.header.stamp = services::wallNow();
+  goalMsg.header.stamp = runtime::wallNow();
   startTime_ = wallSeconds();
   if (!params_.send_goal) {
     spdlog::info("watching for arrival; the goal comes from elsewhere");
@@ -267,9 +264,9 @@ int MissionNode::run() {
   double nextProgress = startTime_ + params_.progress_period_s;
   double nextGoal = params_.goal_repeat_s > 0 ? startTime_ + params_.goal_repeat_s : 1e300;
   auto next = Clock::now();
-  while (!services::stopRequested()) {
+  while (!runtime::stopRequested()) {
     next += std::chrono::milliseconds(50);
-    if (!services::sleepUntil(next)) break;
+    if (!runtime::sleepUntil(next)) break;
     const double now = wallSeconds();
     absorb(now);
     if (lowerBound_ < 0.0 && staticGrid_ && start_) {

@@ -11,8 +11,8 @@
 #include "dtrrt/expected.hpp"
 #include "dtrrt/core/occupancy_grid.hpp"
 #include "dtrrt/core/types.hpp"
-#include "dtrrt/services/motion_gate.hpp"
-#include "dtrrt/services/throttled_log.hpp"
+#include "dtrrt/runtime/motion_gate.hpp"
+#include "dtrrt/runtime/throttled_log.hpp"
 #include "dtrrt/transport/transport.hpp"
 #include "mission_params.hpp"
 
@@ -51,8 +51,8 @@ class MissionNode {
   core::Goal goal_;
   std::mutex mutex_;
   Latest inbox_;
-  services::MotionGate odomGate_;  // guarded by mutex_
-  services::ThrottledLog refusals_;
+  runtime::MotionGate odomGate_;  // guarded by mutex_
+  runtime::ThrottledLog refusals_;
   Latest latest_;
   std::optional<core::OccupancyGrid> grid_;
   std::optional<core::OccupancyGrid> staticGrid_;

@@ -4,12 +4,12 @@
 
 namespace dtrrt::mission {
 
-void bindParams(services::ParamBinder& b, MissionParams& p) {
+void bindParams(runtime::ParamBinder& b, MissionParams& p) {
   b.add("goal_x", p.goal_x, "Goal x (m)");
   b.add("goal_y", p.goal_y, "Goal y (m)");
   b.add("goal_theta", p.goal_theta, "Goal heading (rad), sent with the goal pose");
   b.add("goal_radius", p.goal_radius, "Goal region radius (m)");
-  b.add("robot_file", p.robot_file, "Robot limits YAML", "--robot");
+  b.add("robot_file", p.robot_file, "Robot limits YAML (required)", "--robot");
   b.add("timeout_s", p.timeout_s, "Give up after this long (s)");
   b.add("send_goal", p.send_goal, "Send the goal (false: it comes from elsewhere, e.g. rviz2; only watch)");
   b.add("progress_period_s", p.progress_period_s, "Progress line period (s)");
@@ -25,6 +25,8 @@ Expected<void> validate(const MissionParams& p) {
   auto need = [&out](bool ok, const char* what) {
     if (!ok) out += std::string(out.empty() ? "" : "; ") + what;
   };
+  need(!p.robot_file.empty(),
+       "robot_file is required (--robot FILE, robot.yaml format): the lower bound on travel time is computed for that robot");
   need(p.goal_radius > 0.0, "goal_radius must be > 0");
   need(p.timeout_s > 0.0, "timeout_s must be > 0");
   need(p.progress_period_s > 0.0, "progress_period_s must be > 0");

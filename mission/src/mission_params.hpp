@@ -4,7 +4,7 @@
 // Every parameter of the mission client, with its default, in one struct.
 #include <string>
 
-#include "dtrrt/services/param_binder.hpp"
+#include "dtrrt/runtime/param_binder.hpp"
 
 namespace dtrrt::mission {
 
@@ -13,7 +13,7 @@ struct MissionParams {
   double goal_y = 0.0;
   double goal_theta = 0.0;
   double goal_radius = 0.5;  // must match the planner's goal radius
-  std::string robot_file;    // robot limits for the lower bound; empty = the paper's robot
+  std::string robot_file;    // robot limits for the lower bound, required
   double timeout_s = 120.0;  // give up after this long without reaching the goal
   bool send_goal = true;     // false: the goal comes from elsewhere (rviz2, a test); only watch for arrival
   double progress_period_s = 1.0;
@@ -25,7 +25,7 @@ struct MissionParams {
   std::string log_level = "info";
 };
 
-void bindParams(services::ParamBinder& binder, MissionParams& p);
+void bindParams(runtime::ParamBinder& binder, MissionParams& p);
 Expected<void> validate(const MissionParams& p);
 
 }  // namespace dtrrt::mission

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "dtrrt/services/node_runtime.hpp"
+#include "dtrrt/runtime/node_runtime.hpp"
 
 namespace dtrrt::planner {
 namespace {
@@ -19,7 +19,7 @@ Expected<core::Goal> goalFromMsg(const msgs::geometry_msgs::PoseStamped& msg, do
                                        const std::string& frame) {
   using R = Expected<core::Goal>;
   if (!finite(msg.pose)) return R::failure("goal pose holds a NaN or infinite value");
-  if (auto yaw = services::unitYaw(msg.pose.orientation); !yaw) return R::failure("goal " + yaw.error());
+  if (auto yaw = runtime::unitYaw(msg.pose.orientation); !yaw) return R::failure("goal " + yaw.error());
   if (!msg.header.frame_id.empty() && msg.header.frame_id != frame) {
     return R::failure("goal is in frame '" + msg.header.frame_id + "', the planner plans in '" + frame + "'");
   }
@@ -32,7 +32,7 @@ Expected<RobotFeedback> feedbackFromMsg(const msgs::nav_msgs::Odometry& msg) {
   if (!finite(msg.pose.pose) || !std::isfinite(tw.linear.x) || !std::isfinite(tw.angular.z)) {
     return R::failure("odometry holds a NaN or infinite value");
   }
-  const auto yaw = services::unitYaw(msg.pose.pose.orientation);
+  const auto yaw = runtime::unitYaw(msg.pose.pose.orientation);
   if (!yaw) return R::failure("odometry " + yaw.error());
   RobotFeedback f;
   f.state = {msg.pose.pose.position.x, msg.pose.pose.position.y, *yaw, tw.linear.x, tw.angular.z};
@@ -43,7 +43,7 @@ Expected<RobotFeedback> feedbackFromMsg(const msgs::nav_msgs::Odometry& msg) {
 Expected<PoseEstimate> poseFromMsg(const msgs::geometry_msgs::PoseWithCovarianceStamped& msg) {
   using R = Expected<PoseEstimate>;
   if (!finite(msg.pose.pose)) return R::failure("pose holds a NaN or infinite value");
-  const auto yaw = services::unitYaw(msg.pose.pose.orientation);
+  const auto yaw = runtime::unitYaw(msg.pose.pose.orientation);
   if (!yaw) return R::failure("pose " + yaw.error());
   return PoseEstimate{{msg.pose.pose.position.x, msg.pose.pose.position.y, *yaw}, toSeconds(msg.header.stamp)};
 }
@@ -73,7 +73,7 @@ msgs::nav_msgs::Path pathToMsg(const core::Trajectory& traj, const std::string& 
     ps.header.stamp = toStamp(p.t);
     ps.pose.position.x = p.x;
     ps.pose.position.y = p.y;
-    ps.pose.orientation = services::quaternionFromYaw(p.theta);
+    ps.pose.orientation = runtime::quaternionFromYaw(p.theta);
     path.poses.push_back(ps);
   }
   return path;

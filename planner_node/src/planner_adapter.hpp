@@ -6,18 +6,18 @@
 #include "dtrrt/expected.hpp"
 #include "dtrrt/core/occupancy_grid.hpp"
 #include "dtrrt/core/planner.hpp"
-#include "dtrrt/services/grid_msgs.hpp"
-#include "dtrrt/services/node_runtime.hpp"
+#include "dtrrt/runtime/grid_msgs.hpp"
+#include "dtrrt/runtime/node_runtime.hpp"
 #include "dtrrt/transport/messages.hpp"
 #include "executive.hpp"
 
 namespace dtrrt::planner {
 
-using services::toSeconds;
-using services::toStamp;
+using runtime::toSeconds;
+using runtime::toStamp;
 
-using services::checkUpdate;
-using services::gridFromMsg;
+using runtime::checkUpdate;
+using runtime::gridFromMsg;
 /// A goal in another frame than `frame` (an empty frame is taken as `frame`), with a NaN, or with an
 /// orientation that is not a unit quaternion, is refused with the reason.
 Expected<core::Goal> goalFromMsg(const msgs::geometry_msgs::PoseStamped& msg, double radius,

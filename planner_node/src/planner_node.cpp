@@ -7,7 +7,7 @@
 
 #include "dtrrt/core/params.hpp"
 #include "dtrrt/eval/statistics.hpp"
-#include "dtrrt/services/node_runtime.hpp"
+#include "dtrrt/runtime/node_runtime.hpp"
 #include "planner_adapter.hpp"
 
 namespace dtrrt::planner {
@@ -18,10 +18,10 @@ double quantile(const std::vector<double>& v, double p) {
   return v.empty() ? -1.0 : eval::percentile(v, p);
 }
 
-using services::wallSeconds;
+using runtime::wallSeconds;
 
 double steadySeconds() {
-  return 1e-9 * static_cast<double>(services::steadyNowNs());
+  return 1e-9 * static_cast<double>(runtime::steadyNowNs());
 }
 
 /// Moves a created endpoint into `out`, or returns why it could not be created.
@@ -37,21 +37,11 @@ std::string created(Expected<std::unique_ptr<T>>&& r, std::unique_ptr<T>& out, c
 Expected<std::unique_ptr<PlannerNode>> PlannerNode::create(
     const PlannerNodeParams& params, const transport::TransportOptions& transport) {
   using R = Expected<std::unique_ptr<PlannerNode>>;
-  core::RobotLimits limits;
-  if (!params.robot_file.empty()) {
-    auto loaded = core::loadRobotLimits(params.robot_file);
-    if (!loaded) return R::failure(loaded.error());
-    limits = *loaded;
-  }
-  core::PlannerParams plannerParams;
-  if (!params.planner_file.empty()) {
-    auto loaded = core::loadPlannerParams(params.planner_file);
-    if (!loaded) return R::failure(loaded.error());
-    plannerParams = *loaded;
-  }
-  if (auto err = plannerParams.validate(); !err)
-    return R::failure("planner parameters: " + err.error());
-  std::unique_ptr<PlannerNode> node(new PlannerNode(params, limits, plannerParams));
+  auto limits = core::loadRobotLimits(params.robot_file);
+  if (!limits) return R::failure(limits.error());
+  spdlog::info("robot {}: radius {} m, v_max {} m/s, omega_max {} rad/s, a_max {} m/s^2, alpha_max {} rad/s^2",
+               limits->name, limits->radius, limits->maxV, limits->maxOmega, limits->maxAccel, limits->maxAlpha);
+  std::unique_ptr<PlannerNode> node(new PlannerNode(params, *limits, withAicardiFactor(params)));
   if (auto err = node->connect(transport); !err) return R::failure(err.error());
   return node;
 }
@@ -60,11 +50,11 @@ PlannerNode::PlannerNode(PlannerNodeParams params, core::RobotLimits limits,
                          core::PlannerParams plannerParams)
     : params_(std::move(params)), exec_(limits, plannerParams, params_.exec, params_.seed) {
   // The robot's own limits, with room for odometry noise and localization corrections.
-  services::MotionGate::Limits gate;
+  runtime::MotionGate::Limits gate;
   gate.max_speed = 1.5 * limits.maxV;
   gate.max_turn_rate = 1.5 * limits.maxOmega;
-  odomGate_ = services::MotionGate(gate);
-  poseGate_ = services::MotionGate(gate);
+  odomGate_ = runtime::MotionGate(gate);
+  poseGate_ = runtime::MotionGate(gate);
 }
 
 Expected<void> PlannerNode::connect(const transport::TransportOptions& transport) {
@@ -262,14 +252,14 @@ int PlannerNode::run() {
   auto next = Clock::now();
   auto nextTrees = next;
   Phase lastPhase = exec_.phase();
-  while (!services::stopRequested()) {
+  while (!runtime::stopRequested()) {
     const auto cycleStart = Clock::now();
     const double now = wallSeconds();
     drainInbox(now);
     std::optional<RobotFeedback> feedback = feedback_;
     if (feedback && now - feedback->stamp > params_.max_feedback_age_s) feedback.reset();
     const auto stopAt = cycleStart + budget;
-    const core::StopPredicate stop = [stopAt] { return Clock::now() >= stopAt || services::stopRequested(); };
+    const core::StopPredicate stop = [stopAt] { return Clock::now() >= stopAt || runtime::stopRequested(); };
     const auto traj = exec_.cycle(now, feedback, pose_, stop);
     publish(wallSeconds(), traj);
     exec_.improve(now, stop);
@@ -286,7 +276,7 @@ int PlannerNode::run() {
     }
     next += period;
     if (Clock::now() > next + 5 * period) next = Clock::now();
-    if (!services::sleepUntil(next)) break;
+    if (!runtime::sleepUntil(next)) break;
   }
   spdlog::info(
       "planner summary {{\"pose_to_trajectory_p50_ms\": {:.2f}, \"pose_to_trajectory_p99_ms\": {:.2f}, "

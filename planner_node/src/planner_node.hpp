@@ -9,8 +9,8 @@
 #include <vector>
 
 #include "dtrrt/expected.hpp"
-#include "dtrrt/services/motion_gate.hpp"
-#include "dtrrt/services/throttled_log.hpp"
+#include "dtrrt/runtime/motion_gate.hpp"
+#include "dtrrt/runtime/throttled_log.hpp"
 #include "dtrrt/transport/transport.hpp"
 #include "executive.hpp"
 #include "planner_params.hpp"
@@ -54,13 +54,13 @@ class PlannerNode {
   std::uint64_t refusedInputs_ = 0;
   std::string lastRefusal_;
   // Guarded by inboxMutex_: the DDS callbacks check every odometry and pose step against the robot's limits.
-  services::MotionGate odomGate_;
-  services::MotionGate poseGate_;
+  runtime::MotionGate odomGate_;
+  runtime::MotionGate poseGate_;
   double lastPrimaryPose_ = -1e9;  // steady seconds of the last sample on pose_topic (it wins over the alias)
   std::uint64_t trajectoryId_ = 0;
   double pendingPoseArrival_ = -1.0;
   std::vector<double> poseToTrajectoryMs_;  // latency from a pose's arrival to the next trajectory sent
-  services::ThrottledLog badInput_;
+  runtime::ThrottledLog badInput_;
 
   std::unique_ptr<transport::Participant> participant_;
   std::unique_ptr<transport::Publisher<msgs::dtrrt_msgs::Trajectory>> trajPub_;

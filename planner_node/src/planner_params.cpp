@@ -2,9 +2,49 @@
 
 namespace dtrrt::planner {
 
-void bindParams(services::ParamBinder& b, PlannerNodeParams& p) {
-  b.add("robot_file", p.robot_file, "Robot limits YAML", "--robot");
-  b.add("planner_file", p.planner_file, "DT-RRT parameters YAML", "--planner-params");
+namespace {
+
+// DT-RRT's parameters, one line per key, under "planner." (flags --planner-...): the same binder as every
+// other parameter, so a misspelled key is an error that names it.
+void bindPlannerParams(runtime::ParamBinder& b, core::PlannerParams& p, std::string& aicardiFactor) {
+  b.add("planner.control_cycle", p.controlCycle, "t_cycle: one trajectory point per cycle (s)");
+  b.add("planner.extend_radius", p.extendRadius, "E_r: a state node ends this close to its workspace node (m)");
+  b.add("planner.reconnect_radius", p.reconnectRadius, "B_r: ReConnectTrees neighbourhood (m)");
+  b.add("planner.step_length", p.stepLength, "ExtendWorkspace step (m)");
+  b.add("planner.goal_bias", p.goalBias, "Probability of sampling the goal");
+  b.add("planner.goal_focus_bias", p.goalFocusBias, "After a solution: probability of the informed ellipse");
+  b.add("planner.stop_node_probability", p.stopNodeProbability, "Chance of a stop node where there is room");
+  b.add("planner.tight_clearance", p.tightClearance, "Clearance under which new nodes are stop nodes (m)");
+  b.add("planner.goal_connect_radius", p.goalConnectRadius, "Try an edge straight to the goal within (m)");
+  b.add("planner.segment_length", p.segmentLength, "BranchingTree segment length (m)");
+  b.add("planner.max_edge_duration", p.maxEdgeDuration, "Edges are simulated at most this long (s)");
+  b.add("planner.max_parent_candidates", p.maxParentCandidates, "FindParentState: ancestors tried at most");
+  b.add("planner.stop_fallback", p.stopFallback, "Retry a failed move extension as a stop node");
+  b.add("planner.reconnect_cascade", p.reconnectCascade, "Improved neighbours that reconnect their own");
+  b.add("planner.bridge_bias", p.bridgeBias, "Probability of a bridge-test sample");
+  b.add("planner.bridge_sigma", p.bridgeSigma, "Spread of the bridge test's second point (m)");
+  b.add("planner.max_reconnect_neighbours", p.maxReconnectNeighbours, "ReConnectTrees tries at most");
+  b.add("planner.snap_workspace_to_state", p.snapWorkspaceToState, "Put Q_new where its state edge ended");
+  b.add("planner.path_bias", p.pathBias, "After a solution: probability of sampling near the best trajectory");
+  b.add("planner.path_sigma", p.pathSigma, "Spread of those samples (m)");
+  b.add("planner.extend_to_obstacle", p.extendToObstacle, "Keep the free part of a blocked step");
+  b.add("planner.prune_tolerance", p.pruneTolerance, "Edge pruning tolerance (m)");
+  b.add("planner.turn_in_place_above", p.turnInPlaceAbove, "A stop start turns on the spot above (rad)");
+  b.add("planner.k1", p.gains.k1, "Aicardi k1");
+  b.add("planner.k2", p.gains.k2, "Aicardi k2");
+  b.add("planner.k3", p.gains.k3, "Aicardi k3");
+  b.add("planner.kx", p.gains.kx, "Kanayama kx");
+  b.add("planner.ky", p.gains.ky, "Kanayama ky");
+  b.add("planner.ktheta", p.gains.ktheta, "Kanayama ktheta");
+  b.add("planner.aicardi_factor", aicardiFactor, "sin_cos_over_gamma (De Luca) or sin_over_gamma (the paper)");
+}
+
+}  // namespace
+
+void bindParams(runtime::ParamBinder& b, PlannerNodeParams& p) {
+  b.add("robot_file", p.robot_file, "Robot limits YAML (required)", "--robot");
+  b.addSectionFile("--planner-params", "planner", p.planner_file, "DT-RRT parameters YAML");
+  bindPlannerParams(b, p.planner, p.aicardi_factor);
   b.add("cycle_hz", p.cycle_hz, "Control-cycle rate of Algorithm II (Hz)");
   b.add("plan_fraction", p.plan_fraction, "Share of each cycle spent planning");
   b.add("trees_rate_hz", p.trees_rate_hz, "Rate of the trees topic (Hz)");
@@ -38,9 +78,14 @@ void bindParams(services::ParamBinder& b, PlannerNodeParams& p) {
 
 Expected<void> validate(const PlannerNodeParams& p) {
   std::string out;
-  auto need = [&out](bool ok, const char* what) {
-    if (!ok) out += std::string(out.empty() ? "" : "; ") + what;
+  auto need = [&out](bool ok, const std::string& what) {
+    if (!ok) out += (out.empty() ? "" : "; ") + what;
   };
+  need(!p.robot_file.empty(),
+       "robot_file is required (--robot FILE, robot.yaml format): the planner plans for that robot's limits");
+  need(p.aicardi_factor == "sin_cos_over_gamma" || p.aicardi_factor == "sin_over_gamma",
+       "planner.aicardi_factor must be sin_cos_over_gamma or sin_over_gamma");
+  if (auto planner = withAicardiFactor(p).validate(); !planner) need(false, "planner." + planner.error());
   need(p.cycle_hz > 0.0 && p.cycle_hz <= 200.0, "cycle_hz must be in (0, 200]");
   need(p.plan_fraction > 0.0 && p.plan_fraction < 1.0, "plan_fraction must be in (0, 1)");
   need(p.trees_rate_hz >= 0.0, "trees_rate_hz must be >= 0");
@@ -53,6 +98,13 @@ Expected<void> validate(const PlannerNodeParams& p) {
   need(p.exec.accel_margin > 0.1 && p.exec.accel_margin <= 1.0, "exec.accel_margin must be in (0.1, 1]");
   need(p.exec.start_delay_s >= 0.0, "exec.start_delay_s must be >= 0");
   return failIfAny(out);
+}
+
+core::PlannerParams withAicardiFactor(const PlannerNodeParams& p) {
+  core::PlannerParams out = p.planner;
+  out.gains.aicardiFactor =
+      p.aicardi_factor == "sin_over_gamma" ? core::AicardiFactor::SinOverGamma : core::AicardiFactor::SinCosOverGamma;
+  return out;
 }
 
 }  // namespace dtrrt::planner

@@ -5,14 +5,17 @@
 #include <cstdint>
 #include <string>
 
-#include "dtrrt/services/param_binder.hpp"
+#include "dtrrt/core/params.hpp"
+#include "dtrrt/runtime/param_binder.hpp"
 #include "executive.hpp"
 
 namespace dtrrt::planner {
 
 struct PlannerNodeParams {
-  std::string robot_file;      // robot limits (robot.yaml format); empty = the paper's robot
-  std::string planner_file;    // DT-RRT parameters YAML; empty = the core's defaults
+  std::string robot_file;      // robot limits (robot.yaml format), required
+  std::string planner_file;    // --planner-params: a YAML file of planner.* keys (optional)
+  core::PlannerParams planner;  // DT-RRT's parameters (planner.* keys); in-class defaults are the core's
+  std::string aicardi_factor = "sin_cos_over_gamma";
   double cycle_hz = 10.0;      // control-cycle cadence of Algorithm II
   double plan_fraction = 0.7;  // share of each cycle spent growing the trees
   double trees_rate_hz = 2.0;
@@ -29,7 +32,9 @@ struct PlannerNodeParams {
   std::string log_level = "info";
 };
 
-void bindParams(services::ParamBinder& binder, PlannerNodeParams& p);
+void bindParams(runtime::ParamBinder& binder, PlannerNodeParams& p);
+/// The planner parameters in force, with the Aicardi factor named by its key.
+core::PlannerParams withAicardiFactor(const PlannerNodeParams& p);
 Expected<void> validate(const PlannerNodeParams& p);
 
 }  // namespace dtrrt::planner

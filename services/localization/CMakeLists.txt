@@ -29,11 +29,12 @@ if(TARGET dtrrt::transport)
   add_library(dtrrt_localization_node
     src/live_localization.cpp
     src/localization_adapter.cpp
+    src/localization_node.cpp
     src/localization_params.cpp
     src/replay.cpp)
   add_library(dtrrt::localization_node ALIAS dtrrt_localization_node)
   target_include_directories(dtrrt_localization_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-  target_link_libraries(dtrrt_localization_node PUBLIC dtrrt::localization_logic dtrrt::services_common
+  target_link_libraries(dtrrt_localization_node PUBLIC dtrrt::localization_logic dtrrt::runtime
     dtrrt::transport PRIVATE dtrrt_pose_log_proto dtrrt::warnings)
   add_executable(localization src/main.cpp)
   target_link_libraries(localization PRIVATE dtrrt::localization_node CLI11::CLI11 dtrrt::warnings)

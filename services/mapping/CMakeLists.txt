@@ -18,7 +18,7 @@ if(TARGET dtrrt::transport AND TARGET dtrrt::core)
     src/mapping_params.cpp)
   add_library(dtrrt::mapping_node ALIAS dtrrt_mapping_node)
   target_include_directories(dtrrt_mapping_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-  target_link_libraries(dtrrt_mapping_node PUBLIC dtrrt::mapping_logic dtrrt::services_common dtrrt::core
+  target_link_libraries(dtrrt_mapping_node PUBLIC dtrrt::mapping_logic dtrrt::runtime dtrrt::core
     dtrrt::transport PRIVATE dtrrt::warnings)
   add_executable(mapping src/main.cpp)
   target_link_libraries(mapping PRIVATE dtrrt::mapping_node CLI11::CLI11 dtrrt::warnings)

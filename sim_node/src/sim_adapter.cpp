@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "dtrrt/services/node_runtime.hpp"
+#include "dtrrt/runtime/node_runtime.hpp"
 
 namespace dtrrt::sim {
 
@@ -23,7 +23,7 @@ msgs::nav_msgs::Odometry toOdometry(const core::State& s, double stamp, const st
   odom.child_frame_id = childFrame;
   odom.pose.pose.position.x = s.x;
   odom.pose.pose.position.y = s.y;
-  odom.pose.pose.orientation = services::quaternionFromYaw(s.theta);
+  odom.pose.pose.orientation = runtime::quaternionFromYaw(s.theta);
   odom.twist.twist.linear.x = s.v;
   odom.twist.twist.angular.z = s.omega;
   return odom;

@@ -1,14 +1,14 @@
 #pragma once
 // The simulator's one conversion point between wire types and core types.
 #include "dtrrt/core/types.hpp"
-#include "dtrrt/services/node_runtime.hpp"
+#include "dtrrt/runtime/node_runtime.hpp"
 #include "dtrrt/transport/messages.hpp"
 #include "onboard_controller.hpp"
 
 namespace dtrrt::sim {
 
-using services::toSeconds;
-using services::toStamp;
+using runtime::toSeconds;
+using runtime::toStamp;
 
 TimedTrajectory fromMsg(const msgs::dtrrt_msgs::Trajectory& msg);
 msgs::nav_msgs::Odometry toOdometry(const core::State& s, double stamp, const std::string& frame,

@@ -11,7 +11,7 @@
 #include "dtrrt/core/map_loader.hpp"
 #include "dtrrt/core/params.hpp"
 #include "dtrrt/eval/statistics.hpp"
-#include "dtrrt/services/node_runtime.hpp"
+#include "dtrrt/runtime/node_runtime.hpp"
 #include "sim_adapter.hpp"
 
 namespace dtrrt::sim {
@@ -22,7 +22,7 @@ double quantile(const std::vector<double>& v, double p) {
   return v.empty() ? 0.0 : eval::percentile(v, p);
 }
 
-using services::wallSeconds;
+using runtime::wallSeconds;
 
 /// The planner's map plus the obstacles of a second map (looked up by world position, so the two grids
 /// may differ in size and resolution).
@@ -49,12 +49,9 @@ Expected<core::OccupancyGrid> loadWorldGrid(const WorldDescription& w) {
 Expected<std::unique_ptr<SimNode>> SimNode::create(const SimParams& params,
                                                          const transport::TransportOptions& transport) {
   using R = Expected<std::unique_ptr<SimNode>>;
-  core::RobotLimits limits;
-  if (!params.robot_file.empty()) {
-    auto loaded = core::loadRobotLimits(params.robot_file);
-    if (!loaded) return R::failure(loaded.error());
-    limits = *loaded;
-  }
+  auto loaded = core::loadRobotLimits(params.robot_file);
+  if (!loaded) return R::failure(loaded.error());
+  const core::RobotLimits limits = *loaded;
   auto description = loadWorldDescription(params.world_file);
   if (!description) return R::failure(description.error());
   auto grid = loadWorldGrid(*description);
@@ -71,11 +68,11 @@ SimNode::SimNode(SimParams params, core::RobotLimits limits, World world)
     : params_(std::move(params)),
       limits_(limits),
       world_(std::move(world)),
-      binding_(params_.stale_period_s),
       controller_(OnboardParams{limits,
                                 {.kx = params_.kx, .ky = params_.ky, .ktheta = params_.ktheta},
                                 params_.stale_period_s,
-                                params_.max_position_jump}) {
+                                params_.max_position_jump}),
+      binding_(params_.stale_period_s) {
   state_ = {params_.start_x, params_.start_y, params_.start_theta, 0.0, 0.0};
 }
 
@@ -258,9 +255,9 @@ int SimNode::run() {
                state_.y, state_.theta, params_.rate_hz, world_.shapes().size());
   jitterUs_.reserve(1 << 16);
   auto next = Clock::now();
-  for (long tick = 0; !services::stopRequested(); ++tick) {
+  for (long tick = 0; !runtime::stopRequested(); ++tick) {
     next += period;
-    if (!services::sleepUntil(next)) break;
+    if (!runtime::sleepUntil(next)) break;
     const double lateUs = 1e-3 * static_cast<double>((Clock::now() - next).count());
     if (jitterUs_.size() < (1u << 20)) jitterUs_.push_back(std::max(0.0, lateUs));
     const double now = wallSeconds();

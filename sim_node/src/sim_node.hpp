@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "dtrrt/expected.hpp"
-#include "dtrrt/services/throttled_log.hpp"
+#include "dtrrt/runtime/throttled_log.hpp"
 #include "dtrrt/transport/transport.hpp"
 #include "onboard_controller.hpp"
 #include "sim_params.hpp"
@@ -63,7 +63,7 @@ class SimNode {
   std::vector<double> jitterUs_;
   std::uint64_t refusedTrajectories_ = 0;
   std::string lastRefusal_;
-  services::ThrottledLog refusals_;
+  runtime::ThrottledLog refusals_;
 };
 
 }  // namespace dtrrt::sim

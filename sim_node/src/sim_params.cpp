@@ -7,9 +7,9 @@
 
 namespace dtrrt::sim {
 
-void bindParams(services::ParamBinder& b, SimParams& p) {
+void bindParams(runtime::ParamBinder& b, SimParams& p) {
   b.add("world_file", p.world_file, "World YAML (map, extra_map, obstacles)", "--world");
-  b.add("robot_file", p.robot_file, "Robot limits YAML", "--robot");
+  b.add("robot_file", p.robot_file, "Robot limits YAML (required)", "--robot");
   b.add("rate_hz", p.rate_hz, "Simulation and control rate (Hz)");
   b.add("odom_rate_hz", p.odom_rate_hz, "Odometry rate (Hz)");
   b.add("scan_rate_hz", p.scan_rate_hz, "Laser scan rate (Hz)");
@@ -38,6 +38,8 @@ Expected<void> validate(const SimParams& p) {
   auto need = [&out](bool ok, const char* what) {
     if (!ok) out += std::string(out.empty() ? "" : "; ") + what;
   };
+  need(!p.robot_file.empty(),
+       "robot_file is required (--robot FILE, robot.yaml format): the simulated robot and its onboard controller use its limits");
   need(!p.world_file.empty(), "world_file is required (--world)");
   need(p.rate_hz >= 10.0 && p.rate_hz <= 2000.0, "rate_hz must be in [10, 2000]");
   need(p.odom_rate_hz > 0.0 && p.odom_rate_hz <= p.rate_hz, "odom_rate_hz must be in (0, rate_hz]");

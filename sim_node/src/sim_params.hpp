@@ -4,14 +4,14 @@
 #include <vector>
 
 #include "dtrrt/expected.hpp"
-#include "dtrrt/services/param_binder.hpp"
+#include "dtrrt/runtime/param_binder.hpp"
 #include "world.hpp"
 
 namespace dtrrt::sim {
 
 struct SimParams {
   std::string world_file;  // world YAML: map, optional extra_map, obstacles (required)
-  std::string robot_file;  // robot limits (robot.yaml format); empty = the paper's robot
+  std::string robot_file;  // robot limits (robot.yaml format), required
   double rate_hz = 100.0;  // dynamics and control rate
   double odom_rate_hz = 50.0;
   double scan_rate_hz = 10.0;
@@ -33,7 +33,7 @@ struct SimParams {
   std::string summary_file;  // written on exit: collisions, min clearance, distance travelled (JSON)
 };
 
-void bindParams(services::ParamBinder& binder, SimParams& p);
+void bindParams(runtime::ParamBinder& binder, SimParams& p);
 Expected<void> validate(const SimParams& p);
 
 /// The world file: `map` (map_server YAML, relative to the world file), optional `extra_map` (a second map

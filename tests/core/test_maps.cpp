@@ -143,6 +143,12 @@ TEST(Params, RobotFileInDegrees) {
   EXPECT_DOUBLE_EQ(p->stepLength, 2.0);
   EXPECT_EQ(p->gains.aicardiFactor, AicardiFactor::SinOverGamma);
   EXPECT_FALSE(loadPlannerParams(dir.write("p2.yaml", "goal_bias: 3\n")).ok());
+  // A misspelled key is an error that names it; a robot file's own keys are not.
+  auto typo = loadPlannerParams(dir.write("p3.yaml", "planner:\n  stpe_length: 2.0\n"));
+  ASSERT_FALSE(typo.ok());
+  EXPECT_NE(typo.error().find("stpe_length"), std::string::npos) << typo.error();
+  EXPECT_FALSE(loadPlannerParams(dir.write("p4.yaml", "goal_biass: 0.1\n")).ok());
+  EXPECT_TRUE(loadPlannerParams(dir.write("p5.yaml", "name: r\nradius: 0.3\nstep_length: 1.0\n")).ok());
 }
 
 TEST(DistanceField, MatchesBruteForceOnRandomGrid) {

@@ -25,7 +25,7 @@ endif()
 
 if(TARGET mapping)
   add_executable(test_mapping_node test_mapping_node.cpp)
-  target_link_libraries(test_mapping_node PRIVATE dtrrt::services_common dtrrt::transport dtrrt::proc dtrrt::warnings
+  target_link_libraries(test_mapping_node PRIVATE dtrrt::runtime dtrrt::transport dtrrt::proc dtrrt::warnings
     GTest::gtest_main)
   target_compile_definitions(test_mapping_node PRIVATE DTRRT_MAPPING_BIN="$<TARGET_FILE:mapping>")
   add_dependencies(test_mapping_node mapping)
@@ -49,4 +49,17 @@ if(TARGET dtrrt::planner_adapter AND TARGET dtrrt::sim_logic)
   target_link_libraries(test_input_checks PRIVATE dtrrt::planner_adapter dtrrt::sim_logic dtrrt::warnings
     GTest::gtest_main)
   gtest_discover_tests(test_input_checks PROPERTIES LABELS nodes DISCOVERY_TIMEOUT 30)
+endif()
+
+# Every node's start-up: parameters in force logged, bad input refused with exit code 2 (no DDS traffic).
+if(TARGET planner_node AND TARGET sim_node AND TARGET mission AND TARGET mapping AND TARGET localization)
+  add_executable(test_node_startup test_node_startup.cpp)
+  target_link_libraries(test_node_startup PRIVATE dtrrt::proc dtrrt::warnings GTest::gtest_main)
+  target_compile_definitions(test_node_startup PRIVATE
+    DTRRT_PLANNER_BIN="$<TARGET_FILE:planner_node>" DTRRT_SIM_BIN="$<TARGET_FILE:sim_node>"
+    DTRRT_MISSION_BIN="$<TARGET_FILE:mission>" DTRRT_MAPPING_BIN="$<TARGET_FILE:mapping>"
+    DTRRT_LOCALIZATION_BIN="$<TARGET_FILE:localization>"
+    DTRRT_SCENARIOS_DIR="${DTRRT_SHARED_DIR}/scenarios")
+  add_dependencies(test_node_startup planner_node sim_node mission mapping localization)
+  gtest_discover_tests(test_node_startup PROPERTIES LABELS nodes DISCOVERY_TIMEOUT 30)
 endif()

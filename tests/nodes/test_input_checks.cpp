@@ -6,15 +6,15 @@
 #include <cmath>
 #include <limits>
 
-#include "dtrrt/services/motion_gate.hpp"
-#include "dtrrt/services/node_runtime.hpp"
+#include "dtrrt/runtime/motion_gate.hpp"
+#include "dtrrt/runtime/node_runtime.hpp"
 #include "planner_adapter.hpp"
 #include "writer_binding.hpp"
 
 namespace {
 
 using namespace dtrrt;
-using services::MotionGate;
+using runtime::MotionGate;
 
 msgs::geometry_msgs::PoseStamped goalMsg(double qx, double qy, double qz, double qw) {
   msgs::geometry_msgs::PoseStamped g;
@@ -41,7 +41,7 @@ TEST(GoalChecks, ANearlyUnitQuaternionIsTakenAsNormalised) {
   auto g = planner::goalFromMsg(goalMsg(0, 0, 1.05 * s, 1.05 * c), 0.5, "map");
   ASSERT_TRUE(g.ok()) << g.error();
   EXPECT_DOUBLE_EQ(g->x, 3.0);
-  const auto yaw = services::unitYaw({0, 0, 1.05 * s, 1.05 * c});
+  const auto yaw = runtime::unitYaw({0, 0, 1.05 * s, 1.05 * c});
   ASSERT_TRUE(yaw.ok()) << yaw.error();
   EXPECT_NEAR(*yaw, 0.5, 1e-9);
 }

@@ -13,7 +13,7 @@
 
 #include "dtrrt/proc/child_process.hpp"
 #include "dtrrt/localization/pose_log.hpp"
-#include "dtrrt/services/node_runtime.hpp"
+#include "dtrrt/runtime/node_runtime.hpp"
 #include "dtrrt/transport/transport.hpp"
 #include "localization_adapter.hpp"
 
@@ -31,7 +31,7 @@ class Collector {
  public:
   void add(const PoseMsg& msg) {
     std::lock_guard<std::mutex> lock(mutex_);
-    samples_.push_back(fromPoseMessage(msg, services::steadyNowNs()));
+    samples_.push_back(fromPoseMessage(msg, runtime::steadyNowNs()));
   }
   std::vector<PoseSample> samples() {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -81,12 +81,12 @@ class LocalizationReplayTest : public ::testing::Test {
     auto next = start;
     for (int i = 0; std::chrono::steady_clock::now() - start < duration; ++i) {
       msgs::nav_msgs::Odometry odom;
-      odom.header.stamp = services::fromNs(1'000'000'000LL + i * 10'000'000LL);
+      odom.header.stamp = runtime::fromNs(1'000'000'000LL + i * 10'000'000LL);
       odom.header.frame_id = "map";
       const double a = 0.01 * i;
       odom.pose.pose.position.x = 5.0 + 2.0 * std::cos(a);
       odom.pose.pose.position.y = 5.0 + 2.0 * std::sin(a);
-      odom.pose.pose.orientation = services::quaternionFromYaw(a + M_PI / 2);
+      odom.pose.pose.orientation = runtime::quaternionFromYaw(a + M_PI / 2);
       ASSERT_TRUE(truth_pub_->publish(odom));
       next += 10ms;
       std::this_thread::sleep_until(next);

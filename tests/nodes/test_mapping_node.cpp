@@ -12,7 +12,7 @@
 #include <thread>
 
 #include "dtrrt/proc/child_process.hpp"
-#include "dtrrt/services/node_runtime.hpp"
+#include "dtrrt/runtime/node_runtime.hpp"
 #include "dtrrt/transport/transport.hpp"
 
 namespace dtrrt::mapping {
@@ -75,7 +75,7 @@ msgs::nav_msgs::Odometry odom(double x, double y) {
   o.header.frame_id = "map";
   o.pose.pose.position.x = x;
   o.pose.pose.position.y = y;
-  o.pose.pose.orientation = services::quaternionFromYaw(0.0);
+  o.pose.pose.orientation = runtime::quaternionFromYaw(0.0);
   return o;
 }
 

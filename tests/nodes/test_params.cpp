@@ -9,7 +9,7 @@
 #include "localization_params.hpp"
 #include "mapping_params.hpp"
 
-namespace dtrrt::services {
+namespace dtrrt::runtime {
 namespace {
 
 class ParamsTest : public ::testing::Test {
@@ -110,4 +110,4 @@ TEST_F(ParamsTest, ShippedConfigFilesLoadAndRestateTheDefaults) {
 }
 
 }  // namespace
-}  // namespace dtrrt::services
+}  // namespace dtrrt::runtime

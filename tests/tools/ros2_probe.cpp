@@ -11,7 +11,7 @@
 #include <optional>
 #include <thread>
 
-#include "dtrrt/services/node_runtime.hpp"
+#include "dtrrt/runtime/node_runtime.hpp"
 #include "dtrrt/transport/cli.hpp"
 #include "dtrrt/transport/ros2_qos.hpp"
 #include "dtrrt/transport/transport.hpp"
@@ -43,7 +43,7 @@ int sendGoal(tr::Participant& p, double x, double y, double qx, double qy, doubl
   goal.pose.position.y = y;
   goal.pose.orientation = {qx, qy, qz, qw};
   for (int k = 0; k < repeat; ++k) {
-    goal.header.stamp = dtrrt::services::wallNow();
+    goal.header.stamp = dtrrt::runtime::wallNow();
     if (auto st = pub.value()->publish(goal); !st) return std::printf("FAIL %s\n", st.error().c_str()), 1;
     std::this_thread::sleep_for(100ms);
   }
@@ -80,7 +80,7 @@ int odomJump(tr::Participant& p, double dx) {
   if (!from) return std::printf("FAIL heard no odometry to jump from\n"), 1;
   msgs::nav_msgs::Odometry jump = *from;
   jump.pose.pose.position.x += dx;
-  jump.header.stamp = dtrrt::services::wallNow();
+  jump.header.stamp = dtrrt::runtime::wallNow();
   if (auto st = pub.value()->publish(jump); !st) return std::printf("FAIL %s\n", st.error().c_str()), 1;
   std::printf("SENT odometry %g m away\n", dx);
   std::fflush(stdout);

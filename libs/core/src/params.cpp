@@ -3,6 +3,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
+#include <set>
 #include <filesystem>
 
 namespace dtrrt::core {
@@ -99,6 +100,19 @@ Expected<PlannerParams> loadPlannerParams(const std::string& yamlPath) {
   auto file = loadYaml(yamlPath);
   if (!file) return Expected<PlannerParams>::failure(file.error());
   const YAML::Node root = (*file)["planner"] ? (*file)["planner"] : *file;
+  // A misspelled key must not fall back to a default without a word. A robot file may serve as the planner
+  // file: its own keys are not planner keys, but they are not mistakes either.
+  static const std::set<std::string> kKeys{"control_cycle", "extend_radius", "reconnect_radius", "step_length", "goal_bias", "goal_focus_bias", "stop_node_probability", "tight_clearance", "goal_connect_radius", "segment_length", "max_edge_duration", "max_parent_candidates", "stop_fallback", "reconnect_cascade", "turn_in_place_above", "prune_tolerance", "extend_to_obstacle", "bridge_bias", "bridge_sigma", "path_bias", "path_sigma", "snap_workspace_to_state", "max_reconnect_neighbours", "k1", "k2", "k3", "kx", "ky", "ktheta", "aicardi_factor"};
+  static const std::set<std::string> kRobotKeys{"name", "radius", "max_linear_velocity", "max_angular_velocity",
+                                                "max_linear_acceleration", "max_angular_acceleration"};
+  const bool section = static_cast<bool>((*file)["planner"]);
+  if (root.IsMap()) {
+    for (const auto& kv : root) {
+      const std::string key = kv.first.as<std::string>();
+      if (kKeys.count(key) || (!section && kRobotKeys.count(key))) continue;
+      return Expected<PlannerParams>::failure(yamlPath + ": unknown planner key '" + key + "'");
+    }
+  }
   PlannerParams p;
   ControllerGains& g = p.gains;
   std::string factor =

@@ -5,7 +5,7 @@
 #include <chrono>
 #include <sstream>
 
-#include "dtrrt/services/node_runtime.hpp"
+#include "dtrrt/runtime/node_runtime.hpp"
 #include "localization_adapter.hpp"
 
 namespace dtrrt::localization {
@@ -57,12 +57,12 @@ void LiveLocalization::onTruth(const msgs::nav_msgs::Odometry& msg) {
   PoseEstimator::Verdict verdict = PoseEstimator::Verdict::kQueued;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    verdict = estimator_.addTruth(toTruth(msg), services::steadyNowNs());
+    verdict = estimator_.addTruth(toTruth(msg), runtime::steadyNowNs());
   }
   if (verdict == PoseEstimator::Verdict::kNotFinite) {
     warnings_.warn("truth", "ignoring ground truth that is not finite (or has a zero quaternion)");
   } else if (verdict == PoseEstimator::Verdict::kQueued) {
-    services::wakeSleepers();  // the main loop may be sleeping with nothing queued
+    runtime::wakeSleepers();  // the main loop may be sleeping with nothing queued
   }
 }
 
@@ -86,13 +86,13 @@ void LiveLocalization::run() {
       std::lock_guard<std::mutex> lock(mutex_);
       due = estimator_.nextDue();
     }
-    if (!services::sleepUntil(steadyAt(due.value_or(services::steadyNowNs() + kIdleNs)))) {
+    if (!runtime::sleepUntil(steadyAt(due.value_or(runtime::steadyNowNs() + kIdleNs)))) {
       break;
     }
     std::vector<PoseSample> ready;
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      ready = estimator_.popDue(services::steadyNowNs());
+      ready = estimator_.popDue(runtime::steadyNowNs());
     }
     for (const auto& sample : ready) {
       publish(sample);

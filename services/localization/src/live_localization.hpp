@@ -9,7 +9,7 @@
 
 #include "dtrrt/localization/pose_estimator.hpp"
 #include "dtrrt/localization/pose_log.hpp"
-#include "dtrrt/services/throttled_log.hpp"
+#include "dtrrt/runtime/throttled_log.hpp"
 #include "dtrrt/transport/transport.hpp"
 #include "localization_params.hpp"
 
@@ -34,7 +34,7 @@ class LiveLocalization {
   std::mutex mutex_;  // guards estimator_: the DDS callback feeds it, the main loop drains it
   PoseEstimator estimator_;
   std::uint64_t published_ = 0;
-  services::ThrottledLog warnings_;
+  runtime::ThrottledLog warnings_;
   std::unique_ptr<transport::Publisher<msgs::geometry_msgs::PoseWithCovarianceStamped>> pose_pub_;
   std::unique_ptr<transport::Subscriber<msgs::nav_msgs::Odometry>> truth_sub_;
 };

@@ -1,22 +1,22 @@
 #include "localization_adapter.hpp"
 
-#include "dtrrt/services/node_runtime.hpp"
+#include "dtrrt/runtime/node_runtime.hpp"
 
 namespace dtrrt::localization {
 
 TruthSample toTruth(const msgs::nav_msgs::Odometry& msg) {
-  return {services::toNs(msg.header.stamp), msg.pose.pose.position.x, msg.pose.pose.position.y,
-          services::yawOf(msg.pose.pose.orientation)};
+  return {runtime::toNs(msg.header.stamp), msg.pose.pose.position.x, msg.pose.pose.position.y,
+          runtime::yawOf(msg.pose.pose.orientation)};
 }
 
 msgs::geometry_msgs::PoseWithCovarianceStamped toPoseMessage(const PoseSample& sample,
                                                              std::int64_t stamp_shift_ns) {
   msgs::geometry_msgs::PoseWithCovarianceStamped msg;
-  msg.header.stamp = services::fromNs(sample.stamp_ns + stamp_shift_ns);
+  msg.header.stamp = runtime::fromNs(sample.stamp_ns + stamp_shift_ns);
   msg.header.frame_id = sample.frame_id;
   msg.pose.pose.position.x = sample.x;
   msg.pose.pose.position.y = sample.y;
-  msg.pose.pose.orientation = services::quaternionFromYaw(sample.theta);
+  msg.pose.pose.orientation = runtime::quaternionFromYaw(sample.theta);
   msg.pose.covariance = sample.covariance;
   return msg;
 }
@@ -24,11 +24,11 @@ msgs::geometry_msgs::PoseWithCovarianceStamped toPoseMessage(const PoseSample& s
 PoseSample fromPoseMessage(const msgs::geometry_msgs::PoseWithCovarianceStamped& msg,
                            std::int64_t receive_ns) {
   PoseSample s;
-  s.stamp_ns = services::toNs(msg.header.stamp);
+  s.stamp_ns = runtime::toNs(msg.header.stamp);
   s.receive_time_ns = receive_ns;
   s.x = msg.pose.pose.position.x;
   s.y = msg.pose.pose.position.y;
-  s.theta = services::yawOf(msg.pose.pose.orientation);
+  s.theta = runtime::yawOf(msg.pose.pose.orientation);
   s.covariance = msg.pose.covariance;
   s.frame_id = msg.header.frame_id;
   return s;

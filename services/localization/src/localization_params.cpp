@@ -7,7 +7,7 @@
 
 namespace dtrrt::localization {
 
-void bindParams(services::ParamBinder& b, LocalizationParams& p) {
+void bindParams(runtime::ParamBinder& b, LocalizationParams& p) {
   b.add("topics.ground_truth", p.truth_topic, "simulator ground truth (nav_msgs/Odometry), live mode");
   b.add("topics.pose", p.pose_topic, "published pose estimate (PoseWithCovarianceStamped)");
   b.add("noise.sigma_xy", p.noise.sigma_xy, "Gaussian noise on x and y, m (std dev)");

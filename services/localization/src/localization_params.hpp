@@ -6,7 +6,7 @@
 #include <string>
 
 #include "dtrrt/localization/pose_estimator.hpp"
-#include "dtrrt/services/param_binder.hpp"
+#include "dtrrt/runtime/param_binder.hpp"
 
 namespace dtrrt::localization {
 
@@ -27,7 +27,7 @@ struct LocalizationParams {
   std::string log_level = "info";
 };
 
-void bindParams(services::ParamBinder& binder, LocalizationParams& p);
+void bindParams(runtime::ParamBinder& binder, LocalizationParams& p);
 Expected<void> validate(const LocalizationParams& p);
 
 }  // namespace dtrrt::localization

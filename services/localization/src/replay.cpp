@@ -4,7 +4,7 @@
 
 #include "dtrrt/localization/pose_log.hpp"
 #include "dtrrt/localization/replay_schedule.hpp"
-#include "dtrrt/services/node_runtime.hpp"
+#include "dtrrt/runtime/node_runtime.hpp"
 #include "live_localization.hpp"
 #include "localization_adapter.hpp"
 
@@ -23,7 +23,7 @@ void waitForSubscribers(const LocalizationParams& params,
                         const transport::Publisher<msgs::geometry_msgs::PoseWithCovarianceStamped>& pub) {
   const auto give_up = Clock::now() + seconds(params.replay_wait_s);
   while (pub.matchedCount() < params.replay_min_subscribers && Clock::now() < give_up) {
-    if (!services::sleepUntil(Clock::now() + std::chrono::milliseconds(20))) {
+    if (!runtime::sleepUntil(Clock::now() + std::chrono::milliseconds(20))) {
       return;
     }
   }
@@ -31,7 +31,7 @@ void waitForSubscribers(const LocalizationParams& params,
     spdlog::warn("only {} of {} pose subscribers after {} s; replaying anyway", pub.matchedCount(),
                  params.replay_min_subscribers, params.replay_wait_s);
   }
-  services::sleepUntil(Clock::now() + seconds(params.replay_settle_s));
+  runtime::sleepUntil(Clock::now() + seconds(params.replay_settle_s));
 }
 
 }  // namespace
@@ -50,7 +50,7 @@ int runReplay(const LocalizationParams& params, transport::Participant& particip
       params.pose_topic, transport::QosProfile::kSensor);
   if (!pub) {
     spdlog::error("cannot create pose publisher: {}", pub.error());
-    return 3;
+    return 1;
   }
   const std::vector<std::int64_t> offsets = replayOffsets(log.samples, params.replay_rate);
   const double duration_s = offsets.empty() ? 0.0 : static_cast<double>(offsets.back()) * 1e-9;
@@ -61,11 +61,11 @@ int runReplay(const LocalizationParams& params, transport::Participant& particip
   const auto start = Clock::now();
   std::int64_t shift = 0;
   if (params.replay_restamp && !log.samples.empty()) {
-    shift = services::toNs(services::wallNow()) - log.samples[0].stamp_ns;
+    shift = runtime::toNs(runtime::wallNow()) - log.samples[0].stamp_ns;
   }
   std::size_t sent = 0;
   for (std::size_t i = 0; i < log.samples.size(); ++i) {
-    if (!services::sleepUntil(start + std::chrono::nanoseconds(offsets[i]))) {
+    if (!runtime::sleepUntil(start + std::chrono::nanoseconds(offsets[i]))) {
       break;
     }
     if (const auto status = pub.value()->publish(toPoseMessage(log.samples[i], shift)); !status) {
@@ -77,9 +77,9 @@ int runReplay(const LocalizationParams& params, transport::Participant& particip
   spdlog::info("replay done: {} of {} samples published", sent, log.samples.size());
   // Linger before the writer goes: a reader may process the writer's removal (metatraffic) before the last
   // samples (user traffic, another socket) and would then drop them.
-  services::sleepUntil(Clock::now() + std::chrono::milliseconds(500));
+  runtime::sleepUntil(Clock::now() + std::chrono::milliseconds(500));
   if (!params.replay_exit_when_done) {
-    while (services::sleepUntil(Clock::now() + std::chrono::seconds(3600))) {
+    while (runtime::sleepUntil(Clock::now() + std::chrono::seconds(3600))) {
     }
   }
   return 0;

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "dtrrt/services/node_runtime.hpp"
+#include "dtrrt/runtime/node_runtime.hpp"
 
 namespace dtrrt::mapping {
 
@@ -18,7 +18,7 @@ Scan toScan(const msgs::sensor_msgs::LaserScan& msg) {
 }
 
 std::optional<core::Pose2> poseOf(const msgs::geometry_msgs::Pose& pose) {
-  const double yaw = services::yawOf(pose.orientation);
+  const double yaw = runtime::yawOf(pose.orientation);
   if (!std::isfinite(pose.position.x) || !std::isfinite(pose.position.y) || !std::isfinite(yaw)) {
     return std::nullopt;
   }
@@ -36,7 +36,7 @@ msgs::nav_msgs::OccupancyGrid toMapMessage(const ObstacleLayer& layer, const std
                                            const msgs::builtin_interfaces::Time& load_time) {
   const core::OccupancyGrid& g = layer.geometry();
   msgs::nav_msgs::OccupancyGrid msg;
-  msg.header.stamp = services::wallNow();
+  msg.header.stamp = runtime::wallNow();
   msg.header.frame_id = frame_id;
   msg.info.map_load_time = load_time;
   msg.info.resolution = static_cast<float>(g.resolution);
@@ -44,14 +44,14 @@ msgs::nav_msgs::OccupancyGrid toMapMessage(const ObstacleLayer& layer, const std
   msg.info.height = static_cast<std::uint32_t>(g.height);
   msg.info.origin.position.x = g.origin.x;
   msg.info.origin.position.y = g.origin.y;
-  msg.info.origin.orientation = services::quaternionFromYaw(g.origin.theta);
+  msg.info.origin.orientation = runtime::quaternionFromYaw(g.origin.theta);
   msg.data = layer.merged();
   return msg;
 }
 
 msgs::map_msgs::OccupancyGridUpdate toUpdateMessage(const GridPatch& patch, const std::string& frame_id) {
   msgs::map_msgs::OccupancyGridUpdate msg;
-  msg.header.stamp = services::wallNow();
+  msg.header.stamp = runtime::wallNow();
   msg.header.frame_id = frame_id;
   msg.x = patch.box.x;
   msg.y = patch.box.y;

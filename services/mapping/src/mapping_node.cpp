@@ -2,7 +2,8 @@
 
 #include <spdlog/spdlog.h>
 
-#include "dtrrt/services/node_runtime.hpp"
+#include "dtrrt/core/map_loader.hpp"
+#include "dtrrt/runtime/node_runtime.hpp"
 #include "mapping_adapter.hpp"
 
 namespace dtrrt::mapping {
@@ -19,8 +20,21 @@ MappingNode::MappingNode(MappingParams params, ObstacleLayer layer,
                          std::unique_ptr<transport::Participant> participant)
     : params_(std::move(params)),
       participant_(std::move(participant)),
-      load_time_(services::wallNow()),
+      load_time_(runtime::wallNow()),
       layer_(std::move(layer)) {}
+
+Expected<std::unique_ptr<MappingNode>> MappingNode::create(const MappingParams& params,
+                                                          const transport::TransportOptions& transport) {
+  using R = Expected<std::unique_ptr<MappingNode>>;
+  auto grid = core::loadMap(params.map_yaml);
+  if (!grid) return R::failure("cannot load map " + params.map_yaml + ": " + grid.error());
+  auto participant = transport::Participant::create(transport);
+  if (!participant) return R::failure("cannot start DDS: " + participant.error());
+  auto node = std::make_unique<MappingNode>(params, ObstacleLayer(std::move(grid.value()), params.layer),
+                                            std::move(participant.value()));
+  if (auto started = node->start(); !started) return R::failure(started.error());
+  return node;
+}
 
 Expected<void> MappingNode::createEndpoints() {
   auto map_pub = participant_->createPublisher<msgs::nav_msgs::OccupancyGrid>(params_.map_topic,
@@ -49,7 +63,7 @@ Expected<void> MappingNode::createEndpoints() {
   if (params_.pose_source == "odom") {
     auto sub = participant_->createSubscriber<msgs::nav_msgs::Odometry>(
         params_.odom_topic, transport::QosProfile::kSensor,
-        [this](const auto& msg) { onRobotPose(msg.pose.pose, services::toSeconds(msg.header.stamp)); });
+        [this](const auto& msg) { onRobotPose(msg.pose.pose, runtime::toSeconds(msg.header.stamp)); });
     if (!sub) {
       return Error{"cannot create odom subscriber: " + sub.error()};
     }
@@ -57,7 +71,7 @@ Expected<void> MappingNode::createEndpoints() {
   } else {
     auto sub = participant_->createSubscriber<msgs::geometry_msgs::PoseWithCovarianceStamped>(
         params_.pose_topic, transport::QosProfile::kSensor,
-        [this](const auto& msg) { onRobotPose(msg.pose.pose, services::toSeconds(msg.header.stamp)); });
+        [this](const auto& msg) { onRobotPose(msg.pose.pose, runtime::toSeconds(msg.header.stamp)); });
     if (!sub) {
       return Error{"cannot create pose subscriber: " + sub.error()};
     }
@@ -146,11 +160,11 @@ void MappingNode::publishChanges() {
   }
 }
 
-void MappingNode::run() {
+int MappingNode::run() {
   auto next_update = Clock::now();
   auto next_map = Clock::now() + seconds(params_.map_republish_period_s);
   auto next_stats = Clock::now() + std::chrono::seconds(10);
-  while (services::sleepUntil(next_update += seconds(params_.update_period_s))) {
+  while (runtime::sleepUntil(next_update += seconds(params_.update_period_s))) {
     publishChanges();
     const auto now = Clock::now();
     if (params_.map_republish_period_s > 0.0 && now >= next_map) {
@@ -175,6 +189,8 @@ void MappingNode::run() {
       next_update = now;
     }
   }
+  spdlog::info("stopped");
+  return 0;
 }
 
 }  // namespace dtrrt::mapping

@@ -12,8 +12,8 @@
 
 #include "dtrrt/core/types.hpp"
 #include "dtrrt/mapping/obstacle_layer.hpp"
-#include "dtrrt/services/motion_gate.hpp"
-#include "dtrrt/services/throttled_log.hpp"
+#include "dtrrt/runtime/motion_gate.hpp"
+#include "dtrrt/runtime/throttled_log.hpp"
 #include "dtrrt/transport/transport.hpp"
 #include "mapping_params.hpp"
 
@@ -21,12 +21,15 @@ namespace dtrrt::mapping {
 
 class MappingNode {
  public:
+  /// Loads the map, joins DDS, creates the endpoints and publishes the map.
+  static Expected<std::unique_ptr<MappingNode>> create(const MappingParams& params,
+                                                      const transport::TransportOptions& transport);
   MappingNode(MappingParams params, ObstacleLayer layer, std::unique_ptr<transport::Participant> participant);
 
   // Creates the endpoints and publishes the map. Returns an error message, empty on success.
   Expected<void> start();
-  // Publishes update batches until a stop is requested.
-  void run();
+  // Publishes update batches until a stop is requested; the exit code.
+  int run();
 
  private:
   using Clock = std::chrono::steady_clock;
@@ -44,14 +47,14 @@ class MappingNode {
   std::mutex mutex_;  // guards everything below: DDS callbacks and the main loop both use it
   ObstacleLayer layer_;
   std::optional<core::Pose2> robot_pose_;
-  services::MotionGate gate_;
+  runtime::MotionGate gate_;
   Clock::time_point robot_pose_time_;
   bool map_dirty_ = false;  // changed since the whole map was last published
   std::uint64_t scans_used_ = 0;
   std::uint64_t scans_rejected_ = 0;
   std::uint64_t updates_sent_ = 0;
 
-  services::ThrottledLog warnings_;
+  runtime::ThrottledLog warnings_;
   std::unique_ptr<transport::Publisher<msgs::nav_msgs::OccupancyGrid>> map_pub_;
   std::unique_ptr<transport::Publisher<msgs::map_msgs::OccupancyGridUpdate>> updates_pub_;
   std::unique_ptr<transport::Subscriber<msgs::sensor_msgs::LaserScan>> scan_sub_;

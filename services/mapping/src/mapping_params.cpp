@@ -5,7 +5,7 @@
 
 namespace dtrrt::mapping {
 
-void bindParams(services::ParamBinder& b, MappingParams& p) {
+void bindParams(runtime::ParamBinder& b, MappingParams& p) {
   b.add("map", p.map_yaml, "map_server map YAML file", "--map");
   b.add("frame_id", p.frame_id, "frame of the published map");
   b.add("pose_source", p.pose_source, "robot pose from 'odom' (nav_msgs/Odometry) or 'pose' (the estimate)");

@@ -6,7 +6,7 @@
 #include <string>
 
 #include "dtrrt/mapping/obstacle_layer.hpp"
-#include "dtrrt/services/param_binder.hpp"
+#include "dtrrt/runtime/param_binder.hpp"
 
 namespace dtrrt::mapping {
 
@@ -31,7 +31,7 @@ struct MappingParams {
   std::string log_level = "info";
 };
 
-void bindParams(services::ParamBinder& binder, MappingParams& p);
+void bindParams(runtime::ParamBinder& binder, MappingParams& p);
 // Empty when usable, else every problem found.
 Expected<void> validate(const MappingParams& p);
 

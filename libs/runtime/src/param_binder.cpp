@@ -1,8 +1,8 @@
-#include "dtrrt/services/param_binder.hpp"
+#include "dtrrt/runtime/param_binder.hpp"
 
 #include <algorithm>
 
-namespace dtrrt::services {
+namespace dtrrt::runtime {
 
 namespace {
 
@@ -47,31 +47,41 @@ void ParamBinder::collectLeaves(const YAML::Node& node, const std::string& prefi
   }
 }
 
-Expected<void> ParamBinder::applyYaml(const std::string& path) {
-  if (path.empty()) {
-    return {};
-  }
+namespace {
+
+Expected<YAML::Node> loadMapping(const std::string& path) {
   YAML::Node root;
   try {
     root = YAML::LoadFile(path);
   } catch (const YAML::Exception& e) {
     return Error{"cannot read config " + path + ": " + e.what()};
   }
+  if (!root.IsNull() && !root.IsMap()) return Error{"config " + path + " is not a YAML mapping"};
+  return root;
+}
+
+}  // namespace
+
+void ParamBinder::addSectionFile(const std::string& flag, const std::string& section, std::string& path,
+                                 const std::string& help) {
+  app_.add_option(flag, path, help + " [keys of '" + section + ".']");
+  sections_.push_back({section, &path});
+}
+
+Expected<void> ParamBinder::applyTree(const YAML::Node& root, const std::string& prefix, const std::string& path) {
   if (root.IsNull()) {
     return {};  // an empty file keeps the defaults
   }
-  if (!root.IsMap()) {
-    return Error{"config " + path + " is not a YAML mapping"};
-  }
   std::vector<std::string> leaves;
-  collectLeaves(root, "", leaves);
+  collectLeaves(root, prefix, leaves);
   for (const auto& leaf : leaves) {
     if (keys_.count(leaf) == 0) {
       return Error{"config " + path + ": unknown key '" + leaf + "'"};
     }
   }
   for (const auto& b : bindings_) {
-    const YAML::Node node = lookup(root, b.key);
+    if (!prefix.empty() && b.key.rfind(prefix + ".", 0) != 0) continue;
+    const YAML::Node node = lookup(root, prefix.empty() ? b.key : b.key.substr(prefix.size() + 1));
     if (!node.IsDefined() || node.IsNull()) {
       continue;
     }
@@ -84,10 +94,33 @@ Expected<void> ParamBinder::applyYaml(const std::string& path) {
   return {};
 }
 
+Expected<void> ParamBinder::applyYaml(const std::string& path) {
+  if (!path.empty()) {
+    auto root = loadMapping(path);
+    if (!root) return Error{root.error()};
+    if (auto applied = applyTree(*root, "", path); !applied) return applied;
+  }
+  for (const auto& s : sections_) {
+    if (s.path->empty()) continue;
+    auto root = loadMapping(*s.path);
+    if (!root) return Error{root.error()};
+    const YAML::Node tree = root->IsMap() && (*root)[s.section] ? (*root)[s.section] : *root;
+    if (!tree.IsNull() && !tree.IsMap()) return Error{"config " + *s.path + ": '" + s.section + "' is not a mapping"};
+    if (auto applied = applyTree(tree, s.section, *s.path); !applied) return applied;
+  }
+  return {};
+}
+
+std::string ParamBinder::describe() const {
+  std::string out;
+  for (const auto& b : bindings_) out += (out.empty() ? "" : ", ") + b.key + "=" + b.show();
+  return out;
+}
+
 void ParamBinder::applyFlags() {
   for (const auto& b : bindings_) {
     b.from_flag();
   }
 }
 
-}  // namespace dtrrt::services
+}  // namespace dtrrt::runtime

@@ -8,7 +8,7 @@
 #include "dtrrt/core/occupancy_grid.hpp"
 #include "dtrrt/transport/messages.hpp"
 
-namespace dtrrt::services {
+namespace dtrrt::runtime {
 
 /// Resolution > 0 and finite, width * height == data size, a finite, unrotated origin.
 Expected<core::OccupancyGrid> gridFromMsg(const msgs::nav_msgs::OccupancyGrid& msg);
@@ -17,4 +17,4 @@ Expected<void> checkUpdate(const msgs::map_msgs::OccupancyGridUpdate& msg);
 /// checkUpdate, then the patch; "" when applied.
 Expected<void> applyUpdate(core::OccupancyGrid& grid, const msgs::map_msgs::OccupancyGridUpdate& msg);
 
-}  // namespace dtrrt::services
+}  // namespace dtrrt::runtime

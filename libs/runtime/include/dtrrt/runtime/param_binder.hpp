@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-namespace dtrrt::services {
+namespace dtrrt::runtime {
 
 class ParamBinder {
  public:
@@ -42,20 +42,36 @@ class ParamBinder {
                            if (opt->count() > 0) {
                              field = *staged;
                            }
-                         }});
+                         },
+                         [&field] { return show(field); }});
   }
 
-  // Reads the YAML file (if path is not empty) into the fields. Returns an error message, empty on success.
+  // A flag naming a YAML file of one section's keys (e.g. --planner-params for the "planner." keys). The
+  // file holds the keys at its top level, or under a top-level `section:` (then its other keys are ignored,
+  // so a robot file with a `planner:` block will do). Applied after --config, so it wins over it.
+  void addSectionFile(const std::string& flag, const std::string& section, std::string& path,
+                      const std::string& help);
+
+  // Reads the YAML file (if path is not empty), then the section files, into the fields. Unknown keys and
+  // values of the wrong type are errors that name the key and the file.
   Expected<void> applyYaml(const std::string& path);
   // Copies the values of the flags that were given over whatever the YAML set.
   void applyFlags();
+  // "key=value" for every parameter, in the order they were bound: what the node logs at start-up.
+  std::string describe() const;
 
  private:
   struct Binding {
     std::string key;
     std::function<void(const YAML::Node&, std::string&)> from_yaml;
     std::function<void()> from_flag;
+    std::function<std::string()> show;
   };
+  struct SectionFile {
+    std::string section;
+    std::string* path;
+  };
+  Expected<void> applyTree(const YAML::Node& root, const std::string& prefix, const std::string& path);
 
   static std::string derivedFlag(const std::string& key);
   template <typename T>
@@ -70,6 +86,7 @@ class ParamBinder {
   CLI::App& app_;
   std::set<std::string> keys_;
   std::vector<Binding> bindings_;
+  std::vector<SectionFile> sections_;
 };
 
-}  // namespace dtrrt::services
+}  // namespace dtrrt::runtime

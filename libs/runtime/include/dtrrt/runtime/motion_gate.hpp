@@ -9,7 +9,7 @@
 #include <cstdio>
 #include <string>
 
-namespace dtrrt::services {
+namespace dtrrt::runtime {
 
 class MotionGate {
  public:
@@ -83,4 +83,4 @@ class MotionGate {
   int candidates_ = 0;
 };
 
-}  // namespace dtrrt::services
+}  // namespace dtrrt::runtime

@@ -1,4 +1,4 @@
-#include "dtrrt/services/node_runtime.hpp"
+#include "dtrrt/runtime/node_runtime.hpp"
 
 #include <pthread.h>
 #include <spdlog/sinks/stdout_sinks.h>
@@ -12,7 +12,7 @@
 #include <mutex>
 #include <thread>
 
-namespace dtrrt::services {
+namespace dtrrt::runtime {
 
 namespace {
 
@@ -152,4 +152,4 @@ msgs::builtin_interfaces::Time toStamp(double seconds) {
   return fromNs(static_cast<std::int64_t>(std::llround(seconds * 1e9)));
 }
 
-}  // namespace dtrrt::services
+}  // namespace dtrrt::runtime

@@ -10,7 +10,7 @@
 
 #include "dtrrt/transport/messages.hpp"
 
-namespace dtrrt::services {
+namespace dtrrt::runtime {
 
 // Blocks SIGINT and SIGTERM in the calling thread (and so in every thread created after it, DDS's included)
 // and starts a thread that waits for them. Call first thing in main().
@@ -41,4 +41,4 @@ double yawOf(const msgs::geometry_msgs::Quaternion& q);  // NaN when q is not fi
 Expected<double> unitYaw(const msgs::geometry_msgs::Quaternion& q);
 msgs::geometry_msgs::Quaternion quaternionFromYaw(double yaw);
 
-}  // namespace dtrrt::services
+}  // namespace dtrrt::runtime

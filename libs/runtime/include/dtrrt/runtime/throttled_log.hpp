@@ -9,7 +9,7 @@
 #include <mutex>
 #include <string>
 
-namespace dtrrt::services {
+namespace dtrrt::runtime {
 
 class ThrottledLog {
  public:
@@ -43,4 +43,4 @@ class ThrottledLog {
   std::map<std::string, Entry> entries_;
 };
 
-}  // namespace dtrrt::services
+}  // namespace dtrrt::runtime

@@ -1,10 +1,10 @@
-#include "dtrrt/services/grid_msgs.hpp"
+#include "dtrrt/runtime/grid_msgs.hpp"
 
 #include <cmath>
 
-#include "dtrrt/services/node_runtime.hpp"
+#include "dtrrt/runtime/node_runtime.hpp"
 
-namespace dtrrt::services {
+namespace dtrrt::runtime {
 namespace {
 
 bool finite(const msgs::geometry_msgs::Pose& p) {
@@ -50,4 +50,4 @@ Expected<void> applyUpdate(core::OccupancyGrid& grid, const msgs::map_msgs::Occu
   return grid.applyPatch(msg.x, msg.y, static_cast<int>(msg.width), static_cast<int>(msg.height), msg.data);
 }
 
-}  // namespace dtrrt::services
+}  // namespace dtrrt::runtime
