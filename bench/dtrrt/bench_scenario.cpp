@@ -17,7 +17,8 @@ std::string robotFileFor(const std::string& scenarioPath, const BenchOptions& o)
   return std::filesystem::exists(beside) ? beside.string() : std::string();
 }
 
-Expected<void> loadRobotAndParams(const std::string& robotFile, const BenchOptions& o, eval::BenchProblem& p) {
+Expected<void> loadRobotAndParams(const std::string& robotFile, const BenchOptions& o,
+                                  eval::BenchProblem& p) {
   if (!robotFile.empty()) {
     auto limits = core::loadRobotLimits(robotFile);
     if (!limits) return Error{"robot: " + limits.error()};
@@ -37,7 +38,7 @@ Expected<void> checkProblem(const PreparedScenario& s) {
   std::string message;
   const core::PlanStatus st =
       core::checkRequest(s.problem.request, *s.problem.field, s.problem.limits, message);
-  if (st == core::PlanStatus::Solved) return {};
+  if (st == core::PlanStatus::Accepted) return {};
   std::string what = core::toString(st);
   if (st == core::PlanStatus::GoalInCollision || st == core::PlanStatus::GoalOutsideMap) {
     what += " (field 'goal': x " + std::to_string(sc.goal.x) + ", y " + std::to_string(sc.goal.y) + ")";
@@ -58,8 +59,7 @@ Expected<PreparedScenario> prepareScenario(const std::string& path, const BenchO
   eval::BenchProblem& p = s.problem;
   const std::string robotFile = robotFileFor(path, o);
   s.robotSource = robotFile.empty() ? "core defaults" : robotFile;
-  if (auto err = loadRobotAndParams(robotFile, o, p); !err)
-    return Result::failure(path + ": " + err.error());
+  if (auto err = loadRobotAndParams(robotFile, o, p); !err) return Result::failure(path + ": " + err.error());
   p.name = sc.name;
   p.timeLimitS = sc.timeLimitS;
   p.request.start = {sc.start.x, sc.start.y, sc.start.theta, 0.0, 0.0};

@@ -3,10 +3,10 @@
 #include <string>
 
 #include "bench_options.hpp"
-#include "dtrrt/expected.hpp"
 #include "dtrrt/core/scenario.hpp"
 #include "dtrrt/eval/lower_bound.hpp"
 #include "dtrrt/eval/run.hpp"
+#include "dtrrt/expected.hpp"
 
 namespace dtrrt::bench {
 

@@ -55,8 +55,7 @@ void writePicture(const PreparedScenario& s, const eval::RunRecord& run,
                 run.travelTimeS, run.planTimeS);
   scene.title = title;
   const auto file = std::filesystem::path(o.svgDir) / (s.loaded.scenario.name + "_" + run.planner + ".svg");
-  if (auto err = eval::writeSvg(file.string(), scene); !err)
-    std::cerr << "warning: " << err.error() << "\n";
+  if (auto err = eval::writeSvg(file.string(), scene); !err) std::cerr << "warning: " << err.error() << "\n";
 }
 
 std::vector<eval::RunRecord> runPlanner(const PreparedScenario& s, core::PlannerKind kind,

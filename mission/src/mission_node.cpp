@@ -29,8 +29,8 @@ std::shared_ptr<void> keep(Expected<std::unique_ptr<T>>&& r, std::string& err, c
 
 }  // namespace
 
-Expected<std::unique_ptr<MissionNode>> MissionNode::create(
-    const MissionParams& params, const transport::TransportOptions& transport) {
+Expected<std::unique_ptr<MissionNode>> MissionNode::create(const MissionParams& params,
+                                                           const transport::TransportOptions& transport) {
   using R = Expected<std::unique_ptr<MissionNode>>;
   auto loaded = core::loadRobotLimits(params.robot_file);
   if (!loaded) return R::failure(loaded.error());
@@ -63,25 +63,26 @@ Expected<void> MissionNode::connect(const transport::TransportOptions& transport
     };
   };
   using namespace msgs;
-  subscriptions_.push_back(keep(p.createSubscriber<nav_msgs::Odometry>(
-                                    "odom", QosProfile::kSensor,
-                                    [this](const nav_msgs::Odometry& msg) {
-                                      const auto& pose = msg.pose.pose;
-                                      const auto yaw = runtime::unitYaw(pose.orientation);
-                                      std::string bad = yaw.error();
-                                      std::lock_guard<std::mutex> lock(mutex_);
-                                      if (yaw) {
-                                        const auto gate = odomGate_.check(pose.position.x, pose.position.y, *yaw,
-                                                                          runtime::toSeconds(msg.header.stamp));
-                                        if (!gate.accepted()) bad = gate.reason;
-                                      }
-                                      if (!bad.empty()) {
-                                        refusals_.warn("odom", "odometry ignored: " + bad);
-                                        return ;
-                                      }
-                                      inbox_.odom = msg;
-                                    }),
-                                err, "odom"));
+  subscriptions_.push_back(keep(
+      p.createSubscriber<nav_msgs::Odometry>("odom", QosProfile::kSensor,
+                                             [this](const nav_msgs::Odometry& msg) {
+                                               const auto& pose = msg.pose.pose;
+                                               const auto yaw = runtime::unitYaw(pose.orientation);
+                                               std::string bad = yaw.error();
+                                               std::lock_guard<std::mutex> lock(mutex_);
+                                               if (yaw) {
+                                                 const auto gate =
+                                                     odomGate_.check(pose.position.x, pose.position.y, *yaw,
+                                                                     runtime::toSeconds(msg.header.stamp));
+                                                 if (!gate.accepted()) bad = gate.reason;
+                                               }
+                                               if (!bad.empty()) {
+                                                 refusals_.warn("odom", "odometry ignored: " + bad);
+                                                 return;
+                                               }
+                                               inbox_.odom = msg;
+                                             }),
+      err, "odom"));
   subscriptions_.push_back(keep(p.createSubscriber<dtrrt_msgs::SimStatus>(
                                     "sim_status", QosProfile::kSensor,
                                     std::function<void(const dtrrt_msgs::SimStatus&)>(into(&Latest::sim))),
@@ -291,7 +292,8 @@ int MissionNode::run() {
         spdlog::warn("the planner refused the goal: {}", pl.refused_goal_reason);
         return finish(now, "goal refused: " + pl.refused_goal_reason, kRejected);
       }
-      if (pl.goal_stamp == goalMsg.header.stamp && pl.status == msgs::dtrrt_msgs::PlannerStatus::kInvalidStart) {
+      if (pl.goal_stamp == goalMsg.header.stamp &&
+          pl.status == msgs::dtrrt_msgs::PlannerStatus::kInvalidStart) {
         spdlog::warn("the planner cannot start: {}", pl.reason);
         return finish(now, "goal refused: " + pl.reason, kRejected);
       }

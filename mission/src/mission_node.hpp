@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
-#include "dtrrt/expected.hpp"
 #include "dtrrt/core/occupancy_grid.hpp"
 #include "dtrrt/core/types.hpp"
+#include "dtrrt/expected.hpp"
 #include "dtrrt/runtime/motion_gate.hpp"
 #include "dtrrt/runtime/throttled_log.hpp"
 #include "dtrrt/transport/transport.hpp"
@@ -25,7 +25,7 @@ enum ExitCode { kReached = 0, kFailed = 1, kRejected = 3 };
 class MissionNode {
  public:
   static Expected<std::unique_ptr<MissionNode>> create(const MissionParams& params,
-                                                             const transport::TransportOptions& transport);
+                                                       const transport::TransportOptions& transport);
   int run();
 
  private:

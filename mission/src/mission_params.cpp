@@ -26,7 +26,8 @@ Expected<void> validate(const MissionParams& p) {
     if (!ok) out += std::string(out.empty() ? "" : "; ") + what;
   };
   need(!p.robot_file.empty(),
-       "robot_file is required (--robot FILE, robot.yaml format): the lower bound on travel time is computed for that robot");
+       "robot_file is required (--robot FILE, robot.yaml format): the lower bound on travel time is computed "
+       "for that robot");
   need(p.goal_radius > 0.0, "goal_radius must be > 0");
   need(p.timeout_s > 0.0, "timeout_s must be > 0");
   need(p.progress_period_s > 0.0, "progress_period_s must be > 0");

@@ -121,7 +121,7 @@ void Executive::takePendingGoal(double now, const RobotFeedback& robot) {
   std::string message;
   const core::PlanStatus check =
       core::checkRequest({from, pendingGoal_}, planner_->checker()->field(), limits_, message);
-  if (check != core::PlanStatus::Solved && check != core::PlanStatus::StartInCollision) {
+  if (check != core::PlanStatus::Accepted && check != core::PlanStatus::StartInCollision) {
     refuseGoal(message.empty() ? core::toString(check) : message, pendingRequest_);
     if (!hasGoal_) status_.code = codeFor(check);
     return;
@@ -137,7 +137,7 @@ void Executive::takePendingGoal(double now, const RobotFeedback& robot) {
   status_.refusedRequest = previous.refusedRequest;
   status_.refusedReason = previous.refusedReason;
   goalTime_ = now;
-  if (executing && planner_->setGoal(goal_) == core::PlanStatus::Solved) return;
+  if (executing && planner_->setGoal(goal_) == core::PlanStatus::Accepted) return;
   if (executing) {
     brakeNow(now, "the new goal needs a new plan from rest");
   } else if (phase_ != Phase::WaitingForRest) {
@@ -156,7 +156,7 @@ void Executive::startFromRest(double now, const RobotFeedback& robot) {
     escaping_ = true;
     return;
   }
-  if (s != core::PlanStatus::Solved) {
+  if (s != core::PlanStatus::Accepted) {
     status_.code = codeFor(s);
     status_.reason = std::string("cannot plan from the robot's pose: ") + core::toString(s);
     hasGoal_ = false;

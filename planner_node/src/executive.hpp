@@ -15,10 +15,10 @@
 // on a trajectory that nobody extends. A goal counts as reached when the robot rests in the goal region, or
 // brakes to rest on a checked trajectory that ends there. A refused goal never cancels the goal in force.
 #include <cstdint>
-#include <vector>
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "dtrrt/core/dtrrt.hpp"
 
@@ -83,8 +83,8 @@ struct ExecutiveStatus {
   std::uint64_t iterations = 0;
   std::size_t workspaceNodes = 0;
   std::size_t stateNodes = 0;
-  std::uint64_t planId = 0;   // request id of the goal in force
-  std::uint64_t replans = 0;  // UpdateTargetTrajectory calls on this goal
+  std::uint64_t planId = 0;          // request id of the goal in force
+  std::uint64_t replans = 0;         // UpdateTargetTrajectory calls on this goal
   std::uint64_t refusedRequest = 0;  // request id of the last goal refused (0: none)
   std::string refusedReason;
 };

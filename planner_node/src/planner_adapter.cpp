@@ -5,20 +5,10 @@
 #include "dtrrt/runtime/node_runtime.hpp"
 
 namespace dtrrt::planner {
-namespace {
-
-bool finite(const msgs::geometry_msgs::Pose& p) {
-  return std::isfinite(p.position.x) && std::isfinite(p.position.y) && std::isfinite(p.position.z) &&
-         std::isfinite(p.orientation.x) && std::isfinite(p.orientation.y) && std::isfinite(p.orientation.z) &&
-         std::isfinite(p.orientation.w);
-}
-
-}  // namespace
-
 Expected<core::Goal> goalFromMsg(const msgs::geometry_msgs::PoseStamped& msg, double radius,
-                                       const std::string& frame) {
+                                 const std::string& frame) {
   using R = Expected<core::Goal>;
-  if (!finite(msg.pose)) return R::failure("goal pose holds a NaN or infinite value");
+  if (!isFinite(msg.pose)) return R::failure("goal pose holds a NaN or infinite value");
   if (auto yaw = runtime::unitYaw(msg.pose.orientation); !yaw) return R::failure("goal " + yaw.error());
   if (!msg.header.frame_id.empty() && msg.header.frame_id != frame) {
     return R::failure("goal is in frame '" + msg.header.frame_id + "', the planner plans in '" + frame + "'");
@@ -29,7 +19,7 @@ Expected<core::Goal> goalFromMsg(const msgs::geometry_msgs::PoseStamped& msg, do
 Expected<RobotFeedback> feedbackFromMsg(const msgs::nav_msgs::Odometry& msg) {
   using R = Expected<RobotFeedback>;
   const auto& tw = msg.twist.twist;
-  if (!finite(msg.pose.pose) || !std::isfinite(tw.linear.x) || !std::isfinite(tw.angular.z)) {
+  if (!isFinite(msg.pose.pose) || !std::isfinite(tw.linear.x) || !std::isfinite(tw.angular.z)) {
     return R::failure("odometry holds a NaN or infinite value");
   }
   const auto yaw = runtime::unitYaw(msg.pose.pose.orientation);
@@ -42,10 +32,11 @@ Expected<RobotFeedback> feedbackFromMsg(const msgs::nav_msgs::Odometry& msg) {
 
 Expected<PoseEstimate> poseFromMsg(const msgs::geometry_msgs::PoseWithCovarianceStamped& msg) {
   using R = Expected<PoseEstimate>;
-  if (!finite(msg.pose.pose)) return R::failure("pose holds a NaN or infinite value");
+  if (!isFinite(msg.pose.pose)) return R::failure("pose holds a NaN or infinite value");
   const auto yaw = runtime::unitYaw(msg.pose.pose.orientation);
   if (!yaw) return R::failure("pose " + yaw.error());
-  return PoseEstimate{{msg.pose.pose.position.x, msg.pose.pose.position.y, *yaw}, toSeconds(msg.header.stamp)};
+  return PoseEstimate{{msg.pose.pose.position.x, msg.pose.pose.position.y, *yaw},
+                      toSeconds(msg.header.stamp)};
 }
 
 msgs::dtrrt_msgs::Trajectory trajectoryToMsg(const core::Trajectory& traj, std::uint64_t id,

@@ -3,9 +3,9 @@
 // validated here; a message that does not hold usable values comes back as an error naming the field.
 #include <string>
 
-#include "dtrrt/expected.hpp"
 #include "dtrrt/core/occupancy_grid.hpp"
 #include "dtrrt/core/planner.hpp"
+#include "dtrrt/expected.hpp"
 #include "dtrrt/runtime/grid_msgs.hpp"
 #include "dtrrt/runtime/node_runtime.hpp"
 #include "dtrrt/transport/messages.hpp"
@@ -13,6 +13,7 @@
 
 namespace dtrrt::planner {
 
+using runtime::isFinite;
 using runtime::toSeconds;
 using runtime::toStamp;
 
@@ -21,7 +22,7 @@ using runtime::gridFromMsg;
 /// A goal in another frame than `frame` (an empty frame is taken as `frame`), with a NaN, or with an
 /// orientation that is not a unit quaternion, is refused with the reason.
 Expected<core::Goal> goalFromMsg(const msgs::geometry_msgs::PoseStamped& msg, double radius,
-                                       const std::string& frame);
+                                 const std::string& frame);
 Expected<RobotFeedback> feedbackFromMsg(const msgs::nav_msgs::Odometry& msg);
 Expected<PoseEstimate> poseFromMsg(const msgs::geometry_msgs::PoseWithCovarianceStamped& msg);
 

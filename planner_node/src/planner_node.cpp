@@ -34,13 +34,14 @@ std::string created(Expected<std::unique_ptr<T>>&& r, std::unique_ptr<T>& out, c
 
 }  // namespace
 
-Expected<std::unique_ptr<PlannerNode>> PlannerNode::create(
-    const PlannerNodeParams& params, const transport::TransportOptions& transport) {
+Expected<std::unique_ptr<PlannerNode>> PlannerNode::create(const PlannerNodeParams& params,
+                                                           const transport::TransportOptions& transport) {
   using R = Expected<std::unique_ptr<PlannerNode>>;
   auto limits = core::loadRobotLimits(params.robot_file);
   if (!limits) return R::failure(limits.error());
-  spdlog::info("robot {}: radius {} m, v_max {} m/s, omega_max {} rad/s, a_max {} m/s^2, alpha_max {} rad/s^2",
-               limits->name, limits->radius, limits->maxV, limits->maxOmega, limits->maxAccel, limits->maxAlpha);
+  spdlog::info(
+      "robot {}: radius {} m, v_max {} m/s, omega_max {} rad/s, a_max {} m/s^2, alpha_max {} rad/s^2",
+      limits->name, limits->radius, limits->maxV, limits->maxOmega, limits->maxAccel, limits->maxAlpha);
   std::unique_ptr<PlannerNode> node(new PlannerNode(params, *limits, withAicardiFactor(params)));
   if (auto err = node->connect(transport); !err) return R::failure(err.error());
   return node;
@@ -110,7 +111,7 @@ Expected<void> PlannerNode::connect(const transport::TransportOptions& transport
                        std::lock_guard<std::mutex> lock(inboxMutex_);
                        if (!f) {
                          inbox_.refusals.push_back("odom: " + f.error());
-                         return ;
+                         return;
                        }
                        const auto gate = odomGate_.check(f->state.x, f->state.y, f->state.theta, f->stamp);
                        if (!gate.reason.empty()) inbox_.refusals.push_back("odom: " + gate.reason);
@@ -213,9 +214,10 @@ void PlannerNode::publish(double now, const std::optional<core::Trajectory>& tra
   const ExecutiveStatus& status = exec_.status();
   if (status.refusedRequest > loggedRefusal_) {
     loggedRefusal_ = status.refusedRequest;
-    noteRefusal("goal_pose", status.refusedReason + (status.planId != status.refusedRequest && status.planId > 0
-                                                         ? " (the goal in force stays)"
-                                                         : ""));
+    noteRefusal("goal_pose",
+                status.refusedReason + (status.planId != status.refusedRequest && status.planId > 0
+                                            ? " (the goal in force stays)"
+                                            : ""));
   }
   auto stampOf = [this](std::uint64_t request) {
     auto it = requestStamps_.find(request);
@@ -271,8 +273,7 @@ int PlannerNode::run() {
       nextTrees = Clock::now() + treesPeriod;
       const auto trees = treesToMsg(exec_.trees(), exec_.status().planId, params_.frame_id, now,
                                     static_cast<std::size_t>(params_.trees_max_edge_points));
-      if (auto st = treesPub_->publish(trees); !st)
-        badInput_.warn("trees", "trees not sent: " + st.error());
+      if (auto st = treesPub_->publish(trees); !st) badInput_.warn("trees", "trees not sent: " + st.error());
     }
     next += period;
     if (Clock::now() > next + 5 * period) next = Clock::now();
@@ -281,8 +282,7 @@ int PlannerNode::run() {
   spdlog::info(
       "planner summary {{\"pose_to_trajectory_p50_ms\": {:.2f}, \"pose_to_trajectory_p99_ms\": {:.2f}, "
       "\"samples\": {}}}",
-      quantile(poseToTrajectoryMs_, 50), quantile(poseToTrajectoryMs_, 99),
-      poseToTrajectoryMs_.size());
+      quantile(poseToTrajectoryMs_, 50), quantile(poseToTrajectoryMs_, 99), poseToTrajectoryMs_.size());
   spdlog::info("planner stopping");
   return 0;
 }

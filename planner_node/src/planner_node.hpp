@@ -20,7 +20,7 @@ namespace dtrrt::planner {
 class PlannerNode {
  public:
   static Expected<std::unique_ptr<PlannerNode>> create(const PlannerNodeParams& params,
-                                                             const transport::TransportOptions& transport);
+                                                       const transport::TransportOptions& transport);
   int run();
 
  private:
@@ -30,7 +30,7 @@ class PlannerNode {
     std::vector<msgs::geometry_msgs::PoseStamped> goals;
     std::optional<RobotFeedback> feedback;
     std::optional<PoseEstimate> pose;
-    double firstPoseArrival = -1.0;  // steady seconds of the first pose since the last drain
+    double firstPoseArrival = -1.0;     // steady seconds of the first pose since the last drain
     std::vector<std::string> refusals;  // "input: reason" of every sample refused since the last drain
   };
 

@@ -8,7 +8,8 @@ namespace {
 // other parameter, so a misspelled key is an error that names it.
 void bindPlannerParams(runtime::ParamBinder& b, core::PlannerParams& p, std::string& aicardiFactor) {
   b.add("planner.control_cycle", p.controlCycle, "t_cycle: one trajectory point per cycle (s)");
-  b.add("planner.extend_radius", p.extendRadius, "E_r: a state node ends this close to its workspace node (m)");
+  b.add("planner.extend_radius", p.extendRadius,
+        "E_r: a state node ends this close to its workspace node (m)");
   b.add("planner.reconnect_radius", p.reconnectRadius, "B_r: ReConnectTrees neighbourhood (m)");
   b.add("planner.step_length", p.stepLength, "ExtendWorkspace step (m)");
   b.add("planner.goal_bias", p.goalBias, "Probability of sampling the goal");
@@ -25,7 +26,8 @@ void bindPlannerParams(runtime::ParamBinder& b, core::PlannerParams& p, std::str
   b.add("planner.bridge_sigma", p.bridgeSigma, "Spread of the bridge test's second point (m)");
   b.add("planner.max_reconnect_neighbours", p.maxReconnectNeighbours, "ReConnectTrees tries at most");
   b.add("planner.snap_workspace_to_state", p.snapWorkspaceToState, "Put Q_new where its state edge ended");
-  b.add("planner.path_bias", p.pathBias, "After a solution: probability of sampling near the best trajectory");
+  b.add("planner.path_bias", p.pathBias,
+        "After a solution: probability of sampling near the best trajectory");
   b.add("planner.path_sigma", p.pathSigma, "Spread of those samples (m)");
   b.add("planner.extend_to_obstacle", p.extendToObstacle, "Keep the free part of a blocked step");
   b.add("planner.prune_tolerance", p.pruneTolerance, "Edge pruning tolerance (m)");
@@ -36,7 +38,8 @@ void bindPlannerParams(runtime::ParamBinder& b, core::PlannerParams& p, std::str
   b.add("planner.kx", p.gains.kx, "Kanayama kx");
   b.add("planner.ky", p.gains.ky, "Kanayama ky");
   b.add("planner.ktheta", p.gains.ktheta, "Kanayama ktheta");
-  b.add("planner.aicardi_factor", aicardiFactor, "sin_cos_over_gamma (De Luca) or sin_over_gamma (the paper)");
+  b.add("planner.aicardi_factor", aicardiFactor,
+        "sin_cos_over_gamma (De Luca) or sin_over_gamma (the paper)");
 }
 
 }  // namespace
@@ -102,8 +105,8 @@ Expected<void> validate(const PlannerNodeParams& p) {
 
 core::PlannerParams withAicardiFactor(const PlannerNodeParams& p) {
   core::PlannerParams out = p.planner;
-  out.gains.aicardiFactor =
-      p.aicardi_factor == "sin_over_gamma" ? core::AicardiFactor::SinOverGamma : core::AicardiFactor::SinCosOverGamma;
+  out.gains.aicardiFactor = p.aicardi_factor == "sin_over_gamma" ? core::AicardiFactor::SinOverGamma
+                                                                 : core::AicardiFactor::SinCosOverGamma;
   return out;
 }
 

@@ -12,8 +12,8 @@
 namespace dtrrt::planner {
 
 struct PlannerNodeParams {
-  std::string robot_file;      // robot limits (robot.yaml format), required
-  std::string planner_file;    // --planner-params: a YAML file of planner.* keys (optional)
+  std::string robot_file;       // robot limits (robot.yaml format), required
+  std::string planner_file;     // --planner-params: a YAML file of planner.* keys (optional)
   core::PlannerParams planner;  // DT-RRT's parameters (planner.* keys); in-class defaults are the core's
   std::string aicardi_factor = "sin_cos_over_gamma";
   double cycle_hz = 10.0;      // control-cycle cadence of Algorithm II

@@ -19,7 +19,7 @@ Expected<void> checkTrajectory(const core::Trajectory& traj, const core::RobotLi
     if (!finitePoint(p)) return Error{"trajectory point " + std::to_string(k) + " is not finite"};
     if (p.v < -kSlack || p.v > limits.maxV + kSlack) {
       return Error{"trajectory point " + std::to_string(k) + " has v=" + std::to_string(p.v) +
-             " outside [0, v_max]"};
+                   " outside [0, v_max]"};
     }
     if (std::abs(p.omega) > limits.maxOmega + kSlack) {
       return Error{"trajectory point " + std::to_string(k) + " has |omega| above omega_max"};

@@ -47,7 +47,7 @@ Expected<core::OccupancyGrid> loadWorldGrid(const WorldDescription& w) {
 }  // namespace
 
 Expected<std::unique_ptr<SimNode>> SimNode::create(const SimParams& params,
-                                                         const transport::TransportOptions& transport) {
+                                                   const transport::TransportOptions& transport) {
   using R = Expected<std::unique_ptr<SimNode>>;
   auto loaded = core::loadRobotLimits(params.robot_file);
   if (!loaded) return R::failure(loaded.error());
@@ -88,8 +88,7 @@ Expected<void> SimNode::connect(const transport::TransportOptions& transport) {
   auto status = participant_->createPublisher<msgs::dtrrt_msgs::SimStatus>("sim_status",
                                                                            transport::QosProfile::kSensor);
   if (!odom || !truth || !scan || !status) {
-    return Error{"cannot create publishers: " + odom.error() + truth.error() + scan.error() +
-           status.error()};
+    return Error{"cannot create publishers: " + odom.error() + truth.error() + scan.error() + status.error()};
   }
   odomPub_ = std::move(odom.value());
   truthPub_ = std::move(truth.value());
@@ -118,7 +117,7 @@ Expected<void> SimNode::connect(const transport::TransportOptions& transport) {
         if (!binding_.admit(info.writer, wallSeconds())) {
           ignoredWriterNotice_ = "ignoring trajectory " + std::to_string(msg.id) + " of writer " +
                                  info.writer.str() + ": the robot follows another planner";
-          return ;
+          return;
         }
         inbox_ = fromMsg(msg);
       },
@@ -235,8 +234,7 @@ std::string SimNode::summaryJson() const {
       R"("ignored_trajectories": {}, "refused_trajectories": {}, )"
       R"("ticks": {}, "jitter_p50_us": {:.1f}, "jitter_p99_us": {:.1f}, "jitter_max_us": {:.1f}}})",
       collisions_, minClearance_, distance_, state_.x, state_.y, binding_.ignored(), refusedTrajectories_,
-      jitterUs_.size(), quantile(jitterUs_, 50),
-      quantile(jitterUs_, 99),
+      jitterUs_.size(), quantile(jitterUs_, 50), quantile(jitterUs_, 99),
       jitterUs_.empty() ? 0.0 : *std::max_element(jitterUs_.begin(), jitterUs_.end()));
 }
 

@@ -20,7 +20,7 @@ namespace dtrrt::sim {
 class SimNode {
  public:
   static Expected<std::unique_ptr<SimNode>> create(const SimParams& params,
-                                                         const transport::TransportOptions& transport);
+                                                   const transport::TransportOptions& transport);
   /// Runs until a stop is requested; returns the process exit code.
   int run();
 

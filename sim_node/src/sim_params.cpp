@@ -39,7 +39,8 @@ Expected<void> validate(const SimParams& p) {
     if (!ok) out += std::string(out.empty() ? "" : "; ") + what;
   };
   need(!p.robot_file.empty(),
-       "robot_file is required (--robot FILE, robot.yaml format): the simulated robot and its onboard controller use its limits");
+       "robot_file is required (--robot FILE, robot.yaml format): the simulated robot and its onboard "
+       "controller use its limits");
   need(!p.world_file.empty(), "world_file is required (--world)");
   need(p.rate_hz >= 10.0 && p.rate_hz <= 2000.0, "rate_hz must be in [10, 2000]");
   need(p.odom_rate_hz > 0.0 && p.odom_rate_hz <= p.rate_hz, "odom_rate_hz must be in (0, rate_hz]");
@@ -59,8 +60,7 @@ Expected<void> validate(const SimParams& p) {
 namespace {
 
 Expected<core::Point2> readPoint(const YAML::Node& n, const std::string& where) {
-  if (!n.IsSequence() || n.size() != 2)
-    return Expected<core::Point2>::failure(where + " must be [x, y]");
+  if (!n.IsSequence() || n.size() != 2) return Expected<core::Point2>::failure(where + " must be [x, y]");
   const core::Point2 p{n[0].as<double>(), n[1].as<double>()};
   if (!std::isfinite(p.x) || !std::isfinite(p.y)) {
     return Expected<core::Point2>::failure(where + " is not finite");

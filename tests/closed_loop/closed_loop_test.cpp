@@ -22,7 +22,8 @@ Outcome reachAndRest(LoopRig& rig, double maxTime) {
   Outcome out;
   const bool done = rig.runUntil(
       [&] {
-        if (out.travel == 0.0 && goal.contains(rig.state.x, rig.state.y)) out.travel = rig.now - rig.motionStart;
+        if (out.travel == 0.0 && goal.contains(rig.state.x, rig.state.y))
+          out.travel = rig.now - rig.motionStart;
         return rig.atRestIn(goal);
       },
       maxTime);
@@ -38,7 +39,8 @@ void expectGoodRun(const std::string& name, double maxTime) {
   EXPECT_EQ(rig.collisions, 0);
   EXPECT_EQ(rig.unfinishedIdlePlans, 0) << "a plan nobody extended did not end at rest";
   EXPECT_LT(rig.maxTrackingError, 0.2) << "the robot strayed from the trajectory it was given";
-  EXPECT_LE(r.travel, 1.5 * rig.lowerBound) << "travel " << r.travel << " s, bound " << rig.lowerBound << " s";
+  EXPECT_LE(r.travel, 1.5 * rig.lowerBound)
+      << "travel " << r.travel << " s, bound " << rig.lowerBound << " s";
   EXPECT_EQ(rig.exec().status().code, dtrrt::planner::ExecutiveStatus::Code::GoalReached);
 }
 

@@ -30,7 +30,8 @@ dtrrt::Expected<void> patchBox(LoopRig& rig, double x0, double y0, double x1, do
   const auto& g = rig.grid();
   const int i0 = static_cast<int>((x0 - g.origin.x) / g.resolution);
   const int j0 = static_cast<int>((y0 - g.origin.y) / g.resolution);
-  const int w = static_cast<int>((x1 - x0) / g.resolution) + 1, h = static_cast<int>((y1 - y0) / g.resolution) + 1;
+  const int w = static_cast<int>((x1 - x0) / g.resolution) + 1,
+            h = static_cast<int>((y1 - y0) / g.resolution) + 1;
   return rig.exec().applyPatch(i0, j0, w, h, std::vector<std::int8_t>(static_cast<std::size_t>(w) * h, 100));
 }
 
@@ -58,7 +59,8 @@ TEST(ExecutivePhases, AnObstacleOnTheCommittedPartMakesTheRobotBrakeAndGoAround)
   LoopRig rig(openScenario(), {box(bx, 5.0, 0.2, 0.4)});
   const Goal goal = rig.scenario().goal;
   rig.exec().setGoal(goal, 1, rig.now);
-  ASSERT_TRUE(rig.runUntil([&] { return rig.state.x > bx - 1.8 && rig.state.v > 0.8; }, 30.0)) << rig.lastStatus;
+  ASSERT_TRUE(rig.runUntil([&] { return rig.state.x > bx - 1.8 && rig.state.v > 0.8; }, 30.0))
+      << rig.lastStatus;
   ASSERT_TRUE(patchBox(rig, bx - 0.2, 4.6, bx + 0.2, 5.4).ok());
   rig.revealUnknown();
   bool braked = false;

@@ -7,8 +7,8 @@
 
 namespace {
 
-using dtrrt::testing::LoopRig;
 using dtrrt::core::Goal;
+using dtrrt::testing::LoopRig;
 using Code = dtrrt::planner::ExecutiveStatus::Code;
 
 std::string scenario(const std::string& name) {

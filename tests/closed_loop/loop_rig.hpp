@@ -60,8 +60,8 @@ class LoopRig {
     const double c = world_->clearance({state.x, state.y}, now) - limits_.radius;
     minClearance = std::min(minClearance, c);
     if (c < 0.0 && ++collisions == 1) {
-      ADD_FAILURE() << "collision at t=" << now - kT0 << " (" << state.x << ", " << state.y << ") v=" << state.v
-                    << " penetration " << -c;
+      ADD_FAILURE() << "collision at t=" << now - kT0 << " (" << state.x << ", " << state.y
+                    << ") v=" << state.v << " penetration " << -c;
     }
   }
 

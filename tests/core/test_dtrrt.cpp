@@ -64,7 +64,7 @@ struct Fixture {
   std::unique_ptr<DtRrtPlanner> make(std::uint64_t seed) const {
     auto p = std::make_unique<DtRrtPlanner>(limits, params, seed);
     EXPECT_TRUE(p->setMap(grid).ok());
-    EXPECT_EQ(p->setProblem(request), PlanStatus::Solved);
+    EXPECT_EQ(p->setProblem(request), PlanStatus::Accepted);
     return p;
   }
   std::string check(const DtRrtPlanner& p) const {
@@ -309,7 +309,7 @@ TEST(DtRrt, ReplanningLoopReachesTheGoal) {
 TEST(DtRrt, GoalAtTheRobotIsSolvedWithoutMotion) {
   Fixture f;
   auto p = f.make(2);
-  ASSERT_EQ(p->setGoal({1.1, 1.0, 0.3}), PlanStatus::Solved);
+  ASSERT_EQ(p->setGoal({1.1, 1.0, 0.3}), PlanStatus::Accepted);
   const TargetUpdate u = p->updateTargetTrajectory(f.request.start);
   EXPECT_EQ(u.status, PlanStatus::Solved);
   EXPECT_TRUE(u.reachesGoal);
@@ -363,6 +363,6 @@ TEST(DtRrt, RejectsBadInput) {
   bad.cells.pop_back();
   EXPECT_FALSE(p.setMap(bad).ok());
   EXPECT_FALSE(p.applyMapPatch(-1, 0, 2, 2, {0, 0, 0, 0}).ok());
-  EXPECT_EQ(p.setProblem(f.request), PlanStatus::Solved);
+  EXPECT_EQ(p.setProblem(f.request), PlanStatus::Accepted);
   EXPECT_EQ(p.updateTargetTrajectory({std::nan(""), 0, 0, 0, 0}).status, PlanStatus::InvalidInput);
 }

@@ -24,8 +24,8 @@ TEST(Rrt, SolvesWithValidTreeAndRepeats) {
   RrtPlanner a(l, p, 7), b(l, p, 7);
   ASSERT_TRUE(a.setMap(grid).ok());
   ASSERT_TRUE(b.setMap(grid).ok());
-  ASSERT_EQ(a.setProblem(req), PlanStatus::Solved);
-  ASSERT_EQ(b.setProblem(req), PlanStatus::Solved);
+  ASSERT_EQ(a.setProblem(req), PlanStatus::Accepted);
+  ASSERT_EQ(b.setProblem(req), PlanStatus::Accepted);
   const PlanResult ra = a.solve(nullptr, {20000, true});
   const PlanResult rb = b.solve(nullptr, {20000, true});
   ASSERT_EQ(ra.status, PlanStatus::Solved);

@@ -26,7 +26,7 @@ void runScenario(const std::string& name) {
     DtRrtPlanner planner(*robot, params, static_cast<std::uint64_t>(seed));
     planner.setMap(field);
     ASSERT_EQ(planner.setProblem({{s.start.x, s.start.y, s.start.theta, 0.0, 0.0}, s.goal}),
-              PlanStatus::Solved);
+              PlanStatus::Accepted);
     const PlanResult r = planner.solve(nullptr, {kIterationBudget, true});
     if (r.status != PlanStatus::Solved) {
       ADD_FAILURE() << name << " seed " << seed << " not solved in " << kIterationBudget << " iterations";
@@ -61,7 +61,7 @@ TEST(Scenarios, TreesStayValidOnARealMap) {
   ASSERT_TRUE(planner.setMap(loaded->grid).ok());
   const Scenario& s = loaded->scenario;
   ASSERT_EQ(planner.setProblem({{s.start.x, s.start.y, s.start.theta, 0.0, 0.0}, s.goal}),
-            PlanStatus::Solved);
+            PlanStatus::Accepted);
   const PlanResult r = planner.solve(nullptr, {1500, false});
   EXPECT_EQ(r.status, PlanStatus::Solved);
   dtrrt::test::TreeCheckOptions o;

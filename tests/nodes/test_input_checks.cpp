@@ -33,7 +33,8 @@ TEST(GoalChecks, AZeroQuaternionIsRefusedWithItsNorm) {
 
 TEST(GoalChecks, AFarFromUnitQuaternionIsRefused) {
   EXPECT_FALSE(planner::goalFromMsg(goalMsg(0, 0, 0, 2.0), 0.5, "map").ok());
-  EXPECT_FALSE(planner::goalFromMsg(goalMsg(0, 0, 0, std::numeric_limits<double>::quiet_NaN()), 0.5, "map").ok());
+  EXPECT_FALSE(
+      planner::goalFromMsg(goalMsg(0, 0, 0, std::numeric_limits<double>::quiet_NaN()), 0.5, "map").ok());
 }
 
 TEST(GoalChecks, ANearlyUnitQuaternionIsTakenAsNormalised) {

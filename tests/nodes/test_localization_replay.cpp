@@ -11,8 +11,8 @@
 #include <sstream>
 #include <thread>
 
-#include "dtrrt/proc/child_process.hpp"
 #include "dtrrt/localization/pose_log.hpp"
+#include "dtrrt/proc/child_process.hpp"
 #include "dtrrt/runtime/node_runtime.hpp"
 #include "dtrrt/transport/transport.hpp"
 #include "localization_adapter.hpp"

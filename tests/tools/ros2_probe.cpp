@@ -56,11 +56,11 @@ int sendGoal(tr::Participant& p, double x, double y, double qx, double qy, doubl
 int odomJump(tr::Participant& p, double dx) {
   std::mutex m;
   std::optional<msgs::nav_msgs::Odometry> last;
-  auto sub = p.createSubscriber<msgs::nav_msgs::Odometry>(
-      "odom", tr::ros2::sensorDataProfile(), [&](const msgs::nav_msgs::Odometry& o) {
-        std::lock_guard l(m);
-        last = o;
-      });
+  auto sub = p.createSubscriber<msgs::nav_msgs::Odometry>("odom", tr::ros2::sensorDataProfile(),
+                                                          [&](const msgs::nav_msgs::Odometry& o) {
+                                                            std::lock_guard l(m);
+                                                            last = o;
+                                                          });
   auto pub = p.createPublisher<msgs::nav_msgs::Odometry>("odom", tr::ros2::sensorDataProfile());
   if (!sub || !pub) return std::printf("FAIL cannot create the odometry endpoints\n"), 1;
   if (!matched(*pub.value())) return 1;

@@ -71,9 +71,9 @@ int roundtrip(const PeerArgs& a, Participant& p) {
 #define DTRRT_PUB_(pkg, T)                                                                  \
   {                                                                                         \
     auto pub = p.createPublisher<msgs::pkg::T>("roundtrip/" #pkg "/" #T, QosProfile::kMap); \
-    if (!pub) return say("FAIL " + pub.error()), 1;                                       \
+    if (!pub) return say("FAIL " + pub.error()), 1;                                         \
     if (auto s = pub.value()->publish(makeSample<msgs::pkg::T>(a.seed)); !s)                \
-      return say("FAIL " + s.error()), 1;                                                 \
+      return say("FAIL " + s.error()), 1;                                                   \
     keep.emplace_back(std::move(pub.value()));                                              \
   }
     DTRRT_MESSAGE_TYPES(DTRRT_PUB_)
@@ -98,7 +98,7 @@ int roundtrip(const PeerArgs& a, Participant& p) {
           pending.erase(#pkg "/" #T);                                                             \
           if (pending.empty()) out.finish(true, "all " + std::to_string(total) + " types equal"); \
         });                                                                                       \
-    if (!sub) return say("FAIL " + sub.error()), 1;                                             \
+    if (!sub) return say("FAIL " + sub.error()), 1;                                               \
     keep.emplace_back(std::move(sub.value()));                                                    \
   }
   DTRRT_MESSAGE_TYPES(DTRRT_SUB_)

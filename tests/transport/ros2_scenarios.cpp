@@ -91,9 +91,9 @@ std::shared_ptr<transport::Publisher<T>> writer(transport::Participant& p, const
 int ros2In(const PeerArgs& a, transport::Participant& p) {
   using namespace msgs;
   if (a.role == "pub") {
-    auto goal = writer<geometry_msgs::PoseStamped>(p, "goal_pose", ros2::defaultProfile());       // rviz2
-    auto map = writer<nav_msgs::OccupancyGrid>(p, "map", ros2::latchedProfile());                 // map_server
-    auto vmap = writer<nav_msgs::OccupancyGrid>(p, "volatile_map", ros2::defaultProfile());       // cartographer
+    auto goal = writer<geometry_msgs::PoseStamped>(p, "goal_pose", ros2::defaultProfile());  // rviz2
+    auto map = writer<nav_msgs::OccupancyGrid>(p, "map", ros2::latchedProfile());            // map_server
+    auto vmap = writer<nav_msgs::OccupancyGrid>(p, "volatile_map", ros2::defaultProfile());  // cartographer
     auto amcl = writer<geometry_msgs::PoseWithCovarianceStamped>(p, "amcl_pose", ros2::latchedProfile());
     auto odom = writer<nav_msgs::Odometry>(p, "odom", ros2::sensorDataProfile());
     auto scan = writer<sensor_msgs::LaserScan>(p, "scan", ros2::sensorDataProfile());
@@ -118,8 +118,8 @@ int ros2In(const PeerArgs& a, transport::Participant& p) {
       listen<nav_msgs::OccupancyGrid>(p, "map", transport::readerQos(QosProfile::kMap), heard, failures),
       listen<nav_msgs::OccupancyGrid>(p, "volatile_map", transport::readerQos(QosProfile::kMap), heard,
                                       failures),
-      listen<geometry_msgs::PoseWithCovarianceStamped>(p, "amcl_pose", transport::readerQos(QosProfile::kSensor),
-                                                       heard, failures),
+      listen<geometry_msgs::PoseWithCovarianceStamped>(
+          p, "amcl_pose", transport::readerQos(QosProfile::kSensor), heard, failures),
       listen<nav_msgs::Odometry>(p, "odom", transport::readerQos(QosProfile::kSensor), heard, failures),
       listen<sensor_msgs::LaserScan>(p, "scan", transport::readerQos(QosProfile::kSensor), heard, failures)};
   if (failures > 0) return 1;
@@ -135,7 +135,8 @@ int ros2Out(const PeerArgs& a, transport::Participant& p) {
     auto plan = writer<nav_msgs::Path>(p, "plan", transport::qos(QosProfile::kTrajectory));
     auto traj = writer<dtrrt_msgs::Trajectory>(p, "trajectory", transport::qos(QosProfile::kTrajectory));
     auto odom = writer<nav_msgs::Odometry>(p, "odom", transport::qos(QosProfile::kSensor));
-    auto status = writer<dtrrt_msgs::PlannerStatus>(p, "planner_status", transport::qos(QosProfile::kCommand));
+    auto status =
+        writer<dtrrt_msgs::PlannerStatus>(p, "planner_status", transport::qos(QosProfile::kCommand));
     if (!map || !plan || !traj || !odom || !status) return 1;
     say("PUBLISHED");
     for (;;) {

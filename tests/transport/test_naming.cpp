@@ -91,7 +91,8 @@ TEST(GeneratedTypes, AFieldWrittenOnlyInTheIdlIsInTheFieldList) {
   msgs::visitFields(probe, [&](std::string_view name, auto&, std::size_t) { names.emplace_back(name); });
   ASSERT_FALSE(names.empty());
   EXPECT_EQ(names.back(), "added_field");
-  EXPECT_EQ(msgs::MessageTraits<msgs::dtrrt_test_msgs::Probe>::kDdsTypeName, "dtrrt_test_msgs::msg::dds_::Probe_");
+  EXPECT_EQ(msgs::MessageTraits<msgs::dtrrt_test_msgs::Probe>::kDdsTypeName,
+            "dtrrt_test_msgs::msg::dds_::Probe_");
   std::size_t labelBound = 0;
   msgs::visitFields(probe, [&](std::string_view name, auto&, std::size_t bound) {
     if (name == "label") labelBound = bound;

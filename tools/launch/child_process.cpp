@@ -105,7 +105,7 @@ Expected<Child> spawnChild(const PlannedNode& node) {
     ::waitpid(pid, nullptr, 0);
     for (int* fd : {&out.read, &err.read}) closeFd(*fd);
     return Expected<Child>::failure("cannot exec " + node.exec_path.string() + ": " +
-                                  std::strerror(exec_errno));
+                                    std::strerror(exec_errno));
   }
   for (int fd : {out.read, err.read}) ::fcntl(fd, F_SETFL, ::fcntl(fd, F_GETFL) | O_NONBLOCK);
   return Child{pid, out.read, err.read};

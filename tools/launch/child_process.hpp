@@ -2,8 +2,8 @@
 // Starting one node: fork and exec in its own process group, output on pipes, tied to the launcher's life.
 #include <sys/types.h>
 
-#include "launch_plan.hpp"
 #include "dtrrt/expected.hpp"
+#include "launch_plan.hpp"
 
 namespace dtrrt::launch {
 

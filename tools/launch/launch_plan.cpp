@@ -33,7 +33,7 @@ Expected<NodeSet> applyOverrides(NodeSet set, const Overrides& overrides) {
   if (overrides.grace_period_s) set.grace_period_s = *overrides.grace_period_s;
   if (set.domain < 0 || set.domain > kMaxDomain) {
     return Expected<NodeSet>::failure("domain " + std::to_string(set.domain) + " is outside 0.." +
-                                    std::to_string(kMaxDomain));
+                                      std::to_string(kMaxDomain));
   }
   if (!isKnownVendor(set.dds)) {
     return Expected<NodeSet>::failure("dds must be fastdds or cyclonedds, got '" + set.dds + "'");
@@ -121,7 +121,8 @@ std::string planReadiness(const NodeSpec& spec, PlannedNode& node) {
 
 }  // namespace
 
-Expected<fs::path> findExecutable(const std::string& exec, const fs::path& bin_dir, const fs::path& yaml_dir) {
+Expected<fs::path> findExecutable(const std::string& exec, const fs::path& bin_dir,
+                                  const fs::path& yaml_dir) {
   if (exec.empty()) return Expected<fs::path>::failure("'exec' is empty");
   const fs::path as_written(exec);
   if (as_written.is_absolute()) {
@@ -137,8 +138,8 @@ Expected<fs::path> findExecutable(const std::string& exec, const fs::path& bin_d
     if (isExecutableFile(candidate)) return fs::absolute(candidate).lexically_normal();
   }
   return Expected<fs::path>::failure("executable '" + exec + "' not found in " + bin_dir.string() +
-                                   (exec.find('/') == std::string::npos ? ", on PATH" : "") + " or in " +
-                                   yaml_dir.string());
+                                     (exec.find('/') == std::string::npos ? ", on PATH" : "") + " or in " +
+                                     yaml_dir.string());
 }
 
 fs::path ownBinDir() {

@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "node_set.hpp"
 #include "dtrrt/expected.hpp"
+#include "node_set.hpp"
 
 namespace dtrrt::launch {
 
@@ -47,11 +47,11 @@ struct LaunchPlan {
 inline constexpr int kMaxDomain = 232;  // the largest id both vendors map to ports
 
 Expected<LaunchPlan> makePlan(const NodeSet& set, const Overrides& overrides,
-                            const std::filesystem::path& bin_dir);
+                              const std::filesystem::path& bin_dir);
 
 // Looks for `exec`: as is when absolute; else in bin_dir, then on PATH (bare names only), then in yaml_dir.
 Expected<std::filesystem::path> findExecutable(const std::string& exec, const std::filesystem::path& bin_dir,
-                                             const std::filesystem::path& yaml_dir);
+                                               const std::filesystem::path& yaml_dir);
 
 // The directory of the running executable (build/bin for the launcher).
 std::filesystem::path ownBinDir();

@@ -219,7 +219,8 @@ Expected<NodeSet> parseNodeSet(const std::string& text, const std::filesystem::p
 Expected<NodeSet> loadNodeSet(const std::filesystem::path& file) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(file, ec)) {
-    return Expected<NodeSet>::failure("node-set file '" + file.string() + "' does not exist or is not a file");
+    return Expected<NodeSet>::failure("node-set file '" + file.string() +
+                                      "' does not exist or is not a file");
   }
   std::ifstream in(file);
   if (!in) return Expected<NodeSet>::failure("cannot read node-set file '" + file.string() + "'");

@@ -30,7 +30,7 @@ Expected<std::string> substitute(const std::string& text, const Variables& vars)
     const auto it = vars.find(name);
     if (it == vars.end()) {
       return Expected<std::string>::failure("unknown variable '${" + name + "}' in '" + text +
-                                          "' (define it under 'vars:' or pass --set " + name + "=...)");
+                                            "' (define it under 'vars:' or pass --set " + name + "=...)");
     }
     out += it->second;
     pos = close + 1;

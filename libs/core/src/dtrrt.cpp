@@ -57,7 +57,8 @@ void DtRrtPlanner::setMap(std::shared_ptr<const DistanceField> field) {
   mapDirty_ = true;
 }
 
-Expected<void> DtRrtPlanner::applyMapPatch(int x0, int y0, int w, int h, const std::vector<std::int8_t>& data) {
+Expected<void> DtRrtPlanner::applyMapPatch(int x0, int y0, int w, int h,
+                                           const std::vector<std::int8_t>& data) {
   if (!field_) return Error{"no map to patch"};
   auto patched = std::make_shared<DistanceField>(*field_);
   if (auto err = patched->applyPatch(x0, y0, w, h, data); !err) return err;
@@ -70,7 +71,7 @@ PlanStatus DtRrtPlanner::setProblem(const PlanRequest& request) {
   if (!field_) return PlanStatus::NoMap;
   std::string message;
   const PlanStatus status = checkRequest(request, *field_, limits_, message);
-  if (status != PlanStatus::Solved) return status;
+  if (status != PlanStatus::Accepted) return status;
   wnodes_.clear();
   xnodes_.clear();
   aliveW_ = aliveX_ = 0;
@@ -87,7 +88,7 @@ PlanStatus DtRrtPlanner::setProblem(const PlanRequest& request) {
   totalIterations_ = reconnections_ = edgesSimulated_ = 0;
   hasProblem_ = true;
   mapDirty_ = false;
-  return PlanStatus::Solved;
+  return PlanStatus::Accepted;
 }
 
 PlanResult DtRrtPlanner::solve(const StopPredicate& stop, const SolveLimits& limits) {

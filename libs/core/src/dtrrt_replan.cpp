@@ -16,14 +16,14 @@ PlanStatus DtRrtPlanner::setGoal(const Goal& goal) {
   PlanRequest r{xnodes_[root_].x, goal};
   std::string message;
   const PlanStatus status = checkRequest(r, *field_, limits_, message);
-  if (status != PlanStatus::Solved && status != PlanStatus::StartInCollision) return status;
+  if (status != PlanStatus::Accepted && status != PlanStatus::StartInCollision) return status;
   goal_ = goal;
   findGoalTarget(goal_, *field_, limits_, goalTarget_);
   bestGoalNode_ = -1;
   for (std::size_t k = 0; k < xnodes_.size(); ++k) {
     if (xnodes_[k].alive) updateArrival(static_cast<int>(k));
   }
-  return PlanStatus::Solved;
+  return PlanStatus::Accepted;
 }
 
 void DtRrtPlanner::translateTree(const State& current) {

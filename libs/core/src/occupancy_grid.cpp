@@ -22,13 +22,13 @@ Point2 OccupancyGrid::cellCenter(int i, int j) const {
 Expected<void> OccupancyGrid::applyPatch(int x0, int y0, int w, int h, const std::vector<std::int8_t>& data) {
   if (w < 0 || h < 0) return Error{"map patch has a negative size"};
   if (static_cast<std::size_t>(w) * static_cast<std::size_t>(h) != data.size()) {
-    return Error{"map patch data has " + std::to_string(data.size()) + " cells, expected " + std::to_string(w) +
-           "x" + std::to_string(h)};
+    return Error{"map patch data has " + std::to_string(data.size()) + " cells, expected " +
+                 std::to_string(w) + "x" + std::to_string(h)};
   }
   if (x0 < 0 || y0 < 0 || x0 + w > width || y0 + h > height) {
-    return Error{"map patch [" + std::to_string(x0) + "," + std::to_string(y0) + " " + std::to_string(w) + "x" +
-           std::to_string(h) + "] lies outside the " + std::to_string(width) + "x" + std::to_string(height) +
-           " map"};
+    return Error{"map patch [" + std::to_string(x0) + "," + std::to_string(y0) + " " + std::to_string(w) +
+                 "x" + std::to_string(h) + "] lies outside the " + std::to_string(width) + "x" +
+                 std::to_string(height) + " map"};
   }
   for (int r = 0; r < h; ++r) {
     for (int c = 0; c < w; ++c) at(x0 + c, y0 + r) = data[static_cast<std::size_t>(r) * w + c];

@@ -3,8 +3,8 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
-#include <set>
 #include <filesystem>
+#include <set>
 
 namespace dtrrt::core {
 namespace {
@@ -51,7 +51,8 @@ Expected<void> validate(const RobotLimits& l) {
 Expected<void> PlannerParams::validate() const {
   if (!positive(controlCycle) || controlCycle > 1.0) return Error{"control_cycle must be in (0, 1] s"};
   if (!positive(extendRadius)) return Error{"extend_radius must be > 0"};
-  if (!(std::isfinite(reconnectRadius) && reconnectRadius >= 0.0)) return Error{"reconnect_radius must be >= 0"};
+  if (!(std::isfinite(reconnectRadius) && reconnectRadius >= 0.0))
+    return Error{"reconnect_radius must be >= 0"};
   if (!positive(stepLength)) return Error{"step_length must be > 0"};
   if (!(goalBias >= 0.0 && goalBias <= 1.0)) return Error{"goal_bias must be in [0, 1]"};
   if (!(goalFocusBias >= 0.0 && goalFocusBias + goalBias <= 1.0))
@@ -70,7 +71,8 @@ Expected<void> PlannerParams::validate() const {
   if (!positive(maxEdgeDuration)) return Error{"max_edge_duration must be > 0"};
   if (maxParentCandidates < 1) return Error{"max_parent_candidates must be >= 1"};
   const ControllerGains& g = gains;
-  if (!positive(g.k1) || !positive(g.k2) || !positive(g.k3)) return Error{"Aicardi gains k1, k2, k3 must be > 0"};
+  if (!positive(g.k1) || !positive(g.k2) || !positive(g.k3))
+    return Error{"Aicardi gains k1, k2, k3 must be > 0"};
   if (!positive(g.kx) || !positive(g.ky) || !positive(g.ktheta))
     return Error{"Kanayama gains kx, ky, ktheta must be > 0"};
   return {};
@@ -91,8 +93,7 @@ Expected<RobotLimits> loadRobotLimits(const std::string& yamlPath) {
   }
   l.maxOmega = degToRad(omegaDeg);
   l.maxAlpha = degToRad(alphaDeg);
-  if (auto err = validate(l); !err)
-    return Expected<RobotLimits>::failure(yamlPath + ": " + err.error());
+  if (auto err = validate(l); !err) return Expected<RobotLimits>::failure(yamlPath + ": " + err.error());
   return l;
 }
 
@@ -102,9 +103,42 @@ Expected<PlannerParams> loadPlannerParams(const std::string& yamlPath) {
   const YAML::Node root = (*file)["planner"] ? (*file)["planner"] : *file;
   // A misspelled key must not fall back to a default without a word. A robot file may serve as the planner
   // file: its own keys are not planner keys, but they are not mistakes either.
-  static const std::set<std::string> kKeys{"control_cycle", "extend_radius", "reconnect_radius", "step_length", "goal_bias", "goal_focus_bias", "stop_node_probability", "tight_clearance", "goal_connect_radius", "segment_length", "max_edge_duration", "max_parent_candidates", "stop_fallback", "reconnect_cascade", "turn_in_place_above", "prune_tolerance", "extend_to_obstacle", "bridge_bias", "bridge_sigma", "path_bias", "path_sigma", "snap_workspace_to_state", "max_reconnect_neighbours", "k1", "k2", "k3", "kx", "ky", "ktheta", "aicardi_factor"};
-  static const std::set<std::string> kRobotKeys{"name", "radius", "max_linear_velocity", "max_angular_velocity",
-                                                "max_linear_acceleration", "max_angular_acceleration"};
+  static const std::set<std::string> kKeys{"control_cycle",
+                                           "extend_radius",
+                                           "reconnect_radius",
+                                           "step_length",
+                                           "goal_bias",
+                                           "goal_focus_bias",
+                                           "stop_node_probability",
+                                           "tight_clearance",
+                                           "goal_connect_radius",
+                                           "segment_length",
+                                           "max_edge_duration",
+                                           "max_parent_candidates",
+                                           "stop_fallback",
+                                           "reconnect_cascade",
+                                           "turn_in_place_above",
+                                           "prune_tolerance",
+                                           "extend_to_obstacle",
+                                           "bridge_bias",
+                                           "bridge_sigma",
+                                           "path_bias",
+                                           "path_sigma",
+                                           "snap_workspace_to_state",
+                                           "max_reconnect_neighbours",
+                                           "k1",
+                                           "k2",
+                                           "k3",
+                                           "kx",
+                                           "ky",
+                                           "ktheta",
+                                           "aicardi_factor"};
+  static const std::set<std::string> kRobotKeys{"name",
+                                                "radius",
+                                                "max_linear_velocity",
+                                                "max_angular_velocity",
+                                                "max_linear_acceleration",
+                                                "max_angular_acceleration"};
   const bool section = static_cast<bool>((*file)["planner"]);
   if (root.IsMap()) {
     for (const auto& kv : root) {
@@ -157,8 +191,7 @@ Expected<PlannerParams> loadPlannerParams(const std::string& yamlPath) {
     return Expected<PlannerParams>::failure(yamlPath +
                                             ": aicardi_factor must be sin_over_gamma or sin_cos_over_gamma");
   }
-  if (auto err = p.validate(); !err)
-    return Expected<PlannerParams>::failure(yamlPath + ": " + err.error());
+  if (auto err = p.validate(); !err) return Expected<PlannerParams>::failure(yamlPath + ": " + err.error());
   return p;
 }
 

@@ -8,6 +8,8 @@ namespace dtrrt::core {
 
 const char* toString(PlanStatus status) {
   switch (status) {
+    case PlanStatus::Accepted:
+      return "Accepted";
     case PlanStatus::Solved:
       return "Solved";
     case PlanStatus::Approximate:
@@ -80,7 +82,7 @@ PlanStatus checkRequest(const PlanRequest& r, const DistanceField& field, const 
     message = "no point of the goal region is free for the robot disc";
     return PlanStatus::GoalInCollision;
   }
-  return PlanStatus::Solved;
+  return PlanStatus::Accepted;
 }
 
 bool findGoalTarget(const Goal& goal, const DistanceField& field, const RobotLimits& limits, Point2& target) {

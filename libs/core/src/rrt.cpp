@@ -86,7 +86,7 @@ PlanStatus RrtPlanner::setProblem(const PlanRequest& request) {
   if (!field_) return PlanStatus::NoMap;
   std::string message;
   const PlanStatus status = checkRequest(request, *field_, limits_, message);
-  if (status != PlanStatus::Solved) return status;
+  if (status != PlanStatus::Accepted) return status;
   goal_ = request.goal;
   nodes_.clear();
   index_.reset();
@@ -99,7 +99,7 @@ PlanStatus RrtPlanner::setProblem(const PlanRequest& request) {
   nearestToGoal_ = 0;
   totalIterations_ = 0;
   hasProblem_ = true;
-  return PlanStatus::Solved;
+  return PlanStatus::Accepted;
 }
 
 PlanResult RrtPlanner::solve(const StopPredicate& stop, const SolveLimits& limits) {

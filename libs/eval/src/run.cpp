@@ -107,7 +107,7 @@ RunRecord runOnce(const BenchProblem& problem, const RunConfig& config) {
   TimedRun run(*planner, rec, config.cpuClock);
   run.start();
   const core::PlanStatus set = planner->setProblem(problem.request);
-  if (!isPlanningStatus(set)) {
+  if (set != core::PlanStatus::Accepted) {
     rec.status = set;
     rec.error = std::string("setProblem failed: ") + core::toString(set);
     return rec;

@@ -5,16 +5,6 @@
 #include "dtrrt/runtime/node_runtime.hpp"
 
 namespace dtrrt::runtime {
-namespace {
-
-bool finite(const msgs::geometry_msgs::Pose& p) {
-  return std::isfinite(p.position.x) && std::isfinite(p.position.y) && std::isfinite(p.position.z) &&
-         std::isfinite(p.orientation.x) && std::isfinite(p.orientation.y) && std::isfinite(p.orientation.z) &&
-         std::isfinite(p.orientation.w);
-}
-
-}  // namespace
-
 Expected<core::OccupancyGrid> gridFromMsg(const msgs::nav_msgs::OccupancyGrid& msg) {
   using R = Expected<core::OccupancyGrid>;
   const auto& info = msg.info;
@@ -25,7 +15,7 @@ Expected<core::OccupancyGrid> gridFromMsg(const msgs::nav_msgs::OccupancyGrid& m
     return R::failure("map data holds " + std::to_string(msg.data.size()) + " cells, width*height is " +
                       std::to_string(static_cast<std::uint64_t>(info.width) * info.height));
   }
-  if (!finite(info.origin)) return R::failure("map origin is not finite");
+  if (!isFinite(info.origin)) return R::failure("map origin is not finite");
   const double yaw = yawOf(info.origin.orientation);
   if (!std::isfinite(yaw) || std::abs(yaw) > 1e-6) return R::failure("rotated map origins are not supported");
   core::OccupancyGrid g;
@@ -40,7 +30,7 @@ Expected<core::OccupancyGrid> gridFromMsg(const msgs::nav_msgs::OccupancyGrid& m
 Expected<void> checkUpdate(const msgs::map_msgs::OccupancyGridUpdate& msg) {
   if (static_cast<std::uint64_t>(msg.width) * msg.height != msg.data.size()) {
     return Error{"map update data holds " + std::to_string(msg.data.size()) + " cells, width*height is " +
-           std::to_string(static_cast<std::uint64_t>(msg.width) * msg.height)};
+                 std::to_string(static_cast<std::uint64_t>(msg.width) * msg.height)};
   }
   return {};
 }

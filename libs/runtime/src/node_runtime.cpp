@@ -114,6 +114,12 @@ msgs::builtin_interfaces::Time wallNow() {
                     .count());
 }
 
+bool isFinite(const msgs::geometry_msgs::Pose& p) {
+  return std::isfinite(p.position.x) && std::isfinite(p.position.y) && std::isfinite(p.position.z) &&
+         std::isfinite(p.orientation.x) && std::isfinite(p.orientation.y) && std::isfinite(p.orientation.z) &&
+         std::isfinite(p.orientation.w);
+}
+
 double yawOf(const msgs::geometry_msgs::Quaternion& q) {
   const double norm2 = q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w;
   if (!std::isfinite(norm2) || norm2 < 1e-12) {
@@ -127,8 +133,8 @@ Expected<double> unitYaw(const msgs::geometry_msgs::Quaternion& q) {
   const double norm = std::sqrt(q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w);
   if (!std::isfinite(norm)) return Error{"orientation quaternion holds a NaN or infinite value"};
   if (std::abs(norm - 1.0) > 0.1) {
-    return Error{fmt::format("orientation quaternion has norm {:.3f}, not 1 (x={}, y={}, z={}, w={})", norm, q.x,
-                             q.y, q.z, q.w)};
+    return Error{fmt::format("orientation quaternion has norm {:.3f}, not 1 (x={}, y={}, z={}, w={})", norm,
+                             q.x, q.y, q.z, q.w)};
   }
   return yawOf(q);
 }

@@ -68,7 +68,8 @@ void ParamBinder::addSectionFile(const std::string& flag, const std::string& sec
   sections_.push_back({section, &path});
 }
 
-Expected<void> ParamBinder::applyTree(const YAML::Node& root, const std::string& prefix, const std::string& path) {
+Expected<void> ParamBinder::applyTree(const YAML::Node& root, const std::string& prefix,
+                                      const std::string& path) {
   if (root.IsNull()) {
     return {};  // an empty file keeps the defaults
   }
@@ -105,7 +106,8 @@ Expected<void> ParamBinder::applyYaml(const std::string& path) {
     auto root = loadMapping(*s.path);
     if (!root) return Error{root.error()};
     const YAML::Node tree = root->IsMap() && (*root)[s.section] ? (*root)[s.section] : *root;
-    if (!tree.IsNull() && !tree.IsMap()) return Error{"config " + *s.path + ": '" + s.section + "' is not a mapping"};
+    if (!tree.IsNull() && !tree.IsMap())
+      return Error{"config " + *s.path + ": '" + s.section + "' is not a mapping"};
     if (auto applied = applyTree(tree, s.section, *s.path); !applied) return applied;
   }
   return {};

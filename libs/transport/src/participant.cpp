@@ -22,7 +22,7 @@ Expected<std::unique_ptr<Participant>> Participant::create(const TransportOption
 }
 
 Expected<detail::EndpointSpec> Participant::makeSpec(msgs::MessageType type, std::string_view name,
-                                                   const QosSettings& q) const {
+                                                     const QosSettings& q) const {
   auto topic = topicName(name);
   if (!topic) return Error{topic.error()};
   if (q.depth < 1) return Error{"QoS depth must be at least 1 on " + topic.value()};
@@ -34,8 +34,8 @@ Expected<detail::EndpointSpec> Participant::makeSpec(msgs::MessageType type, std
 }
 
 Expected<std::unique_ptr<detail::ReaderBase>> Participant::makeReader(const detail::EndpointSpec& spec,
-                                                                    detail::SampleCallback on_sample,
-                                                                    ReaderEvents events) {
+                                                                      detail::SampleCallback on_sample,
+                                                                      ReaderEvents events) {
   if (spec.qos.durability != Durability::kAny) return backend_->makeReader(spec, on_sample, events, {});
   const detail::SampleFilter once = detail::onceInWriterOrder();
   detail::EndpointSpec volatileSpec = spec;
@@ -64,8 +64,7 @@ SampleFilter onceInWriterOrder() {
     if (first) return true;
     auto& [sequence, stamp] = it->second;
     // The sequence number orders a writer's samples where the vendor gives it; else its source time does.
-    const bool later =
-        info.sequence != 0 ? info.sequence > sequence : info.source_timestamp_ns > stamp;
+    const bool later = info.sequence != 0 ? info.sequence > sequence : info.source_timestamp_ns > stamp;
     if (!later) return false;
     sequence = info.sequence;
     stamp = info.source_timestamp_ns;

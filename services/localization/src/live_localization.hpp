@@ -1,12 +1,11 @@
 // Live mode: ground truth in, a noisy, late, decimated estimate out on `pose`, optionally recorded.
 #pragma once
 
-#include "dtrrt/expected.hpp"
-
 #include <memory>
 #include <mutex>
 #include <string>
 
+#include "dtrrt/expected.hpp"
 #include "dtrrt/localization/pose_estimator.hpp"
 #include "dtrrt/localization/pose_log.hpp"
 #include "dtrrt/runtime/throttled_log.hpp"

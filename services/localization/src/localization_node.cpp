@@ -4,8 +4,8 @@
 
 namespace dtrrt::localization {
 
-Expected<std::unique_ptr<LocalizationNode>> LocalizationNode::create(const LocalizationParams& params,
-                                                                    const transport::TransportOptions& transport) {
+Expected<std::unique_ptr<LocalizationNode>> LocalizationNode::create(
+    const LocalizationParams& params, const transport::TransportOptions& transport) {
   using R = Expected<std::unique_ptr<LocalizationNode>>;
   auto participant = transport::Participant::create(transport);
   if (!participant) return R::failure("cannot start DDS: " + participant.error());

@@ -14,7 +14,7 @@ namespace dtrrt::localization {
 class LocalizationNode {
  public:
   static Expected<std::unique_ptr<LocalizationNode>> create(const LocalizationParams& params,
-                                                           const transport::TransportOptions& transport);
+                                                            const transport::TransportOptions& transport);
   /// Until a stop is requested (live) or the log is played (replay); the exit code.
   int run();
 

@@ -1,10 +1,9 @@
 // Every parameter of the localization process, with its default, in one struct.
 #pragma once
 
-#include "dtrrt/expected.hpp"
-
 #include <string>
 
+#include "dtrrt/expected.hpp"
 #include "dtrrt/localization/pose_estimator.hpp"
 #include "dtrrt/runtime/param_binder.hpp"
 

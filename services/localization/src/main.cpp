@@ -9,5 +9,6 @@ int main(int argc, char** argv) {
       argc, argv, "localization",
       "publishes 'pose' from the simulator's 'ground_truth' with noise, latency and rate (live), records it "
       "(--record FILE) or replays a recorded log (--replay FILE [--rate R])",
-      localization::bindParams, [](const localization::LocalizationParams& p) { return localization::validate(p); });
+      localization::bindParams,
+      [](const localization::LocalizationParams& p) { return localization::validate(p); });
 }

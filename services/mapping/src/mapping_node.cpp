@@ -24,7 +24,7 @@ MappingNode::MappingNode(MappingParams params, ObstacleLayer layer,
       layer_(std::move(layer)) {}
 
 Expected<std::unique_ptr<MappingNode>> MappingNode::create(const MappingParams& params,
-                                                          const transport::TransportOptions& transport) {
+                                                           const transport::TransportOptions& transport) {
   using R = Expected<std::unique_ptr<MappingNode>>;
   auto grid = core::loadMap(params.map_yaml);
   if (!grid) return R::failure("cannot load map " + params.map_yaml + ": " + grid.error());

@@ -1,8 +1,6 @@
 // The mapping process: publishes the static map, folds scans into the obstacle layer, publishes the changes.
 #pragma once
 
-#include "dtrrt/expected.hpp"
-
 #include <chrono>
 #include <cstdint>
 #include <memory>
@@ -11,6 +9,7 @@
 #include <string>
 
 #include "dtrrt/core/types.hpp"
+#include "dtrrt/expected.hpp"
 #include "dtrrt/mapping/obstacle_layer.hpp"
 #include "dtrrt/runtime/motion_gate.hpp"
 #include "dtrrt/runtime/throttled_log.hpp"
@@ -23,7 +22,7 @@ class MappingNode {
  public:
   /// Loads the map, joins DDS, creates the endpoints and publishes the map.
   static Expected<std::unique_ptr<MappingNode>> create(const MappingParams& params,
-                                                      const transport::TransportOptions& transport);
+                                                       const transport::TransportOptions& transport);
   MappingNode(MappingParams params, ObstacleLayer layer, std::unique_ptr<transport::Participant> participant);
 
   // Creates the endpoints and publishes the map. Returns an error message, empty on success.

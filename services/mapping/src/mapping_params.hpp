@@ -1,10 +1,9 @@
 // Every parameter of the mapping process, with its default, in one struct.
 #pragma once
 
-#include "dtrrt/expected.hpp"
-
 #include <string>
 
+#include "dtrrt/expected.hpp"
 #include "dtrrt/mapping/obstacle_layer.hpp"
 #include "dtrrt/runtime/param_binder.hpp"
 

@@ -15,8 +15,8 @@ struct Error {
 template <class T = void>
 class [[nodiscard]] Expected {
  public:
-  Expected(T value) : value_(std::move(value)) {}       // NOLINT(google-explicit-constructor): a return value
-  Expected(Error e) : error_(std::move(e.message)) {}   // NOLINT(google-explicit-constructor)
+  Expected(T value) : value_(std::move(value)) {}      // NOLINT(google-explicit-constructor): a return value
+  Expected(Error e) : error_(std::move(e.message)) {}  // NOLINT(google-explicit-constructor)
   static Expected failure(std::string message) { return Error{std::move(message)}; }
 
   bool ok() const { return value_.has_value(); }

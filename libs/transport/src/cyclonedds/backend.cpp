@@ -192,7 +192,8 @@ class Reader final : public detail::ReaderBase {
         if (!infos[i].valid_data) continue;
         SampleInfo origin;
         static_assert(sizeof(infos[i].publication_handle) <= sizeof(origin.writer.bytes));
-        std::memcpy(origin.writer.bytes.data(), &infos[i].publication_handle, sizeof(infos[i].publication_handle));
+        std::memcpy(origin.writer.bytes.data(), &infos[i].publication_handle,
+                    sizeof(infos[i].publication_handle));
         origin.source_timestamp_ns = infos[i].source_timestamp;
         if (filter_ && !filter_(origin)) continue;
         A app;
@@ -233,7 +234,7 @@ class CycloneBackend final : public detail::Backend {
   }
 
   Expected<std::unique_ptr<detail::WriterBase>> makeWriter(const EndpointSpec& spec,
-                                                         WriterEvents events) override {
+                                                           WriterEvents events) override {
     switch (spec.type) {
 #define DTRRT_CASE_(pkg, T)          \
   case msgs::MessageType::pkg##_##T: \
@@ -244,9 +245,9 @@ class CycloneBackend final : public detail::Backend {
     return Error{"unknown message type"};
   }
 
-  Expected<std::unique_ptr<detail::ReaderBase>> makeReader(const EndpointSpec& spec, detail::SampleCallback cb,
-                                                         ReaderEvents events,
-                                                         detail::SampleFilter filter) override {
+  Expected<std::unique_ptr<detail::ReaderBase>> makeReader(const EndpointSpec& spec,
+                                                           detail::SampleCallback cb, ReaderEvents events,
+                                                           detail::SampleFilter filter) override {
     switch (spec.type) {
 #define DTRRT_CASE_(pkg, T)          \
   case msgs::MessageType::pkg##_##T: \
@@ -277,8 +278,9 @@ class CycloneBackend final : public detail::Backend {
   }
 
   template <class A>
-  Expected<std::unique_ptr<detail::ReaderBase>> makeReaderT(const EndpointSpec& spec, detail::SampleCallback cb,
-                                                          ReaderEvents events, detail::SampleFilter filter) {
+  Expected<std::unique_ptr<detail::ReaderBase>> makeReaderT(const EndpointSpec& spec,
+                                                            detail::SampleCallback cb, ReaderEvents events,
+                                                            detail::SampleFilter filter) {
     auto topic = topicFor<A>(spec.topic);
     if (!topic) return Error{topic.error()};
     auto r = std::make_unique<Reader<A>>(spec.topic, std::move(cb), std::move(events), std::move(filter));

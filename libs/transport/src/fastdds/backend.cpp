@@ -2,6 +2,7 @@
 // heartbeat.
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -12,7 +13,6 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
-#include <algorithm>
 #include <map>
 #include <mutex>
 #include <set>
@@ -188,7 +188,8 @@ class Reader final : public detail::ReaderBase, public fdds::DataReaderListener 
  private:
   static SampleInfo originOf(const fdds::SampleInfo& info) {
     SampleInfo o;
-    for (std::size_t k = 0; k < o.writer.bytes.size(); ++k) o.writer.bytes[k] = info.publication_handle.value[k];
+    for (std::size_t k = 0; k < o.writer.bytes.size(); ++k)
+      o.writer.bytes[k] = info.publication_handle.value[k];
     o.source_timestamp_ns = static_cast<std::int64_t>(info.source_timestamp.to_ns());
     o.sequence = info.sample_identity.sequence_number().to64long();
     return o;
@@ -224,7 +225,7 @@ class FastBackend final : public detail::Backend {
   }
 
   Expected<std::unique_ptr<detail::WriterBase>> makeWriter(const EndpointSpec& spec,
-                                                         WriterEvents events) override {
+                                                           WriterEvents events) override {
     switch (spec.type) {
 #define DTRRT_CASE_(pkg, T)          \
   case msgs::MessageType::pkg##_##T: \
@@ -235,9 +236,9 @@ class FastBackend final : public detail::Backend {
     return Error{"unknown message type"};
   }
 
-  Expected<std::unique_ptr<detail::ReaderBase>> makeReader(const EndpointSpec& spec, detail::SampleCallback cb,
-                                                         ReaderEvents events,
-                                                         detail::SampleFilter filter) override {
+  Expected<std::unique_ptr<detail::ReaderBase>> makeReader(const EndpointSpec& spec,
+                                                           detail::SampleCallback cb, ReaderEvents events,
+                                                           detail::SampleFilter filter) override {
     switch (spec.type) {
 #define DTRRT_CASE_(pkg, T)          \
   case msgs::MessageType::pkg##_##T: \
@@ -278,8 +279,9 @@ class FastBackend final : public detail::Backend {
   }
 
   template <class A>
-  Expected<std::unique_ptr<detail::ReaderBase>> makeReaderT(const EndpointSpec& spec, detail::SampleCallback cb,
-                                                          ReaderEvents events, detail::SampleFilter filter) {
+  Expected<std::unique_ptr<detail::ReaderBase>> makeReaderT(const EndpointSpec& spec,
+                                                            detail::SampleCallback cb, ReaderEvents events,
+                                                            detail::SampleFilter filter) {
     auto topic = topicFor<A>(spec.topic);
     if (!topic) return Error{topic.error()};
     auto r = std::make_unique<Reader<A>>(spec.topic, std::move(cb), std::move(events), std::move(filter));

@@ -2,8 +2,8 @@
 // Loading of ROS map_server maps (YAML + PGM P5/P2 or PNG). Never throws: errors come back as text.
 #include <string>
 
-#include "dtrrt/expected.hpp"
 #include "dtrrt/core/occupancy_grid.hpp"
+#include "dtrrt/expected.hpp"
 
 namespace dtrrt::core {
 

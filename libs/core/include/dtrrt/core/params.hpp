@@ -3,8 +3,8 @@
 #include <cstdint>
 #include <string>
 
-#include "dtrrt/expected.hpp"
 #include "dtrrt/core/types.hpp"
+#include "dtrrt/expected.hpp"
 
 namespace dtrrt::core {
 

@@ -18,6 +18,7 @@
 namespace dtrrt::core {
 
 enum class PlanStatus {
+  Accepted,     ///< the request (problem, goal) is usable; nothing is planned yet
   Solved,       ///< the trajectory ends inside the goal region
   Approximate,  ///< no trajectory reaches the goal yet; the one returned ends nearest to it
   NoSolution,   ///< nothing to return (only the root exists)
@@ -87,7 +88,8 @@ class Planner {
   /// Shares an already built field (the benchmark reuses one per scenario).
   virtual void setMap(std::shared_ptr<const DistanceField> field) = 0;
   /// map_msgs/OccupancyGridUpdate. Error text on bad input (nothing changes then).
-  virtual Expected<void> applyMapPatch(int x0, int y0, int w, int h, const std::vector<std::int8_t>& data) = 0;
+  virtual Expected<void> applyMapPatch(int x0, int y0, int w, int h,
+                                       const std::vector<std::int8_t>& data) = 0;
 
   /// Resets the trees to a single root at request.start.
   virtual PlanStatus setProblem(const PlanRequest& request) = 0;
@@ -103,7 +105,7 @@ enum class PlannerKind { DtRrt, Rrt };
 std::unique_ptr<Planner> makePlanner(PlannerKind kind, const RobotLimits& limits, const PlannerParams& params,
                                      std::uint64_t seed);
 
-/// Checks a request against a field; Solved means "fine".
+/// Checks a request against a field; Accepted means "fine".
 PlanStatus checkRequest(const PlanRequest& request, const DistanceField& field, const RobotLimits& limits,
                         std::string& message);
 /// A point of the goal disc where the robot disc is free (the centre when possible). False if none.

@@ -2,9 +2,9 @@
 // Benchmark scenarios (../shared/scenarios format).
 #include <string>
 
-#include "dtrrt/expected.hpp"
 #include "dtrrt/core/occupancy_grid.hpp"
 #include "dtrrt/core/types.hpp"
+#include "dtrrt/expected.hpp"
 
 namespace dtrrt::core {
 

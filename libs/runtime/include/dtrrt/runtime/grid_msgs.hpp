@@ -4,8 +4,8 @@
 
 #include <string>
 
-#include "dtrrt/expected.hpp"
 #include "dtrrt/core/occupancy_grid.hpp"
+#include "dtrrt/expected.hpp"
 #include "dtrrt/transport/messages.hpp"
 
 namespace dtrrt::runtime {

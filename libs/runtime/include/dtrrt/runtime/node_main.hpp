@@ -1,9 +1,9 @@
-// The main() of every node, written once: flags and YAML into the node's parameters struct, logging, the values
-// in force, validation, then build the node and run it, catching whatever escapes.
+// The main() of every node, written once: flags and YAML into the node's parameters struct, logging, the
+// values in force, validation, then build the node and run it, catching whatever escapes.
 //
-// Params needs a `log_level` field; bind(ParamBinder&, Params&) registers its keys and validate(const Params&)
-// returns Expected<void>. Node::create(params, transport) returns Expected<std::unique_ptr<Node>>, and
-// Node::run() the exit code. Exit codes (services/README.md): 0 done, 1 failed while running, 2 could not
+// Params needs a `log_level` field; bind(ParamBinder&, Params&) registers its keys and validate(const
+// Params&) returns Expected<void>. Node::create(params, transport) returns Expected<std::unique_ptr<Node>>,
+// and Node::run() the exit code. Exit codes (services/README.md): 0 done, 1 failed while running, 2 could not
 // start with what it was given (flags, config, values, files, DDS options), 3 the mission's goal was refused.
 #pragma once
 

@@ -2,12 +2,11 @@
 // conversions between the wire types and plain numbers.
 #pragma once
 
-#include "dtrrt/expected.hpp"
-
 #include <chrono>
 #include <cstdint>
 #include <string>
 
+#include "dtrrt/expected.hpp"
 #include "dtrrt/transport/messages.hpp"
 
 namespace dtrrt::runtime {
@@ -35,6 +34,7 @@ double wallSeconds();
 double toSeconds(const msgs::builtin_interfaces::Time& t);
 msgs::builtin_interfaces::Time toStamp(double seconds);  // rounded to the nanosecond
 
+bool isFinite(const msgs::geometry_msgs::Pose& p);       // every coordinate of position and orientation
 double yawOf(const msgs::geometry_msgs::Quaternion& q);  // NaN when q is not finite or has zero norm
 // The yaw of an orientation that must be a unit quaternion. A norm within 10 % of 1 is taken (as normalised);
 // anything else (a zero quaternion, NaN) is an error that names the norm. Returns "" when fine.

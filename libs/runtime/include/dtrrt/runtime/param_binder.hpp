@@ -5,8 +5,6 @@
 // type are errors that name the key, so a typo in a config never silently falls back to a default.
 #pragma once
 
-#include "dtrrt/expected.hpp"
-
 #include <yaml-cpp/yaml.h>
 
 #include <CLI/CLI.hpp>
@@ -16,6 +14,8 @@
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include "dtrrt/expected.hpp"
 
 namespace dtrrt::runtime {
 

@@ -10,11 +10,11 @@
 #include <thread>
 #include <utility>
 
+#include "dtrrt/expected.hpp"
 #include "dtrrt/transport/events.hpp"
 #include "dtrrt/transport/message_fields.hpp"
 #include "dtrrt/transport/options.hpp"
 #include "dtrrt/transport/qos.hpp"
-#include "dtrrt/expected.hpp"
 
 namespace dtrrt::transport {
 
@@ -49,7 +49,7 @@ class Backend {
   virtual ~Backend() = default;
   virtual Expected<std::unique_ptr<WriterBase>> makeWriter(const EndpointSpec& spec, WriterEvents events) = 0;
   virtual Expected<std::unique_ptr<ReaderBase>> makeReader(const EndpointSpec& spec, SampleCallback on_sample,
-                                                         ReaderEvents events, SampleFilter filter) = 0;
+                                                           ReaderEvents events, SampleFilter filter) = 0;
 };
 
 // Durability::kAny: a volatile reader (it matches every writer, and gives the match count and the events)
@@ -136,7 +136,7 @@ class Participant {
 
   template <msgs::Message T>
   Expected<std::unique_ptr<Publisher<T>>> createPublisher(std::string_view name, const QosSettings& qos,
-                                                        WriterEvents events = {}) {
+                                                          WriterEvents events = {}) {
     auto spec = makeSpec(msgs::MessageTraits<T>::kType, name, qos);
     if (!spec) return Error{spec.error()};
     if (qos.durability == Durability::kAny)
@@ -147,7 +147,7 @@ class Participant {
   }
   template <msgs::Message T>
   Expected<std::unique_ptr<Publisher<T>>> createPublisher(std::string_view name, QosProfile profile,
-                                                        WriterEvents events = {}) {
+                                                          WriterEvents events = {}) {
     return createPublisher<T>(name, qos(profile), std::move(events));
   }
 
@@ -167,21 +167,20 @@ class Participant {
   }
   template <msgs::Message T>
   Expected<std::unique_ptr<Subscriber<T>>> createSubscriber(std::string_view name, const QosSettings& qos,
-                                                          std::function<void(const T&)> on_sample,
-                                                          ReaderEvents events = {}) {
-    return createSubscriber<T>(
-        name, qos,
-        std::function<void(const T&, const SampleInfo&)>(
-            [cb = std::move(on_sample)](const T& msg, const SampleInfo&) {
-              if (cb) cb(msg);
-            }),
-        std::move(events));
+                                                            std::function<void(const T&)> on_sample,
+                                                            ReaderEvents events = {}) {
+    return createSubscriber<T>(name, qos,
+                               std::function<void(const T&, const SampleInfo&)>(
+                                   [cb = std::move(on_sample)](const T& msg, const SampleInfo&) {
+                                     if (cb) cb(msg);
+                                   }),
+                               std::move(events));
   }
   // A profile gives the reader side of it: readerQos(profile).
   template <msgs::Message T>
   Expected<std::unique_ptr<Subscriber<T>>> createSubscriber(std::string_view name, QosProfile profile,
-                                                          std::function<void(const T&)> on_sample,
-                                                          ReaderEvents events = {}) {
+                                                            std::function<void(const T&)> on_sample,
+                                                            ReaderEvents events = {}) {
     return createSubscriber<T>(name, readerQos(profile), std::move(on_sample), std::move(events));
   }
   template <msgs::Message T>
@@ -195,9 +194,10 @@ class Participant {
   Participant(TransportOptions options, std::shared_ptr<detail::Backend> backend)
       : options_(std::move(options)), backend_(std::move(backend)) {}
   Expected<detail::EndpointSpec> makeSpec(msgs::MessageType type, std::string_view name,
-                                        const QosSettings& qos) const;
+                                          const QosSettings& qos) const;
   Expected<std::unique_ptr<detail::ReaderBase>> makeReader(const detail::EndpointSpec& spec,
-                                                         detail::SampleCallback on_sample, ReaderEvents events);
+                                                           detail::SampleCallback on_sample,
+                                                           ReaderEvents events);
 
   TransportOptions options_;
   std::shared_ptr<detail::Backend> backend_;

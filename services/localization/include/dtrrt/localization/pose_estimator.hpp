@@ -4,8 +4,6 @@
 // test or a bug report can replay exactly the same outputs from the same inputs and seed.
 #pragma once
 
-#include "dtrrt/expected.hpp"
-
 #include <cstdint>
 #include <deque>
 #include <optional>
@@ -13,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "dtrrt/expected.hpp"
 #include "dtrrt/localization/pose_sample.hpp"
 
 namespace dtrrt::localization {

@@ -1,12 +1,11 @@
 // When each logged sample is republished during replay.
 #pragma once
 
-#include "dtrrt/expected.hpp"
-
 #include <cstdint>
 #include <string>
 #include <vector>
 
+#include "dtrrt/expected.hpp"
 #include "dtrrt/localization/pose_sample.hpp"
 
 namespace dtrrt::localization {
