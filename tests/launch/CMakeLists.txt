@@ -6,7 +6,7 @@ gtest_discover_tests(launch_unit_test PROPERTIES LABELS launch TIMEOUT 30)
 
 # Runs the real dtrrt_launch on small /bin/sh node sets; no DDS involved.
 add_executable(launch_process_test launch_process_test.cpp launch_harness.cpp)
-target_link_libraries(launch_process_test PRIVATE GTest::gmock GTest::gtest_main dtrrt::warnings)
+target_link_libraries(launch_process_test PRIVATE dtrrt::proc GTest::gmock GTest::gtest_main dtrrt::warnings)
 target_compile_definitions(launch_process_test PRIVATE DTRRT_LAUNCH_EXE="$<TARGET_FILE:dtrrt_launch>"
                                                        DTRRT_LAUNCH_EXAMPLES="${PROJECT_SOURCE_DIR}/tools/launch/examples")
 add_dependencies(launch_process_test dtrrt_launch)

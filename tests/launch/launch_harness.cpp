@@ -59,10 +59,7 @@ void LaunchTest::SetUp() {
 }
 
 void LaunchTest::TearDown() {
-  if (launcher_ > 0) {
-    ::kill(launcher_, SIGKILL);
-    ::waitpid(launcher_, nullptr, 0);
-  }
+  launcher_.reset();  // killed and reaped
   // Whatever the test left behind: the launcher's orphans are our children now.
   for (int round = 0; round < 20; ++round) {
     const auto children = liveChildren();
@@ -88,53 +85,35 @@ fs::path LaunchTest::writeFile(const std::string& name, const std::string& text,
 }
 
 void LaunchTest::start(const std::vector<std::string>& args) {
-  std::vector<std::string> all{DTRRT_LAUNCH_EXE};
-  all.insert(all.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (auto& a : all) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  const std::string out = (dir_ / "launcher.out").string();
-  launcher_ = ::fork();
-  ASSERT_GE(launcher_, 0);
-  if (launcher_ == 0) {
-    ::setpgid(0, 0);
-    const int fd = ::open(out.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-    ::dup2(fd, STDOUT_FILENO);
-    ::dup2(fd, STDERR_FILENO);
-    ::execv(argv[0], argv.data());
-    ::_exit(127);
-  }
+  if (launcher_) earlierOutput_ += launcher_->output();
+  std::vector<std::string> argv{DTRRT_LAUNCH_EXE};
+  argv.insert(argv.end(), args.begin(), args.end());
+  launcher_ = proc::ChildProcess::spawn(argv, {.newProcessGroup = true});
+  ASSERT_NE(launcher_, nullptr);
 }
 
 int LaunchTest::wait(std::chrono::milliseconds timeout) {
-  const auto deadline = Clock::now() + timeout;
-  int status = 0;
-  while (launcher_ > 0) {
-    const pid_t pid = ::waitpid(launcher_, &status, WNOHANG);
-    if (pid == launcher_) break;
-    if (Clock::now() >= deadline) {
-      ADD_FAILURE() << "launcher did not exit within " << timeout.count() << " ms";
-      return -1;  // TearDown kills it
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  if (!launcher_) return -1;
+  const auto code = launcher_->waitExit(timeout);
+  if (!code) {
+    ADD_FAILURE() << "launcher did not exit within " << timeout.count() << " ms";
+    return -1;  // TearDown kills it
   }
-  launcher_ = -1;
-  if (WIFEXITED(status)) return WEXITSTATUS(status);
-  return 128 + WTERMSIG(status);
+  return *code;
 }
 
 bool LaunchTest::waitForOutput(const std::string& text, std::chrono::milliseconds timeout) {
   const auto deadline = Clock::now() + timeout;
   while (Clock::now() < deadline) {
     if (output().find(text) != std::string::npos) return true;
+    if (!launcher_ || !launcher_->running()) return output().find(text) != std::string::npos;
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   return false;
 }
 
 std::string LaunchTest::output() const {
-  std::ifstream in(dir_ / "launcher.out");
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  return earlierOutput_ + (launcher_ ? launcher_->output() : std::string());
 }
 
 std::vector<std::string> LaunchTest::outputLines() const {
@@ -159,7 +138,7 @@ std::vector<pid_t> LaunchTest::liveChildren() const {
     char state = 0;
     pid_t ppid = 0;
     const auto pid = static_cast<pid_t>(std::stoi(name));
-    if (readStat(pid, state, ppid) && ppid == ::getpid() && state != 'Z' && pid != launcher_) {
+    if (readStat(pid, state, ppid) && ppid == ::getpid() && state != 'Z' && pid != launcherPid()) {
       children.push_back(pid);
     }
   }

@@ -7,8 +7,11 @@
 
 #include <chrono>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
+
+#include "dtrrt/proc/child_process.hpp"
 
 namespace dtrrt::launch::testing {
 
@@ -20,7 +23,7 @@ class LaunchTest : public ::testing::Test {
   // Writes a file into the scratch directory (mode 0755 when executable) and returns its path.
   std::filesystem::path writeFile(const std::string& name, const std::string& text, bool executable = false);
 
-  // Starts the launcher in its own process group, stdout and stderr both appended to one file.
+  // Starts the launcher in its own process group; its output is added to what earlier runs printed.
   void start(const std::vector<std::string>& args);
   // Waits for the launcher to exit; on timeout kills it, records a failure and returns -1.
   int wait(std::chrono::milliseconds timeout = std::chrono::seconds(15));
@@ -38,8 +41,12 @@ class LaunchTest : public ::testing::Test {
   // Processes, other than zombies, whose parent is this test process (orphans end up here).
   std::vector<pid_t> liveChildren() const;
 
+  // The launcher's pid, which leads its process group (-1 when none runs).
+  pid_t launcherPid() const { return launcher_ ? launcher_->pid() : -1; }
+
   std::filesystem::path dir_;
-  pid_t launcher_ = -1;
+  std::unique_ptr<proc::ChildProcess> launcher_;
+  std::string earlierOutput_;
 };
 
 // True when the process exists and is not a zombie.

@@ -118,7 +118,7 @@ TEST_F(LaunchTest, InterruptStopsAllNodesOnceAndExits130) {
   start({yaml.string()});
   ASSERT_TRUE(waitForOutput("all 2 node(s) ready"));
   // Like a terminal's Ctrl-C: the signal goes to the launcher's whole process group.
-  ASSERT_EQ(::kill(-launcher_, SIGINT), 0);
+  ASSERT_EQ(::kill(-launcherPid(), SIGINT), 0);
   EXPECT_EQ(wait(), 130);
   EXPECT_THAT(output(), HasSubstr("[counter] interrupt 1"));
   EXPECT_THAT(output(), Not(HasSubstr("interrupt 2"))) << "SIGINT reached a node twice";
@@ -131,7 +131,7 @@ TEST_F(LaunchTest, TerminateStopsAllNodesAndExits143) {
   auto yaml = writeFile("set.yaml", nodeSet(shNode("sleeper", kSleeper, kSleeperEnv)));
   start({yaml.string()});
   ASSERT_TRUE(waitForOutput("all 1 node(s) ready"));
-  ASSERT_EQ(::kill(launcher_, SIGTERM), 0);
+  ASSERT_EQ(::kill(launcherPid(), SIGTERM), 0);
   EXPECT_EQ(wait(), 143);
   EXPECT_TRUE(waitGone(readPids("pids"), std::chrono::seconds(1)));
 }
@@ -140,7 +140,7 @@ TEST_F(LaunchTest, KilledLauncherTakesItsNodesAlong) {
   auto yaml = writeFile("set.yaml", nodeSet(shNode("sleeper", kSleeper, kSleeperEnv)));
   start({yaml.string()});
   ASSERT_TRUE(waitForOutput("all 1 node(s) ready"));
-  ASSERT_EQ(::kill(launcher_, SIGKILL), 0);
+  ASSERT_EQ(::kill(launcherPid(), SIGKILL), 0);
   EXPECT_EQ(wait(), 128 + SIGKILL);
   EXPECT_TRUE(waitGone(readPids("pids"))) << "PR_SET_PDEATHSIG did not stop the node";
 }

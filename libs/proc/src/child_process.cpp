@@ -6,13 +6,15 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstring>
 
 namespace dtrrt::proc {
 
 using Clock = std::chrono::steady_clock;
 
-std::unique_ptr<ChildProcess> ChildProcess::spawn(const std::vector<std::string>& argv) {
+std::unique_ptr<ChildProcess> ChildProcess::spawn(const std::vector<std::string>& argv,
+                                                  SpawnOptions options) {
   int fds[2];
   if (argv.empty() || pipe(fds) != 0) return nullptr;
   const pid_t parent = getpid();
@@ -21,6 +23,7 @@ std::unique_ptr<ChildProcess> ChildProcess::spawn(const std::vector<std::string>
   if (pid == 0) {
     prctl(PR_SET_PDEATHSIG, SIGKILL);
     if (getppid() != parent) _exit(127);
+    if (options.newProcessGroup) setpgid(0, 0);
     dup2(fds[1], STDOUT_FILENO);
     dup2(fds[1], STDERR_FILENO);
     close(fds[0]);
@@ -113,8 +116,12 @@ bool ChildProcess::reap(bool block) {
   }
   int status = 0;
   const pid_t r = waitpid(pid_, &status, block ? 0 : WNOHANG);
-  if (r != pid_) return false;
   std::lock_guard lock(mutex_);
+  if (r < 0 && errno == ECHILD) {
+    exit_code_ = -1;  // reaped by someone else (a subreaper's waitpid(-1)): gone, status unknown
+    return true;
+  }
+  if (r != pid_) return false;
   exit_code_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   return true;
 }

@@ -17,10 +17,14 @@
 
 namespace dtrrt::proc {
 
+struct SpawnOptions {
+  bool newProcessGroup = false;  // the child leads its own group (kill(-pid, sig) reaches what it starts)
+};
+
 class ChildProcess {
  public:
   /// nullptr when the process cannot be started.
-  static std::unique_ptr<ChildProcess> spawn(const std::vector<std::string>& argv);
+  static std::unique_ptr<ChildProcess> spawn(const std::vector<std::string>& argv, SpawnOptions options = {});
   ~ChildProcess();
   ChildProcess(const ChildProcess&) = delete;
   ChildProcess& operator=(const ChildProcess&) = delete;
