@@ -6,6 +6,7 @@
 #include "dtrrt/transport/cli.hpp"
 #include "dtrrt/transport/message_fields.hpp"
 #include "dtrrt/transport/options.hpp"
+#include "dtrrt/transport/participant.hpp"
 #include "dtrrt/transport/qos.hpp"
 
 namespace dtrrt::transport {
@@ -98,6 +99,35 @@ TEST(GeneratedTypes, AFieldWrittenOnlyInTheIdlIsInTheFieldList) {
     if (name == "label") labelBound = bound;
   });
   EXPECT_EQ(labelBound, 31u);
+}
+
+}  // namespace
+}  // namespace dtrrt::testing
+
+namespace dtrrt::testing {
+namespace {
+
+// Fast DDS 2.9.1 silently falls back to another address when its whitelist matches nothing: an interface
+// that does not exist must be refused before any participant is made, naming it and what there is.
+TEST(Interfaces, AnUnknownInterfaceIsAnErrorThatNamesIt) {
+  transport::TransportOptions o;
+  o.interfaces = {"nosuchif0"};
+  auto v = transport::validate(o);
+  ASSERT_FALSE(v.ok());
+  EXPECT_NE(v.error().find("'nosuchif0' does not exist"), std::string::npos) << v.error();
+  EXPECT_NE(v.error().find("lo 127.0.0.1"), std::string::npos) << v.error();
+  o.interfaces = {"127.254.254.254"};  // in the loopback range, but no interface has it
+  EXPECT_FALSE(transport::validate(o).ok());
+  for (auto vendor : {transport::Vendor::kFastDds, transport::Vendor::kCycloneDds}) {
+    o.vendor = vendor;
+    auto p = transport::Participant::create(o);
+    EXPECT_FALSE(p.ok()) << "a participant was made on an interface that does not exist";
+  }
+}
+
+TEST(Interfaces, LoopbackByNameOrAddressIsKnown) {
+  EXPECT_EQ(transport::localInterfaceAddress("lo").value(), "127.0.0.1");
+  EXPECT_EQ(transport::localInterfaceAddress("127.0.0.1").value(), "127.0.0.1");
 }
 
 }  // namespace

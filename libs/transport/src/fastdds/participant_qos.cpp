@@ -4,7 +4,6 @@
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
-#include <ifaddrs.h>
 #include <net/if.h>
 
 #include <memory>
@@ -15,24 +14,6 @@ namespace {
 bool isIpv4(const std::string& s) {
   in_addr a{};
   return inet_pton(AF_INET, s.c_str(), &a) == 1;
-}
-
-// Fast DDS 2.9 whitelists addresses, so interface names are turned into their IPv4 address.
-Expected<std::string> interfaceAddress(const std::string& name) {
-  if (isIpv4(name)) return name;
-  ifaddrs* list = nullptr;
-  if (getifaddrs(&list) != 0) return Error{"cannot list network interfaces"};
-  std::string found;
-  for (ifaddrs* i = list; i != nullptr; i = i->ifa_next) {
-    if (i->ifa_addr == nullptr || i->ifa_addr->sa_family != AF_INET || name != i->ifa_name) continue;
-    char buf[INET_ADDRSTRLEN] = {};
-    inet_ntop(AF_INET, &reinterpret_cast<sockaddr_in*>(i->ifa_addr)->sin_addr, buf, sizeof buf);
-    found = buf;
-    break;
-  }
-  freeifaddrs(list);
-  if (found.empty()) return Error{"network interface '" + name + "' has no IPv4 address"};
-  return found;
 }
 
 // RTPS well-known ports (spec 9.6.1.1): PB 7400, DG 250, PG 2, d0 0, d1 10.
@@ -79,7 +60,7 @@ Expected<eprosima::fastdds::dds::DomainParticipantQos> participantQos(const Tran
   auto udp = std::make_shared<UDPv4TransportDescriptor>();
   udp->interfaceWhiteList.emplace_back("127.0.0.1");
   for (const auto& i : o.interfaces) {
-    auto addr = interfaceAddress(i);
+    auto addr = localInterfaceAddress(i);  // Fast DDS 2.9 whitelists addresses, not names
     if (!addr) return Error{addr.error()};
     udp->interfaceWhiteList.push_back(addr.value());
   }

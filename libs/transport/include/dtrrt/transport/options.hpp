@@ -29,6 +29,10 @@ struct TransportOptions {
 
 // Checks ranges and names; the message names the bad field.
 Expected<void> validate(const TransportOptions& options);
+// The IPv4 address of a local interface given by name or by one of its addresses. An interface that does not
+// exist here is an error naming it and the interfaces there are: Fast DDS 2.9.1 silently falls back to
+// another address when its whitelist matches nothing, so an unknown --dds-interface must never reach it.
+Expected<std::string> localInterfaceAddress(const std::string& nameOrAddress);
 
 // "rt/<ns>/<name>" with the namespace's leading and trailing slashes trimmed; an error names what is wrong.
 Expected<std::string> topicName(std::string_view ns, std::string_view name);
