@@ -239,16 +239,10 @@ void Executive::brakeNow(double now, const std::string& reason) {
   const double from = now + exec_.start_delay_s;
   while (plan_.points.size() > 1 && plan_.points.back().t > from) plan_.points.pop_back();
   if (plan_.points.empty()) return;
-  core::TrajectoryPoint p = plan_.points.back();
-  core::State s = core::toState(p);
-  const double dt = params_.controlCycle;
-  for (int k = 0; k < 10000 && !(s.v == 0.0 && s.omega == 0.0); ++k) {
-    s = core::stepDynamics(s, {0.0, 0.0}, limits_, dt);
-    p = {p.t + dt, s.x, s.y, s.theta, s.v, s.omega};
-    plan_.points.push_back(p);
-  }
+  const core::Trajectory tail = brakingTail(plan_.points.back());
+  plan_.points.insert(plan_.points.end(), tail.points.begin(), tail.points.end());
   rootTime_ = plan_.points.back().t;
-  rootState_ = s;
+  rootState_ = core::toState(plan_.points.back());
   phase_ = Phase::WaitingForRest;
   status_.reason = reason;
 }

@@ -125,6 +125,8 @@ class Executive {
   bool escapeFromObstacle(double now, const core::State& start);
   bool finishInGoal(double now);
   void settle(double now, const std::string& reason);
+  /// Braking at the planning limits from p to rest (times continue p's); brakingFrom also checks it.
+  core::Trajectory brakingTail(const core::TrajectoryPoint& p) const;
   std::optional<core::Trajectory> brakingFrom(const core::TrajectoryPoint& p) const;
   bool restOfPlanIsFree(double now) const;
   void planFromRest(double now, const core::StopPredicate& stop);

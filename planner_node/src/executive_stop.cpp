@@ -22,18 +22,22 @@ std::size_t firstFrom(const core::Trajectory& traj, double t) {
 
 }  // namespace
 
-std::optional<core::Trajectory> Executive::brakingFrom(const core::TrajectoryPoint& p) const {
+core::Trajectory Executive::brakingTail(const core::TrajectoryPoint& p) const {
   core::Trajectory tail;
   core::State s = core::toState(p);
-  std::vector<core::State> states;
   const double dt = params_.controlCycle;
-  double t = p.t;
   for (int k = 0; k < 10000 && !atRestExactly(s); ++k) {
     s = core::stepDynamics(s, {0.0, 0.0}, limits_, dt);
-    t += dt;
-    states.push_back(s);
-    tail.points.push_back({t, s.x, s.y, s.theta, s.v, s.omega});
+    tail.points.push_back({p.t + (k + 1) * dt, s.x, s.y, s.theta, s.v, s.omega});
   }
+  return tail;
+}
+
+std::optional<core::Trajectory> Executive::brakingFrom(const core::TrajectoryPoint& p) const {
+  core::Trajectory tail = brakingTail(p);
+  std::vector<core::State> states;
+  states.reserve(tail.points.size());
+  for (const auto& q : tail.points) states.push_back(core::toState(q));
   if (!states.empty() && !planner_->checker()->sweptFree(core::toState(p), states.data(), states.size())) {
     return std::nullopt;
   }
@@ -57,17 +61,8 @@ void Executive::settle(double now, const std::string& reason) {
     }
   }
   plan_.points.resize(std::min(at + 1, plan_.points.size()));
-  if (!tail) {
-    core::TrajectoryPoint p = plan_.points.back();
-    core::State s = core::toState(p);
-    for (int k = 0; k < 10000 && !atRestExactly(s); ++k) {
-      s = core::stepDynamics(s, {0.0, 0.0}, limits_, params_.controlCycle);
-      p = {p.t + params_.controlCycle, s.x, s.y, s.theta, s.v, s.omega};
-      plan_.points.push_back(p);
-    }
-  } else {
-    plan_.points.insert(plan_.points.end(), tail->points.begin(), tail->points.end());
-  }
+  if (!tail) tail = brakingTail(plan_.points.back());
+  plan_.points.insert(plan_.points.end(), tail->points.begin(), tail->points.end());
   rootTime_ = plan_.points.back().t;
   rootState_ = core::toState(plan_.points.back());
 }

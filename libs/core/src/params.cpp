@@ -101,38 +101,49 @@ Expected<PlannerParams> loadPlannerParams(const std::string& yamlPath) {
   auto file = loadYaml(yamlPath);
   if (!file) return Expected<PlannerParams>::failure(file.error());
   const YAML::Node root = (*file)["planner"] ? (*file)["planner"] : *file;
+  PlannerParams p;
+  ControllerGains& g = p.gains;
+  std::set<std::string> known;  // every key read below
+  auto read = [&root, &known](const char* key, auto& out) {
+    known.insert(key);
+    return readKey(root, key, out);
+  };
+  std::string factor =
+      g.aicardiFactor == AicardiFactor::SinOverGamma ? "sin_over_gamma" : "sin_cos_over_gamma";
+  for (const std::string& err : {read("control_cycle", p.controlCycle),
+                                 read("extend_radius", p.extendRadius),
+                                 read("reconnect_radius", p.reconnectRadius),
+                                 read("step_length", p.stepLength),
+                                 read("goal_bias", p.goalBias),
+                                 read("goal_focus_bias", p.goalFocusBias),
+                                 read("stop_node_probability", p.stopNodeProbability),
+                                 read("tight_clearance", p.tightClearance),
+                                 read("goal_connect_radius", p.goalConnectRadius),
+                                 read("segment_length", p.segmentLength),
+                                 read("max_edge_duration", p.maxEdgeDuration),
+                                 read("max_parent_candidates", p.maxParentCandidates),
+                                 read("stop_fallback", p.stopFallback),
+                                 read("reconnect_cascade", p.reconnectCascade),
+                                 read("turn_in_place_above", p.turnInPlaceAbove),
+                                 read("prune_tolerance", p.pruneTolerance),
+                                 read("extend_to_obstacle", p.extendToObstacle),
+                                 read("bridge_bias", p.bridgeBias),
+                                 read("bridge_sigma", p.bridgeSigma),
+                                 read("path_bias", p.pathBias),
+                                 read("path_sigma", p.pathSigma),
+                                 read("snap_workspace_to_state", p.snapWorkspaceToState),
+                                 read("max_reconnect_neighbours", p.maxReconnectNeighbours),
+                                 read("k1", g.k1),
+                                 read("k2", g.k2),
+                                 read("k3", g.k3),
+                                 read("kx", g.kx),
+                                 read("ky", g.ky),
+                                 read("ktheta", g.ktheta),
+                                 read("aicardi_factor", factor)}) {
+    if (!err.empty()) return Expected<PlannerParams>::failure(yamlPath + ": " + err);
+  }
   // A misspelled key must not fall back to a default without a word. A robot file may serve as the planner
   // file: its own keys are not planner keys, but they are not mistakes either.
-  static const std::set<std::string> kKeys{"control_cycle",
-                                           "extend_radius",
-                                           "reconnect_radius",
-                                           "step_length",
-                                           "goal_bias",
-                                           "goal_focus_bias",
-                                           "stop_node_probability",
-                                           "tight_clearance",
-                                           "goal_connect_radius",
-                                           "segment_length",
-                                           "max_edge_duration",
-                                           "max_parent_candidates",
-                                           "stop_fallback",
-                                           "reconnect_cascade",
-                                           "turn_in_place_above",
-                                           "prune_tolerance",
-                                           "extend_to_obstacle",
-                                           "bridge_bias",
-                                           "bridge_sigma",
-                                           "path_bias",
-                                           "path_sigma",
-                                           "snap_workspace_to_state",
-                                           "max_reconnect_neighbours",
-                                           "k1",
-                                           "k2",
-                                           "k3",
-                                           "kx",
-                                           "ky",
-                                           "ktheta",
-                                           "aicardi_factor"};
   static const std::set<std::string> kRobotKeys{"name",
                                                 "radius",
                                                 "max_linear_velocity",
@@ -143,45 +154,9 @@ Expected<PlannerParams> loadPlannerParams(const std::string& yamlPath) {
   if (root.IsMap()) {
     for (const auto& kv : root) {
       const std::string key = kv.first.as<std::string>();
-      if (kKeys.count(key) || (!section && kRobotKeys.count(key))) continue;
+      if (known.count(key) || (!section && kRobotKeys.count(key))) continue;
       return Expected<PlannerParams>::failure(yamlPath + ": unknown planner key '" + key + "'");
     }
-  }
-  PlannerParams p;
-  ControllerGains& g = p.gains;
-  std::string factor =
-      g.aicardiFactor == AicardiFactor::SinOverGamma ? "sin_over_gamma" : "sin_cos_over_gamma";
-  for (const std::string& err : {readKey(root, "control_cycle", p.controlCycle),
-                                 readKey(root, "extend_radius", p.extendRadius),
-                                 readKey(root, "reconnect_radius", p.reconnectRadius),
-                                 readKey(root, "step_length", p.stepLength),
-                                 readKey(root, "goal_bias", p.goalBias),
-                                 readKey(root, "goal_focus_bias", p.goalFocusBias),
-                                 readKey(root, "stop_node_probability", p.stopNodeProbability),
-                                 readKey(root, "tight_clearance", p.tightClearance),
-                                 readKey(root, "goal_connect_radius", p.goalConnectRadius),
-                                 readKey(root, "segment_length", p.segmentLength),
-                                 readKey(root, "max_edge_duration", p.maxEdgeDuration),
-                                 readKey(root, "max_parent_candidates", p.maxParentCandidates),
-                                 readKey(root, "stop_fallback", p.stopFallback),
-                                 readKey(root, "reconnect_cascade", p.reconnectCascade),
-                                 readKey(root, "turn_in_place_above", p.turnInPlaceAbove),
-                                 readKey(root, "prune_tolerance", p.pruneTolerance),
-                                 readKey(root, "extend_to_obstacle", p.extendToObstacle),
-                                 readKey(root, "bridge_bias", p.bridgeBias),
-                                 readKey(root, "bridge_sigma", p.bridgeSigma),
-                                 readKey(root, "path_bias", p.pathBias),
-                                 readKey(root, "path_sigma", p.pathSigma),
-                                 readKey(root, "snap_workspace_to_state", p.snapWorkspaceToState),
-                                 readKey(root, "max_reconnect_neighbours", p.maxReconnectNeighbours),
-                                 readKey(root, "k1", g.k1),
-                                 readKey(root, "k2", g.k2),
-                                 readKey(root, "k3", g.k3),
-                                 readKey(root, "kx", g.kx),
-                                 readKey(root, "ky", g.ky),
-                                 readKey(root, "ktheta", g.ktheta),
-                                 readKey(root, "aicardi_factor", factor)}) {
-    if (!err.empty()) return Expected<PlannerParams>::failure(yamlPath + ": " + err);
   }
   if (factor == "sin_over_gamma") {
     g.aicardiFactor = AicardiFactor::SinOverGamma;
