@@ -132,3 +132,11 @@ TEST(Interfaces, LoopbackByNameOrAddressIsKnown) {
 
 }  // namespace
 }  // namespace dtrrt::testing
+
+// No test looks up a name that is not in /etc/hosts: that would send a DNS query off this machine.
+TEST(Peers, AnAddressIsKeptAndAHostNameIsResolved) {
+  EXPECT_EQ(dtrrt::transport::resolvePeer("127.0.0.1", 0.0).value(), "127.0.0.1");
+  const auto local = dtrrt::transport::resolvePeer("localhost", 0.0);
+  ASSERT_TRUE(local.ok()) << local.error();
+  EXPECT_EQ(local.value().rfind("127.", 0), 0U) << local.value();
+}

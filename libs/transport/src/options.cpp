@@ -2,6 +2,11 @@
 
 #include <arpa/inet.h>
 #include <ifaddrs.h>
+#include <netdb.h>
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <thread>
 
 #include <cctype>
 #include <set>
@@ -64,6 +69,38 @@ Expected<std::string> localInterfaceAddress(const std::string& nameOrAddress) {
   for (const auto& k : known) here += (here.empty() ? "" : ", ") + k;
   return Error{"network interface '" + nameOrAddress +
                "' does not exist here or has no IPv4 address (here: " + here + ")"};
+}
+
+Expected<std::string> resolvePeer(const std::string& hostOrAddress, double wait_s) {
+  in_addr literal{};
+  if (inet_pton(AF_INET, hostOrAddress.c_str(), &literal) == 1) return hostOrAddress;
+  using Clock = std::chrono::steady_clock;
+  const auto deadline = Clock::now() + std::chrono::duration<double>(std::max(0.0, wait_s));
+  auto nextNotice = Clock::now() + std::chrono::seconds(2);
+  for (;;) {
+    addrinfo hints{};
+    hints.ai_family = AF_INET;
+    hints.ai_socktype = SOCK_DGRAM;
+    addrinfo* found = nullptr;
+    const int rc = getaddrinfo(hostOrAddress.c_str(), nullptr, &hints, &found);
+    if (rc == 0 && found != nullptr) {
+      char buf[INET_ADDRSTRLEN] = {};
+      inet_ntop(AF_INET, &reinterpret_cast<sockaddr_in*>(found->ai_addr)->sin_addr, buf, sizeof buf);
+      freeaddrinfo(found);
+      return std::string(buf);
+    }
+    // Only a name that may appear later is worth waiting for; a malformed one never will.
+    const bool mayAppear = rc == EAI_NONAME || rc == EAI_AGAIN || rc == EAI_NODATA || rc == EAI_FAIL;
+    if (!mayAppear || Clock::now() >= deadline) {
+      return Error{"discovery peer '" + hostOrAddress + "' does not resolve to an IPv4 address (" +
+                   gai_strerror(rc) + ")"};
+    }
+    if (Clock::now() >= nextNotice) {
+      spdlog::info("waiting for discovery peer '{}' to resolve", hostOrAddress);
+      nextNotice = Clock::now() + std::chrono::seconds(2);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  }
 }
 
 Expected<void> validate(const TransportOptions& options) {

@@ -10,8 +10,15 @@
 
 namespace dtrrt::transport {
 
-Expected<std::unique_ptr<Participant>> Participant::create(const TransportOptions& options) {
-  if (auto s = validate(options); !s) return Error{"transport options: " + s.error()};
+Expected<std::unique_ptr<Participant>> Participant::create(const TransportOptions& requested) {
+  if (auto s = validate(requested); !s) return Error{"transport options: " + s.error()};
+  TransportOptions options = requested;
+  for (auto& peer : options.peers) {
+    auto address = resolvePeer(peer, options.peer_resolve_wait_s);
+    if (!address) return Error{"transport options: --dds-peer: " + address.error()};
+    if (*address != peer) spdlog::info("discovery peer '{}' is {}", peer, *address);
+    peer = *address;
+  }
   auto backend = options.vendor == Vendor::kFastDds ? detail::makeFastDdsBackend(options)
                                                     : detail::makeCycloneDdsBackend(options);
   if (!backend) return Error{std::string(toString(options.vendor)) + ": " + backend.error()};

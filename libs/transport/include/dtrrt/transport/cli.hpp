@@ -1,6 +1,6 @@
 // Registers the transport flags on a CLI11 app, with environment-variable fallbacks:
 //   --dds fastdds|cyclonedds (DTRRT_DDS), --domain N (DTRRT_DOMAIN), --namespace NS (DTRRT_NAMESPACE),
-//   --dds-interface NAME|IPv4 (DTRRT_DDS_INTERFACE, repeatable), --dds-peer IPv4 (DTRRT_DDS_PEER,
+//   --dds-interface NAME|IPv4 (DTRRT_DDS_INTERFACE, repeatable), --dds-peer IPv4|HOST (DTRRT_DDS_PEER,
 //   repeatable),
 //   --dds-shm (DTRRT_DDS_SHM).
 // Flags win over the environment; the environment wins over the defaults already in `options`.
@@ -33,7 +33,7 @@ inline void addTransportOptions(CLI::App& app, TransportOptions& options) {
       ->envname("DTRRT_DDS_INTERFACE")
       ->delimiter(',')
       ->group("Transport");
-  app.add_option("--dds-peer", options.peers, "Unicast discovery peer (IPv4 address)")
+  app.add_option("--dds-peer", options.peers, "Unicast discovery peer (IPv4 address or host name)")
       ->envname("DTRRT_DDS_PEER")
       ->delimiter(',')
       ->group("Transport");

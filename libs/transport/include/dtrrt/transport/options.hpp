@@ -22,7 +22,11 @@ struct TransportOptions {
   // Network opt-in. Empty means loopback only. Entries are interface names ("eth0") or IPv4 addresses;
   // loopback stays enabled as well.
   std::vector<std::string> interfaces;
-  std::vector<std::string> peers;  // unicast discovery peers (IPv4 addresses), added to multicast discovery
+  // Unicast discovery peers, added to multicast discovery: IPv4 addresses or host names (a compose service
+  // name, a DNS name), resolved when the participant is made.
+  std::vector<std::string> peers;
+  // How long to keep retrying a peer name that does not resolve yet (a peer container not started yet).
+  double peer_resolve_wait_s = 15.0;
   bool shared_memory = false;      // Fast DDS only: add the shared-memory transport between local processes
   std::string participant_name = "dtrrt";
 };
@@ -33,6 +37,11 @@ Expected<void> validate(const TransportOptions& options);
 // exist here is an error naming it and the interfaces there are: Fast DDS 2.9.1 silently falls back to
 // another address when its whitelist matches nothing, so an unknown --dds-interface must never reach it.
 Expected<std::string> localInterfaceAddress(const std::string& nameOrAddress);
+
+// The IPv4 address of a discovery peer given as an address or a host name. A name that does not resolve is
+// retried for up to `wait_s` (compose registers a service name only once its container runs), then an error
+// naming it.
+Expected<std::string> resolvePeer(const std::string& hostOrAddress, double wait_s);
 
 // "rt/<ns>/<name>" with the namespace's leading and trailing slashes trimmed; an error names what is wrong.
 Expected<std::string> topicName(std::string_view ns, std::string_view name);
