@@ -5,14 +5,17 @@ endif()
 find_package(spdlog REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(yaml-cpp REQUIRED)
+find_package(fmt REQUIRED)
 
 # The logic, without DDS, so that tests can drive it directly.
 add_library(dtrrt_sim_logic
   src/world.cpp
+  src/clock_skew.cpp
+  src/collision_monitor.cpp
   src/onboard_controller.cpp)
 add_library(dtrrt::sim_logic ALIAS dtrrt_sim_logic)
 target_include_directories(dtrrt_sim_logic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(dtrrt_sim_logic PUBLIC dtrrt::core PRIVATE dtrrt::warnings)
+target_link_libraries(dtrrt_sim_logic PUBLIC dtrrt::core PRIVATE fmt::fmt dtrrt::warnings)
 
 add_executable(sim_node
   src/main.cpp

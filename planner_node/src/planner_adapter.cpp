@@ -40,14 +40,13 @@ Expected<PoseEstimate> poseFromMsg(const msgs::geometry_msgs::PoseWithCovariance
 }
 
 msgs::dtrrt_msgs::Trajectory trajectoryToMsg(const core::Trajectory& traj, std::uint64_t id,
-                                             std::uint64_t planId, const std::string& frame) {
+                                             std::uint64_t planId, const std::string& frame, double sentAt) {
   msgs::dtrrt_msgs::Trajectory msg;
   msg.id = id;
   msg.plan_id = planId;
   msg.header.frame_id = frame;
+  msg.header.stamp = toStamp(sentAt);
   if (traj.points.empty()) return msg;
-  const double t0 = traj.points.front().t;
-  msg.header.stamp = toStamp(t0);
   const double stamp = toSeconds(msg.header.stamp);  // rounded to the nanosecond, as the receiver sees it
   msg.points.reserve(traj.points.size());
   for (const auto& p : traj.points) msg.points.push_back({p.t - stamp, p.x, p.y, p.theta, p.v, p.omega});

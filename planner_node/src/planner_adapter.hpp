@@ -26,9 +26,11 @@ Expected<core::Goal> goalFromMsg(const msgs::geometry_msgs::PoseStamped& msg, do
 Expected<RobotFeedback> feedbackFromMsg(const msgs::nav_msgs::Odometry& msg);
 Expected<PoseEstimate> poseFromMsg(const msgs::geometry_msgs::PoseWithCovarianceStamped& msg);
 
-/// Absolute-time trajectory -> message whose stamp is the first point's time.
+/// Absolute-time trajectory -> message stamped with its time of publication `sentAt` (the planner's clock),
+/// points relative to it (the committed past has t < 0). The robot compares the stamp with its own clock to
+/// find a skew, so it must be the sending time, not the first point's.
 msgs::dtrrt_msgs::Trajectory trajectoryToMsg(const core::Trajectory& traj, std::uint64_t id,
-                                             std::uint64_t planId, const std::string& frame);
+                                             std::uint64_t planId, const std::string& frame, double sentAt);
 msgs::nav_msgs::Path pathToMsg(const core::Trajectory& traj, const std::string& frame);
 /// Edge polylines are decimated to at most about maxEdgePoints points in all.
 msgs::dtrrt_msgs::PlannerTrees treesToMsg(const core::TreeView& view, std::uint64_t planId,

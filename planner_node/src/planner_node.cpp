@@ -225,7 +225,7 @@ void PlannerNode::publish(double now, const std::optional<core::Trajectory>& tra
   };
   StatusExtras extras{stampOf(status.planId), stampOf(status.refusedRequest), refusedInputs_, lastRefusal_};
   if (traj) {
-    const auto msg = trajectoryToMsg(*traj, ++trajectoryId_, status.planId, params_.frame_id);
+    const auto msg = trajectoryToMsg(*traj, ++trajectoryId_, status.planId, params_.frame_id, wallSeconds());
     if (auto st = trajPub_->publish(msg); !st) {
       spdlog::error("trajectory not sent: {}", st.error());
     } else if (pendingPoseArrival_ >= 0.0) {

@@ -50,6 +50,14 @@ const char* toString(ControlMode mode) {
 Expected<void> OnboardController::accept(TimedTrajectory trajectory, const core::State& robot, double now) {
   if (!std::isfinite(trajectory.start)) return Error{"trajectory start time is not finite"};
   if (auto err = checkTrajectory(trajectory.trajectory, params_.limits); !err) return err;
+  skew_.observe(now, trajectory.start);
+  if (skew_.skewed()) {
+    // The trajectory in force was timed on the same wrong clock: stop following it too.
+    const std::string why = skew_.reason();
+    if (active_) plannerLost(why);
+    reason_ = why;
+    return Error{why};
+  }
   const auto& pts = trajectory.trajectory.points;
   if (trajectory.start + pts.back().t < now) return Error{"trajectory ended before it arrived"};
   TimedTrajectory previous = std::move(current_);
@@ -106,7 +114,11 @@ core::Velocity OnboardController::update(const core::State& robot, double now, d
     brake("trajectory ended");
   }
   core::Velocity desired{0.0, 0.0};
-  if (active_) {
+  if (!protective_.empty()) {
+    const bool atRest = robot.v == 0.0 && robot.omega == 0.0;
+    mode_ = atRest ? ControlMode::Stopped : ControlMode::Braking;
+    reason_ = protective_;
+  } else if (active_) {
     mode_ = ControlMode::Tracking;
     reason_ = "tracking";
     desired = core::trackReference(robot, referenceAt(now), params_.gains);

@@ -1,14 +1,15 @@
 #pragma once
-
-#include "dtrrt/expected.hpp"
 // The robot's onboard controller: tracks the last received trajectory with the Kanayama controller, and
 // brakes within the limits to a stop when there is nothing valid to track. It is the part that stays on the
-// robot when the planner runs offboard, so it trusts nothing it receives.
+// robot when the planner runs offboard, so it trusts nothing it receives, its clock included.
 #include <cstdint>
+#include <optional>
 #include <string>
 
+#include "clock_skew.hpp"
 #include "dtrrt/core/dynamics.hpp"
 #include "dtrrt/core/types.hpp"
+#include "dtrrt/expected.hpp"
 
 namespace dtrrt::sim {
 
@@ -27,11 +28,14 @@ struct OnboardParams {
   core::ControllerGains gains;
   double stalePeriod = 1.0;      ///< s: brake when no trajectory arrived for this long
   double maxPositionJump = 1.0;  ///< m: reject a trajectory whose current point is this far from the robot
+  double maxClockSkew = 0.1;     ///< s: refuse trajectories whose clock is further from the robot's
+  double clockSkewWindow = 1.0;  ///< s of trajectory arrivals the skew estimate looks at
 };
 
 class OnboardController {
  public:
-  explicit OnboardController(OnboardParams params) : params_(std::move(params)) {}
+  explicit OnboardController(OnboardParams params)
+      : params_(params), skew_(params.maxClockSkew, params.clockSkewWindow) {}
 
   /// Validates and adopts a trajectory received at `now`. Returns an empty string, or why it was refused
   /// (the previous trajectory stays in force then).
@@ -39,12 +43,21 @@ class OnboardController {
   /// The planner is gone (liveliness lost) or late (deadline missed): brake until a new trajectory arrives.
   void plannerLost(const std::string& reason);
 
+  /// Something is in the stop zone (see CollisionMonitor): brake to rest, whatever the trajectory says, until
+  /// clearProtectiveStop(). The trajectory stays in force and is tracked again after that.
+  void protectiveStop(const std::string& reason) { protective_ = reason; }
+  void clearProtectiveStop() { protective_.clear(); }
+  bool protectiveStopActive() const { return !protective_.empty(); }
+
   /// The velocities to command this cycle (already within the acceleration and velocity limits).
   core::Velocity update(const core::State& robot, double now, double dt);
 
   ControlMode mode() const { return mode_; }
   const std::string& reason() const { return reason_; }
   std::uint64_t trajectoryId() const { return active_ ? current_.id : 0; }
+  /// Robot clock minus the planner's (plus the least latency), from the trajectories' stamps.
+  std::optional<double> clockOffset() const { return skew_.offset(); }
+  bool clockSkewed() const { return skew_.skewed(); }
 
  private:
   /// Reference point at time `now` (linear interpolation, heading along the shorter arc).
@@ -52,6 +65,8 @@ class OnboardController {
   void brake(const std::string& reason);
 
   OnboardParams params_;
+  ClockSkewMonitor skew_;
+  std::string protective_;
   TimedTrajectory current_;
   bool active_ = false;
   double lastReceived_ = -1.0;

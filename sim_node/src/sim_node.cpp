@@ -71,7 +71,11 @@ SimNode::SimNode(SimParams params, core::RobotLimits limits, World world)
       controller_(OnboardParams{limits,
                                 {.kx = params_.kx, .ky = params_.ky, .ktheta = params_.ktheta},
                                 params_.stale_period_s,
-                                params_.max_position_jump}),
+                                params_.max_position_jump,
+                                params_.max_clock_skew_s}),
+      // React within a scan's age plus a control cycle.
+      monitor_(CollisionMonitorParams{limits, params_.monitor_margin_m,
+                                      1.0 / params_.scan_rate_hz + 1.0 / params_.rate_hz}),
       binding_(params_.stale_period_s) {
   state_ = {params_.start_x, params_.start_y, params_.start_theta, 0.0, 0.0};
 }
@@ -114,12 +118,14 @@ Expected<void> SimNode::connect(const transport::TransportOptions& transport) {
       "trajectory", qos,
       [this](const msgs::dtrrt_msgs::Trajectory& msg, const transport::SampleInfo& info) {
         std::lock_guard<std::mutex> lock(inboxMutex_);
-        if (!binding_.admit(info.writer, wallSeconds())) {
+        if (!binding_.admit(info.writer, clock())) {
           ignoredWriterNotice_ = "ignoring trajectory " + std::to_string(msg.id) + " of writer " +
                                  info.writer.str() + ": the robot follows another planner";
           return;
         }
         inbox_ = fromMsg(msg);
+        // Send to arrival; on two computers this includes their clock offset.
+        if (latencyMs_.size() < (1u << 20)) latencyMs_.push_back(1e3 * (clock() - inbox_->start));
       },
       events);
   if (!sub) return Error{"cannot subscribe to trajectory: " + sub.error()};
@@ -155,8 +161,44 @@ void SimNode::takeInbox(double now) {
   }
 }
 
+void SimNode::monitorStopZone(double now) {
+  if (!params_.collision_monitor) return;
+  const Intrusion in = monitor_.check(state_, scanPoints_);
+  if (in.intruded) {
+    if (!controller_.protectiveStopActive()) {
+      ++protectiveStops_;
+      spdlog::warn("collision monitor: obstacle {:.2f} m away in the stop zone ({:.2f} m at v {:.2f}): braking",
+                   in.distance, in.zoneLength, state_.v);
+    }
+    lastIntrusion_ = now;
+    controller_.protectiveStop(fmt::format("collision monitor: obstacle {:.2f} m away in the stop zone",
+                                           in.distance));
+  } else if (controller_.protectiveStopActive() && now - lastIntrusion_ > 0.5) {
+    // Held a little after the zone clears, so that a flickering beam does not start and stop the robot.
+    spdlog::info("collision monitor: stop zone clear");
+    controller_.clearProtectiveStop();
+  }
+}
+
+void SimNode::dropObstacleAhead() {
+  Shape s;
+  s.kind = Shape::Kind::Circle;
+  s.radius = params_.drop_obstacle_radius;
+  const double d = params_.drop_obstacle_distance + s.radius;
+  s.path = {{state_.x + d * std::cos(state_.theta), state_.y + d * std::sin(state_.theta)}};
+  s.name = "dropped " + std::to_string(dropsSeen_);
+  spdlog::info("dropped a circle of radius {:.2f} m at ({:.2f}, {:.2f}), {:.2f} m ahead of the robot", s.radius,
+               s.path[0].x, s.path[0].y, params_.drop_obstacle_distance);
+  world_.addShape(std::move(s));
+}
+
 void SimNode::step(double now, double dt) {
+  for (const auto n = runtime::userSignalCount(); dropsSeen_ < n;) {
+    ++dropsSeen_;
+    dropObstacleAhead();
+  }
   takeInbox(now);
+  monitorStopZone(now);
   const core::Velocity cmd = controller_.update(state_, now, dt);
   const core::State before = state_;
   state_ = core::integrate(state_, cmd, dt);
@@ -199,6 +241,8 @@ void SimNode::publishScan(double now) {
     scan.ranges[k] =
         r >= params_.scan_range_max ? std::numeric_limits<float>::infinity() : static_cast<float>(r);
   }
+  scanPoints_ = scanPoints(state_, scan.angle_min, scan.angle_increment, scan.ranges, scan.range_min,
+                           scan.range_max);
   if (auto st = scanPub_->publish(scan); !st) spdlog::warn("scan not sent: {}", st.error());
 }
 
@@ -225,15 +269,24 @@ void SimNode::publishStatus(double now) {
   }
   s.refused_trajectories = refusedTrajectories_;
   s.last_refusal = lastRefusal_.substr(0, 255);
+  s.clock_offset_s = controller_.clockOffset().value_or(0.0);
+  s.clock_skewed = controller_.clockSkewed();
+  s.protective_stop = controller_.protectiveStopActive();
+  s.protective_stops = protectiveStops_;
   if (auto st = statusPub_->publish(s); !st) spdlog::warn("status not sent: {}", st.error());
 }
 
 std::string SimNode::summaryJson() const {
+  std::lock_guard<std::mutex> lock(inboxMutex_);  // DDS callbacks may still run
   return fmt::format(
       R"({{"collisions": {}, "min_clearance_m": {:.4f}, "distance_m": {:.3f}, "x": {:.3f}, "y": {:.3f}, )"
-      R"("ignored_trajectories": {}, "refused_trajectories": {}, )"
+      R"("ignored_trajectories": {}, "refused_trajectories": {}, "protective_stops": {}, )"
+      R"("clock_skewed": {}, "clock_offset_s": {:.3f}, "trajectory_latency_p50_ms": {:.2f}, )"
+      R"("trajectory_latency_p99_ms": {:.2f}, )"
       R"("ticks": {}, "jitter_p50_us": {:.1f}, "jitter_p99_us": {:.1f}, "jitter_max_us": {:.1f}}})",
       collisions_, minClearance_, distance_, state_.x, state_.y, binding_.ignored(), refusedTrajectories_,
+      protectiveStops_, controller_.clockSkewed(), controller_.clockOffset().value_or(0.0),
+      quantile(latencyMs_, 50), quantile(latencyMs_, 99),
       jitterUs_.size(), quantile(jitterUs_, 50), quantile(jitterUs_, 99),
       jitterUs_.empty() ? 0.0 : *std::max_element(jitterUs_.begin(), jitterUs_.end()));
 }
@@ -246,7 +299,7 @@ int SimNode::run() {
   const int scanEvery = std::max(1, static_cast<int>(std::lround(params_.rate_hz / params_.scan_rate_hz)));
   const int statusEvery =
       std::max(1, static_cast<int>(std::lround(params_.rate_hz / params_.status_rate_hz)));
-  simStart_ = wallSeconds();
+  simStart_ = clock();
   const double clearance = world_.clearance({state_.x, state_.y}, 0.0) - limits_.radius;
   if (clearance < 0.0) spdlog::warn("the robot starts in collision (clearance {:.3f} m)", clearance);
   spdlog::info("sim ready: robot at ({:.2f}, {:.2f}, {:.2f}), {} Hz, {} obstacles in the world", state_.x,
@@ -258,7 +311,7 @@ int SimNode::run() {
     if (!runtime::sleepUntil(next)) break;
     const double lateUs = 1e-3 * static_cast<double>((Clock::now() - next).count());
     if (jitterUs_.size() < (1u << 20)) jitterUs_.push_back(std::max(0.0, lateUs));
-    const double now = wallSeconds();
+    const double now = clock();
     step(now, dt);
     if (tick % odomEvery == 0) {
       const auto odom = toOdometry(state_, now, params_.frame_id, params_.child_frame_id);

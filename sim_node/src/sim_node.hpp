@@ -8,8 +8,10 @@
 #include <vector>
 
 #include "dtrrt/expected.hpp"
+#include "dtrrt/runtime/node_runtime.hpp"
 #include "dtrrt/runtime/throttled_log.hpp"
 #include "dtrrt/transport/transport.hpp"
+#include "collision_monitor.hpp"
 #include "onboard_controller.hpp"
 #include "sim_params.hpp"
 #include "world.hpp"
@@ -30,8 +32,12 @@ class SimNode {
   void step(double now, double dt);
   void takeInbox(double now);
   void publishScan(double now);
+  void monitorStopZone(double now);
+  void dropObstacleAhead();
   void publishStatus(double now);
   std::string summaryJson() const;
+  /// This robot's clock: the wall clock, offset by clock_offset_s (a robot whose clock is not synchronised).
+  double clock() const { return runtime::wallSeconds() + params_.clock_offset_s; }
 
   SimParams params_;
   core::RobotLimits limits_;
@@ -39,13 +45,19 @@ class SimNode {
   OnboardController controller_;
   core::State state_;
   double simStart_ = 0.0;
+  CollisionMonitor monitor_;
+  std::vector<core::Point2> scanPoints_;  // the last scan, world frame
+  double lastIntrusion_ = -1e9;
+  std::uint32_t protectiveStops_ = 0;
+  std::uint64_t dropsSeen_ = 0;
 
   // Filled by DDS callbacks, drained by the loop.
-  std::mutex inboxMutex_;
+  mutable std::mutex inboxMutex_;
   std::optional<TimedTrajectory> inbox_;
   std::string plannerLostReason_;
   WriterBinding<transport::WriterId> binding_;
   std::string ignoredWriterNotice_;  // set when a sample of another writer was ignored
+  std::vector<double> latencyMs_;    // trajectory stamp to arrival
 
   std::unique_ptr<transport::Participant> participant_;
   std::unique_ptr<transport::Publisher<msgs::nav_msgs::Odometry>> odomPub_;

@@ -24,6 +24,14 @@ void bindParams(runtime::ParamBinder& b, SimParams& p) {
   b.add("stale_period_s", p.stale_period_s, "Brake when no trajectory arrived for this long (s)");
   b.add("liveliness_lease_s", p.liveliness_lease_s, "Planner liveliness lease (s)");
   b.add("max_position_jump", p.max_position_jump, "Refuse trajectories starting this far away (m)");
+  b.add("max_clock_skew_s", p.max_clock_skew_s,
+        "Refuse trajectories whose stamps are further than this from the robot's clock (s)");
+  b.add("clock_offset_s", p.clock_offset_s, "Offset this robot's clock by this much (s), as an unsynchronised robot");
+  b.add("collision_monitor", p.collision_monitor, "Brake when the laser sees something in the stop zone");
+  b.add("monitor_margin_m", p.monitor_margin_m, "Collision monitor margin around the robot (m)");
+  b.add("drop_obstacle_distance", p.drop_obstacle_distance,
+        "On SIGUSR1 drop a circle this far ahead of the robot (m, centre to edge)");
+  b.add("drop_obstacle_radius", p.drop_obstacle_radius, "Radius of the circle dropped on SIGUSR1 (m)");
   b.add("kx", p.kx, "Kanayama gain kx");
   b.add("ky", p.ky, "Kanayama gain ky");
   b.add("ktheta", p.ktheta, "Kanayama gain ktheta");
@@ -54,6 +62,12 @@ Expected<void> validate(const SimParams& p) {
   need(p.stale_period_s > 0.0, "stale_period_s must be > 0");
   need(p.liveliness_lease_s > 0.0, "liveliness_lease_s must be > 0");
   need(p.max_position_jump > 0.0, "max_position_jump must be > 0");
+  need(p.max_clock_skew_s > 0.0 && p.max_clock_skew_s <= 10.0, "max_clock_skew_s must be in (0, 10]");
+  need(std::isfinite(p.clock_offset_s) && std::abs(p.clock_offset_s) <= 3600.0,
+       "clock_offset_s must be within +-3600 s");
+  need(p.monitor_margin_m >= 0.0 && p.monitor_margin_m <= 1.0, "monitor_margin_m must be in [0, 1]");
+  need(p.drop_obstacle_distance > 0.0 && p.drop_obstacle_radius > 0.0,
+       "drop_obstacle_distance and drop_obstacle_radius must be > 0");
   return failIfAny(out);
 }
 

@@ -41,6 +41,7 @@ class World {
 
   const core::DistanceField& field() const { return *field_; }
   const std::vector<Shape>& shapes() const { return shapes_; }
+  void addShape(Shape shape) { shapes_.push_back(std::move(shape)); }
 
  private:
   double gridRay(core::Point2 o, core::Point2 d, double maxRange) const;

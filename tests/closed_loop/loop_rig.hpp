@@ -122,7 +122,9 @@ class LoopRig {
                     << lastStatus;
     }
     lastTraj_ = *traj;
-    sim::TimedTrajectory timed{*traj, 0.0, static_cast<std::uint64_t>(tick_)};
+    // As on the wire: stamped when sent, points relative to the stamp (the robot checks the clocks with it).
+    sim::TimedTrajectory timed{*traj, now, static_cast<std::uint64_t>(tick_)};
+    for (auto& p : timed.trajectory.points) p.t -= now;
     const auto accepted = robot_.accept(timed, state, now);
     EXPECT_TRUE(accepted.ok()) << accepted.error() << " at t=" << now - kT0;
   }

@@ -140,3 +140,11 @@ TEST(Peers, AnAddressIsKeptAndAHostNameIsResolved) {
   ASSERT_TRUE(local.ok()) << local.error();
   EXPECT_EQ(local.value().rfind("127.", 0), 0U) << local.value();
 }
+
+TEST(Interfaces, ARunningInterfaceIsThereAtOnceAndAMissingOneIsNamed) {
+  EXPECT_TRUE(dtrrt::transport::waitInterfaceRunning("lo", 0.0).ok());
+  EXPECT_TRUE(dtrrt::transport::waitInterfaceRunning("127.0.0.1", 0.0).ok());
+  const auto missing = dtrrt::transport::waitInterfaceRunning("dtrrt-none0", 0.0);
+  ASSERT_FALSE(missing.ok());
+  EXPECT_NE(missing.error().find("'dtrrt-none0' does not exist"), std::string::npos) << missing.error();
+}

@@ -17,6 +17,7 @@ namespace dtrrt::runtime {
 namespace {
 
 std::atomic<bool> g_stop{false};
+std::atomic<std::uint64_t> g_user_signals{0};
 std::mutex g_mutex;
 std::uint64_t g_wake_generation = 0;  // guarded by g_mutex; bumped by wakeSleepers()
 std::condition_variable g_wake;
@@ -26,6 +27,7 @@ sigset_t stopSignals() {
   sigemptyset(&set);
   sigaddset(&set, SIGINT);
   sigaddset(&set, SIGTERM);
+  sigaddset(&set, SIGUSR1);
   return set;
 }
 
@@ -36,11 +38,22 @@ void installStopSignals() {
   const sigset_t set = stopSignals();
   pthread_sigmask(SIG_BLOCK, &set, nullptr);
   std::thread([set] {
-    int signal = 0;
-    sigwait(&set, &signal);
-    spdlog::info("signal {} received, stopping", signal);
-    requestStop();
+    for (;;) {
+      int signal = 0;
+      sigwait(&set, &signal);
+      if (signal == SIGUSR1) {
+        ++g_user_signals;
+        continue;
+      }
+      spdlog::info("signal {} received, stopping", signal);
+      requestStop();
+      return;
+    }
   }).detach();
+}
+
+std::uint64_t userSignalCount() {
+  return g_user_signals.load();
 }
 
 bool stopRequested() {

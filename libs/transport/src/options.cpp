@@ -2,6 +2,7 @@
 
 #include <arpa/inet.h>
 #include <ifaddrs.h>
+#include <net/if.h>
 #include <netdb.h>
 #include <spdlog/spdlog.h>
 
@@ -69,6 +70,45 @@ Expected<std::string> localInterfaceAddress(const std::string& nameOrAddress) {
   for (const auto& k : known) here += (here.empty() ? "" : ", ") + k;
   return Error{"network interface '" + nameOrAddress +
                "' does not exist here or has no IPv4 address (here: " + here + ")"};
+}
+
+namespace {
+
+/// Whether the interface holding this name or address is up and has a carrier; nullopt when it is not there.
+std::optional<bool> interfaceRunning(const std::string& nameOrAddress) {
+  ifaddrs* list = nullptr;
+  if (getifaddrs(&list) != 0) return std::nullopt;
+  std::optional<bool> out;
+  for (ifaddrs* i = list; i != nullptr; i = i->ifa_next) {
+    if (i->ifa_addr == nullptr || i->ifa_addr->sa_family != AF_INET) continue;
+    char buf[INET_ADDRSTRLEN] = {};
+    inet_ntop(AF_INET, &reinterpret_cast<sockaddr_in*>(i->ifa_addr)->sin_addr, buf, sizeof buf);
+    if (nameOrAddress == i->ifa_name || nameOrAddress == buf) {
+      out = (i->ifa_flags & IFF_UP) != 0 && (i->ifa_flags & IFF_RUNNING) != 0;
+      break;
+    }
+  }
+  freeifaddrs(list);
+  return out;
+}
+
+}  // namespace
+
+Expected<void> waitInterfaceRunning(const std::string& nameOrAddress, double wait_s) {
+  using Clock = std::chrono::steady_clock;
+  const auto deadline = Clock::now() + std::chrono::duration<double>(std::max(0.0, wait_s));
+  bool noticed = false;
+  for (;;) {
+    const auto running = interfaceRunning(nameOrAddress);
+    if (!running) return Error{"network interface '" + nameOrAddress + "' does not exist here"};
+    if (*running) return success();
+    if (Clock::now() >= deadline) {
+      return Error{"network interface '" + nameOrAddress + "' is down (not up, or no carrier)"};
+    }
+    if (!noticed) spdlog::info("waiting for network interface '{}' to come up", nameOrAddress);
+    noticed = true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
 }
 
 Expected<std::string> resolvePeer(const std::string& hostOrAddress, double wait_s) {

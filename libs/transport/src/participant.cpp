@@ -13,6 +13,11 @@ namespace dtrrt::transport {
 Expected<std::unique_ptr<Participant>> Participant::create(const TransportOptions& requested) {
   if (auto s = validate(requested); !s) return Error{"transport options: " + s.error()};
   TransportOptions options = requested;
+  for (const auto& i : options.interfaces) {
+    if (auto up = waitInterfaceRunning(i, options.interface_wait_s); !up) {
+      return Error{"transport options: --dds-interface: " + up.error()};
+    }
+  }
   for (auto& peer : options.peers) {
     auto address = resolvePeer(peer, options.peer_resolve_wait_s);
     if (!address) return Error{"transport options: --dds-peer: " + address.error()};

@@ -27,8 +27,12 @@ bool isIpv4(const std::string& s) {
 
 std::string domainConfig(const TransportOptions& o) {
   std::string x = "<General><Interfaces><NetworkInterface name=\"lo\" multicast=\"true\"/>";
+  // An opted-in interface outranks loopback: Cyclone 0.10 sends unicast discovery to the peers from its
+  // highest-priority interface, and from loopback's socket every such send fails (seen in two network
+  // namespaces with multicast off on the link: "ddsi_udp_conn_write ... failed with retcode -3").
   for (const auto& i : o.interfaces) {
-    x += isIpv4(i) ? "<NetworkInterface address=\"" + i + "\"/>" : "<NetworkInterface name=\"" + i + "\"/>";
+    x += (isIpv4(i) ? "<NetworkInterface address=\"" + i : "<NetworkInterface name=\"" + i) +
+         "\" priority=\"10\"/>";
   }
   // Loopback's MTU is 64 KiB: large datagrams instead of Cyclone's default 1344-byte fragments cut the cost
   // of a 1 MB map from hundreds of fragments to a few (and Fast DDS readers reassemble them much faster).
@@ -37,6 +41,9 @@ std::string domainConfig(const TransportOptions& o) {
     x += "<Discovery><ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>20</"
          "MaxAutoParticipantIndex>"
          "<Peers>";
+    // Without multicast on the link Cyclone turns multicast off altogether, and the participants of this
+    // computer would no longer find each other: they are peers too.
+    x += "<Peer address=\"127.0.0.1\"/>";
     for (const auto& p : o.peers) x += "<Peer address=\"" + p + "\"/>";
     x += "</Peers></Discovery>";
   }

@@ -11,10 +11,12 @@
 
 namespace dtrrt::runtime {
 
-// Blocks SIGINT and SIGTERM in the calling thread (and so in every thread created after it, DDS's included)
-// and starts a thread that waits for them. Call first thing in main().
+// Blocks SIGINT, SIGTERM and SIGUSR1 in the calling thread (and so in every thread created after it, DDS's
+// included) and starts a thread that waits for them. Call first thing in main(). SIGINT and SIGTERM request a
+// stop; SIGUSR1 is only counted (a node may give it a meaning: the simulator drops an obstacle), never fatal.
 void installStopSignals();
 bool stopRequested();
+std::uint64_t userSignalCount();
 void requestStop();
 // Sleeps until `deadline`, a stop request or a wakeSleepers() call, whichever comes first; returns false when
 // stopping.

@@ -27,6 +27,10 @@ struct TransportOptions {
   std::vector<std::string> peers;
   // How long to keep retrying a peer name that does not resolve yet (a peer container not started yet).
   double peer_resolve_wait_s = 15.0;
+  // How long to wait for an opted-in interface that exists but is not up and running yet (a robot whose
+  // network comes up after its nodes): Fast DDS 2.9.1 leaves out an interface that is down when the
+  // participant is made, and never hears a peer on it.
+  double interface_wait_s = 15.0;
   bool shared_memory = false;      // Fast DDS only: add the shared-memory transport between local processes
   std::string participant_name = "dtrrt";
 };
@@ -37,6 +41,9 @@ Expected<void> validate(const TransportOptions& options);
 // exist here is an error naming it and the interfaces there are: Fast DDS 2.9.1 silently falls back to
 // another address when its whitelist matches nothing, so an unknown --dds-interface must never reach it.
 Expected<std::string> localInterfaceAddress(const std::string& nameOrAddress);
+
+// Waits up to `wait_s` until the interface (name or address) is up with a carrier; an error names it if not.
+Expected<void> waitInterfaceRunning(const std::string& nameOrAddress, double wait_s);
 
 // The IPv4 address of a discovery peer given as an address or a host name. A name that does not resolve is
 // retried for up to `wait_s` (compose registers a service name only once its container runs), then an error

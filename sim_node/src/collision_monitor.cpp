@@ -1,0 +1,82 @@
+#include "collision_monitor.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace dtrrt::sim {
+
+std::vector<core::State> CollisionMonitor::stopZone(const core::State& robot) const {
+  std::vector<core::State> poses{robot};
+  core::State s = robot;
+  const double dt = params_.step;
+  for (double t = 0.0; t < params_.reactionTime; t += dt) {
+    s = core::integrate(s, {s.v, s.omega}, dt);
+    poses.push_back(s);
+  }
+  // Braking at the limits ends in finitely many steps; the cap only guards against bad limits.
+  for (int k = 0; k < 10000 && (s.v != 0.0 || s.omega != 0.0); ++k) {
+    s = core::stepDynamics(s, {0.0, 0.0}, params_.limits, dt);
+    poses.push_back(s);
+  }
+  return poses;
+}
+
+namespace {
+
+/// Whether p is in the way of the robot at pose s: inside its disc, or within the margin straight ahead of
+/// it. The margin is not applied sideways, so that the walls of a corridor the planner threads with less
+/// clearance than the margin do not stop the robot.
+bool inTheWay(const core::State& s, core::Point2 p, double radius, double margin) {
+  const double dx = p.x - s.x, dy = p.y - s.y;
+  const double ahead = dx * std::cos(s.theta) + dy * std::sin(s.theta);
+  const double side = -dx * std::sin(s.theta) + dy * std::cos(s.theta);
+  if (dx * dx + dy * dy < radius * radius) return true;
+  return ahead > 0.0 && std::abs(side) < radius && ahead < std::sqrt(radius * radius - side * side) + margin;
+}
+
+}  // namespace
+
+Intrusion CollisionMonitor::check(const core::State& robot, const std::vector<core::Point2>& points) const {
+  const std::vector<core::State> zone = stopZone(robot);
+  const double radius = params_.limits.radius;
+  const double reach = radius + params_.margin;
+  double length = 0.0;
+  for (std::size_t k = 1; k < zone.size(); ++k) {
+    length += std::hypot(zone[k].x - zone[k - 1].x, zone[k].y - zone[k - 1].y);
+  }
+  Intrusion out;
+  out.zoneLength = length;
+  double nearest = 1e300;
+  for (const core::Point2& p : points) {
+    const double d0 = std::hypot(p.x - robot.x, p.y - robot.y);
+    if (d0 > length + reach || d0 >= nearest) continue;
+    double closest = d0;
+    bool inWay = false;
+    for (const core::State& s : zone) {
+      closest = std::min(closest, std::hypot(p.x - s.x, p.y - s.y));
+      inWay = inWay || inTheWay(s, p, radius, params_.margin);
+    }
+    // Only what the motion brings closer: at rest, or driving away, nothing can be run into.
+    if (inWay && closest < d0 - 1e-9) {
+      out.intruded = true;
+      nearest = d0;
+      out.distance = d0;
+    }
+  }
+  return out;
+}
+
+std::vector<core::Point2> scanPoints(const core::State& pose, double angleMin, double angleIncrement,
+                                     const std::vector<float>& ranges, double rangeMin, double rangeMax) {
+  std::vector<core::Point2> out;
+  out.reserve(ranges.size());
+  for (std::size_t k = 0; k < ranges.size(); ++k) {
+    const double r = ranges[k];
+    if (!std::isfinite(r) || r < rangeMin || r >= rangeMax) continue;
+    const double a = pose.theta + angleMin + static_cast<double>(k) * angleIncrement;
+    out.push_back({pose.x + r * std::cos(a), pose.y + r * std::sin(a)});
+  }
+  return out;
+}
+
+}  // namespace dtrrt::sim

@@ -1,0 +1,47 @@
+#pragma once
+// The onboard collision monitor: the last line of defence when the link to the planner is lossy or cut, and
+// nothing offboard can react to something that steps in front of the robot (Nav2's collision_monitor exists
+// for the same reason). The stop zone is the disc of the robot swept along the motion it would make if it
+// started braking now: a reaction time at the current velocities (the age of a scan), then braking at the
+// limits. A scan point in that zone, which the motion brings closer, is an intrusion: the robot brakes,
+// whatever the planner sends. Points beside a corridor the robot drives along are not approached, so they
+// do not stop it.
+#include <string>
+#include <vector>
+
+#include "dtrrt/core/dynamics.hpp"
+#include "dtrrt/core/types.hpp"
+
+namespace dtrrt::sim {
+
+struct CollisionMonitorParams {
+  core::RobotLimits limits;
+  double margin = 0.05;        ///< m added to the robot radius
+  double reactionTime = 0.12;  ///< s at the current velocities before braking starts (scan age + a cycle)
+  double step = 0.02;          ///< s between the sampled poses of the swept motion
+};
+
+struct Intrusion {
+  bool intruded = false;
+  double distance = 0.0;   ///< m from the robot centre to the intruding point
+  double zoneLength = 0.0; ///< m the robot would travel before rest
+};
+
+class CollisionMonitor {
+ public:
+  explicit CollisionMonitor(CollisionMonitorParams params) : params_(params) {}
+
+  /// The poses the robot would pass through if it braked now (the first is `robot`).
+  std::vector<core::State> stopZone(const core::State& robot) const;
+  /// Checks obstacle points (world frame) against the stop zone of `robot`.
+  Intrusion check(const core::State& robot, const std::vector<core::Point2>& points) const;
+
+ private:
+  CollisionMonitorParams params_;
+};
+
+/// World-frame points of a laser scan taken at `pose` (finite ranges within [rangeMin, rangeMax) only).
+std::vector<core::Point2> scanPoints(const core::State& pose, double angleMin, double angleIncrement,
+                                     const std::vector<float>& ranges, double rangeMin, double rangeMax);
+
+}  // namespace dtrrt::sim

@@ -1,0 +1,155 @@
+// What keeps the robot safe when the offboard side cannot: a planner clock that disagrees with the robot's,
+// and something in the robot's way that only its own laser sees.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "clock_skew.hpp"
+#include "collision_monitor.hpp"
+#include "onboard_controller.hpp"
+
+namespace {
+
+using namespace dtrrt;
+
+sim::TimedTrajectory straight(double start, double duration) {
+  sim::TimedTrajectory t;
+  t.start = start;
+  for (double s = 0.0; s <= duration + 1e-9; s += 0.1) t.trajectory.points.push_back({s, s, 0.0, 0.0, 1.0, 0.0});
+  return t;
+}
+
+TEST(ClockSkew, TheLeastOffsetOverTheWindowIsTheEstimate) {
+  sim::ClockSkewMonitor m(0.1, 1.0);
+  EXPECT_FALSE(m.offset().has_value());
+  m.observe(10.00, 9.99);  // 10 ms latency
+  m.observe(10.10, 9.80);  // a retransmit 300 ms late
+  EXPECT_NEAR(*m.offset(), 0.01, 1e-9);
+  EXPECT_FALSE(m.skewed());
+  EXPECT_TRUE(m.reason().empty());
+}
+
+TEST(ClockSkew, ALateSampleAloneAfterAGapIsForgottenByTheNextPromptOne) {
+  sim::ClockSkewMonitor m(0.1, 1.0);
+  m.observe(10.0, 9.99);
+  m.observe(14.0, 11.0);  // the last sample before a 3 s cut, delivered when the link came back
+  EXPECT_TRUE(m.skewed());
+  m.observe(14.1, 14.09);
+  EXPECT_FALSE(m.skewed());
+}
+
+TEST(ClockSkew, ARobotClockAheadOrBehindIsReportedWithItsSign) {
+  sim::ClockSkewMonitor ahead(0.1, 1.0);
+  for (double t = 0.0; t < 2.0; t += 0.1) ahead.observe(100.0 + t + 2.0, 100.0 + t);
+  EXPECT_TRUE(ahead.skewed());
+  EXPECT_NEAR(*ahead.offset(), 2.0, 1e-9);
+  EXPECT_NE(ahead.reason().find("2.000 s behind the robot's clock"), std::string::npos) << ahead.reason();
+  sim::ClockSkewMonitor behind(0.1, 1.0);
+  for (double t = 0.0; t < 2.0; t += 0.1) behind.observe(100.0 + t - 0.3, 100.0 + t);
+  EXPECT_TRUE(behind.skewed());
+  EXPECT_NE(behind.reason().find("ahead of the robot's clock"), std::string::npos) << behind.reason();
+}
+
+TEST(ClockSkew, TheControllerRefusesMistimedTrajectoriesAndStopsFollowingTheOneInForce) {
+  sim::OnboardController c({core::RobotLimits{}, {}, 1.0, 1.0, 0.1});
+  core::State robot{};
+  ASSERT_TRUE(c.accept(straight(100.0, 5.0), robot, 100.01).ok());
+  (void)c.update(robot, 100.02, 0.01);
+  EXPECT_EQ(c.mode(), sim::ControlMode::Tracking);
+  // The robot's clock steps 0.5 s ahead: every later trajectory looks 0.5 s old.
+  for (int k = 1; k <= 12; ++k) {
+    const double stamp = 100.0 + 0.1 * k;
+    const auto r = c.accept(straight(stamp, 5.0), robot, stamp + 0.51);
+    if (k >= 11) {  // once the prompt samples have left the 1 s window
+      ASSERT_FALSE(r.ok());
+      EXPECT_NE(r.error().find("clock skew"), std::string::npos) << r.error();
+    }
+  }
+  EXPECT_TRUE(c.clockSkewed());
+  (void)c.update(robot, 101.8, 0.01);
+  EXPECT_NE(c.mode(), sim::ControlMode::Tracking);
+  EXPECT_NE(c.reason().find("clock skew"), std::string::npos) << c.reason();
+}
+
+TEST(ClockSkew, AnOffsetWithinTheBoundIsFollowed) {
+  sim::OnboardController c({core::RobotLimits{}, {}, 1.0, 1.0, 0.1});
+  for (int k = 0; k < 30; ++k) {
+    const double stamp = 100.0 + 0.1 * k;
+    const auto r = c.accept(straight(stamp, 5.0), core::State{0.06, 0, 0, 1, 0}, stamp + 0.06);
+    ASSERT_TRUE(r.ok()) << r.error();
+  }
+  EXPECT_FALSE(c.clockSkewed());
+  EXPECT_NEAR(*c.clockOffset(), 0.06, 1e-9);
+}
+
+sim::CollisionMonitor monitor() {
+  return sim::CollisionMonitor({core::RobotLimits{}, 0.05, 0.11});
+}
+
+TEST(CollisionMonitor, TheStopZoneIsTheBrakingMotionAndGrowsWithSpeed) {
+  const core::RobotLimits lim;
+  const auto slow = monitor().stopZone({0, 0, 0, 0.2, 0});
+  const auto fast = monitor().stopZone({0, 0, 0, 1.0, 0});
+  // Reaction at v, then v^2 / 2a.
+  EXPECT_NEAR(fast.back().x, 1.0 * 0.12 + 1.0 / (2 * lim.maxAccel), 0.05);
+  EXPECT_LT(slow.back().x, fast.back().x);
+  EXPECT_EQ(fast.back().v, 0.0);
+}
+
+TEST(CollisionMonitor, AnObstacleInTheStopZoneIntrudesAndOneBeyondItDoesNot) {
+  const core::State robot{0, 0, 0, 1.0, 0};
+  const double stop = monitor().stopZone(robot).back().x;
+  const double reach = core::RobotLimits{}.radius + 0.05;
+  EXPECT_TRUE(monitor().check(robot, {{stop + reach - 0.02, 0.0}}).intruded);
+  EXPECT_FALSE(monitor().check(robot, {{stop + reach + 0.02, 0.0}}).intruded);
+  // At rest, nothing can be run into.
+  EXPECT_FALSE(monitor().check({0, 0, 0, 0, 0}, {{0.2, 0.0}}).intruded);
+}
+
+TEST(CollisionMonitor, WallsBesideACorridorAreNotApproachedAndDoNotStopTheRobot) {
+  std::vector<core::Point2> walls;
+  for (double x = -1.0; x <= 3.0; x += 0.02) {
+    walls.push_back({x, 0.27});  // 2 cm from the robot's disc: closer than the margin, but beside it
+    walls.push_back({x, -0.27});
+  }
+  EXPECT_FALSE(monitor().check({0, 0, 0, 1.0, 0}, walls).intruded);
+  // The same corridor with its end ahead does.
+  walls.push_back({1.2, 0.0});
+  EXPECT_TRUE(monitor().check({0, 0, 0, 1.0, 0}, walls).intruded);
+}
+
+TEST(CollisionMonitor, AProtectiveStopBrakesWithinTheLimitsWhateverTheTrajectorySays) {
+  const core::RobotLimits lim;
+  sim::OnboardController c({lim, {}, 1.0, 1.0, 0.1});
+  core::State robot{0, 0, 0, 1.0, 0};
+  double now = 100.0;
+  ASSERT_TRUE(c.accept(straight(now, 10.0), robot, now).ok());
+  c.protectiveStop("collision monitor: obstacle 1.50 m away in the stop zone");
+  const double dt = 0.01;
+  int steps = 0;
+  for (; steps < 1000 && robot.v > 0.0; ++steps) {
+    const core::Velocity cmd = c.update(robot, now, dt);
+    EXPECT_LE(cmd.v, robot.v);
+    EXPECT_GE(cmd.v, robot.v - lim.maxAccel * dt - 1e-9);
+    robot = core::integrate(robot, cmd, dt);
+    now += dt;
+  }
+  EXPECT_EQ(robot.v, 0.0);
+  EXPECT_NEAR(steps * dt, 1.0 / lim.maxAccel, 0.02);
+  (void)c.update(robot, now, dt);
+  EXPECT_EQ(c.mode(), sim::ControlMode::Stopped);
+  EXPECT_NE(c.reason().find("collision monitor"), std::string::npos);
+  c.clearProtectiveStop();
+  ASSERT_TRUE(c.accept(straight(now, 10.0), {0, 0, 0, 0, 0}, now).ok());
+  (void)c.update(robot, now, dt);
+  EXPECT_EQ(c.mode(), sim::ControlMode::Tracking);
+}
+
+TEST(CollisionMonitor, ScanPointsAreInTheWorldFrame) {
+  const auto pts = sim::scanPoints({1.0, 2.0, M_PI / 2, 0, 0}, 0.0, M_PI / 2, {1.0F, INFINITY, 0.01F}, 0.05, 8.0);
+  ASSERT_EQ(pts.size(), 1U);
+  EXPECT_NEAR(pts[0].x, 1.0, 1e-6);
+  EXPECT_NEAR(pts[0].y, 3.0, 1e-6);
+}
+
+}  // namespace
