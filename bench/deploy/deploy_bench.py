@@ -40,7 +40,7 @@ def planner_latency(planner):
 
 def run_loopback(dds):
     sc = cases.scenario()
-    with harness.NodeSet(110, dds=dds) as ns:
+    with harness.NodeSet(118, dds=dds) as ns:
         world = harness.write_world(ns.log_dir, sc["map"])
         sim = ns.start("sim", "sim_node", ["--world", world, "--robot", cases.ROBOT, "--start-x",
                                            str(sc["start"]["x"]), "--start-y", str(sc["start"]["y"]),
@@ -61,7 +61,7 @@ def run_loopback(dds):
 def run_veth(dds, cuts):
     sc = cases.scenario()
     rest, back, bounds = [], [], []
-    with Link("bench", 9) as link, SplitSet(link, 111, dds=dds) as ns:
+    with Link("bench", 19) as link, SplitSet(link, 119, dds=dds) as ns:
         world = harness.write_world(ns.log_dir, sc["map"])
         sim = cases.start_onboard(ns, world, sc["start"])
         planner, mission = cases.start_offboard(ns, sc["map"], sc["goal"], timeout_s=300)

@@ -1,7 +1,7 @@
 # The offboard/onboard split: two network namespaces joined by a veth pair (netns/), and the compose node
 # sets in containers (containers/). ctest label `deploy`; they need root, as CI has.
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
-set(netns_cases split_fastdds_late_link split_cyclonedds_unicast link_cut loss_20 clock_ahead clock_behind
+set(netns_cases split_fastdds_late_link split_cyclonedds_unicast link_cut loss_20 clock_ahead clock_behind clock_far_behind
   monitor_while_cut monitor_closer_while_cut monitor_off_collides)
 foreach(case ${netns_cases})
   add_test(NAME deploy.netns.${case}

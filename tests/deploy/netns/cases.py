@@ -122,7 +122,7 @@ def case_link_cut():
     """The link is cut for 3 s mid-trajectory: the robot is at rest within the deadline plus its braking
     time, then the planner resumes from where it stopped, and the goal is reached."""
     sc = scenario()
-    with Link("cut", 3) as link, SplitSet(link, 102) as ns:
+    with Link("cut", 3) as link, SplitSet(link, 103) as ns:
         world = harness.write_world(ns.log_dir, sc["map"])
         sim = start_onboard(ns, world, sc["start"])
         planner, mission = start_offboard(ns, sc["map"], sc["goal"])
@@ -154,7 +154,7 @@ def case_link_cut():
 def case_loss():
     """20 % of the packets lost each way on the link: the goal is still reached, with no collision."""
     sc = scenario()
-    with Link("loss", 4) as link, SplitSet(link, 103) as ns:
+    with Link("loss", 4) as link, SplitSet(link, 104) as ns:
         link.lose(20)
         world = harness.write_world(ns.log_dir, sc["map"])
         start_onboard(ns, world, sc["start"])
@@ -165,23 +165,30 @@ def case_loss():
 
 
 def case_clock_skew(offset):
-    """The robot's clock is `offset` s off the planner's: the robot says so and never follows a trajectory."""
+    """The robot's clock is `offset` s off the planner's: the robot never follows a trajectory, and the side
+    that can tell says why. Within the planner's odometry age limit (0.5 s) the robot sees the trajectories
+    mistimed; further behind, the planner sees the odometry stale on arrival and sends nothing."""
     sc = scenario()
-    net = 5 if offset > 0 else 6
-    with Link(f"skew{net}", net) as link, SplitSet(link, 104 + net - 5) as ns:
+    net = {2.0: 5, -0.3: 6, -2.0: 12}[offset]
+    with Link(f"skew{net}", net) as link, SplitSet(link, 100 + net) as ns:
         world = harness.write_world(ns.log_dir, sc["map"])
         sim = start_onboard(ns, world, sc["start"], extra=["--clock-offset-s", str(offset)])
-        _, mission = start_offboard(ns, sc["map"], sc["goal"], timeout_s=12.0)
+        planner, mission = start_offboard(ns, sc["map"], sc["goal"], timeout_s=12.0)
         assert mission.popen.wait(timeout=40) != 0, "the mission succeeded with mistimed trajectories"
+        s = sim_summary(ns)
+        print("sim summary:", json.dumps(s))
+        assert s["distance_m"] < 0.05, f"the robot moved {s['distance_m']:.2f} m on mistimed trajectories"
+        assert s["collisions"] == 0
+        if offset < -0.5:
+            said = re.search(r"odom: (stamped [^\n]*synchronised\?)", planner.output())
+            assert said, "the planner did not say why it ignores the odometry"
+            print("planner:", said.group(1))
+            return
         refusal = re.search(r"refused trajectory \d+: (clock skew[^\n]*)", sim.output())
         assert refusal, "the robot did not say why it refused the trajectories"
         print("robot:", refusal.group(1))
-        s = sim_summary(ns)
-        print("sim summary:", json.dumps(s))
         assert s["clock_skewed"] is True
         assert abs(s["clock_offset_s"] - offset) < 0.05, f"estimated offset {s['clock_offset_s']}"
-        assert s["distance_m"] < 0.05, f"the robot moved {s['distance_m']:.2f} m on mistimed trajectories"
-        assert s["collisions"] == 0
 
 
 def case_monitor_while_cut(distance, monitor=True):
@@ -223,6 +230,7 @@ CASES = {
     "loss_20": case_loss,
     "clock_ahead": lambda: case_clock_skew(2.0),
     "clock_behind": lambda: case_clock_skew(-0.3),
+    "clock_far_behind": lambda: case_clock_skew(-2.0),
     "monitor_while_cut": lambda: case_monitor_while_cut(1.5),
     "monitor_closer_while_cut": lambda: case_monitor_while_cut(1.3),
     "monitor_off_collides": lambda: case_monitor_while_cut(1.3, monitor=False),
