@@ -223,6 +223,14 @@ core::State Executive::stateAt(double t) const {
   return stateNear(plan_, t);
 }
 
+bool Executive::offPlan(const core::State& robot, double now) const {
+  // At rest this far from where the plan has it, the robot does not track the plan's braking tail (it
+  // refuses or has stopped on its own, after a link cut): waiting for the tail to end only loses time.
+  if (plan_.empty() || now < plan_.points.front().t) return false;
+  const core::State planned = stateAt(std::min(now, plan_.points.back().t));
+  return std::hypot(robot.x - planned.x, robot.y - planned.y) > exec_.max_correction_m;
+}
+
 bool Executive::committedPartIsFree(double now) const {
   std::vector<core::State> states;
   for (const auto& p : plan_.points) {
@@ -336,7 +344,7 @@ std::optional<core::Trajectory> Executive::cycle(double now, const std::optional
     }
   }
   if (phase_ == Phase::WaitingForRest && hasGoal_ && robot && atRest(robot->state, exec_.at_rest_v) &&
-      (plan_.empty() || now > plan_.points.back().t)) {
+      (plan_.empty() || now > plan_.points.back().t || offPlan(robot->state, now))) {
     startFromRest(now, *robot);
   }
   if (phase_ == Phase::Planning) {

@@ -139,6 +139,7 @@ class Executive {
   void noteResult(const core::PlanResult& r, double now);
   core::PlanResult timedSolve(const core::StopPredicate& stop);
   core::State stateAt(double t) const;
+  bool offPlan(const core::State& robot, double now) const;
 
   core::RobotLimits limits_;
   core::PlannerParams params_;
