@@ -9,6 +9,8 @@ packages=(
   libyaml-cpp-dev libcli11-dev libspdlog-dev libfmt-dev libnanoflann-dev
   libwebsocketpp-dev libasio-dev nlohmann-json3-dev libpng-dev
   iproute2 procps python3
+  # containers (deploy/run.sh, tests/deploy/containers): podman as root, netavark for DNS on internal networks
+  podman podman-compose runc netavark aardvark-dns iptables nftables
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -6,7 +6,7 @@ two network namespaces, and (with --containers) across compose containers.
   link cut:           time from the cut to the robot at rest, against the deadline plus its braking time;
   link back:          time from the link's return to the robot tracking a new trajectory.
 
-Run as root: python3 bench/deploy/deploy_bench.py [--cuts N] [--dds fastdds|cyclonedds]
+Run as root: python3 bench/deploy/deploy_bench.py [--cuts N] [--dds fastdds|cyclonedds] [--containers]
 Needs DTRRT_BIN_DIR (default build/bin) and DTRRT_SHARED_DIR (default ../shared).
 """
 import argparse
@@ -14,6 +14,7 @@ import json
 import os
 import re
 import statistics
+import subprocess
 import sys
 import time
 
@@ -99,10 +100,60 @@ def run_veth(dds, cuts):
                 "rest_s": rest, "bound_s": bounds, "back_s": back}
 
 
+def run_containers(dds, cuts):
+    """The compose split set (deploy/compose/split.yaml); a cut drops everything the bridge forwards on the
+    link network (nftables, bridge family), as a cable pulled between the two groups would."""
+    sys.path.insert(0, os.path.join(ROOT, "tests", "deploy", "containers"))
+    import cases as ccases  # noqa: E402
+    import compose_harness as h  # noqa: E402
+    rest, back, bounds = [], [], []
+    with h.ComposeRun("bench", "split.yaml", 128, {"DTRRT_DDS": dds, "DTRRT_TIMEOUT_S": "300"}) as run:
+        run.env.update(ccases.open_scenario(run))
+        run.build_image()
+        subnet = run.create_network("link")
+        table = h.nft_table_of(run.project) + "_cut"
+        run.up()
+        after = 0.0
+        try:
+            for _ in range(cuts):
+                if not run.wait_log("mission", r"speed 0\.[7-9]|speed 1\.0", 60, after=after):
+                    break
+                cut_at = time.time()
+                h.nft("add", "table", "bridge", table)
+                h.nft("add", "chain", "bridge", table, "cut", "{ type filter hook forward priority 0; policy accept; }")
+                h.nft("add", "rule", "bridge", table, "cut", "ip", "saddr", subnet, "drop")
+                time.sleep(3.0)
+                h.nft("delete", "table", "bridge", table)
+                restored = time.time()
+                lines = [(t, x) for t, x in run.log_lines("sim") if t >= cut_at]
+                braking = next(((t, x) for t, x in lines if "mode: braking" in x), None)
+                stopped = next(((t, x) for t, x in lines if "mode: stopped" in x), None)
+                if braking and stopped:
+                    v = float(re.search(r"v (-?[0-9.]+)", braking[1]).group(1))
+                    rest.append(stopped[0] - cut_at)
+                    bounds.append(cases.DEADLINE_S + v / cases.A_MAX)
+                m = None
+                deadline = time.time() + 20
+                while time.time() < deadline and not m:
+                    m = next((t for t, x in run.log_lines("sim") if t >= restored and "mode: tracking" in x), None)
+                    time.sleep(0.2)
+                if m:
+                    back.append(m - restored)
+                after = time.time()
+        finally:  # the link comes back whatever happened (the table is gone already after a normal cut)
+            subprocess.run(["nft", "delete", "table", "bridge", table], capture_output=True)
+        run.wait_exit("mission", 300)
+        run.compose("stop", "-t", "10")
+        sim = json.load(open(os.path.join(run.out_dir, "sim_summary.json")))
+        planner = harness.last_json_line(run.logs("planner"), "pose_to_trajectory_p50_ms") or {}
+    return {"planner": planner, "sim": sim, "rest_s": rest, "bound_s": bounds, "back_s": back}
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--cuts", type=int, default=3, help="link cuts in the veth run")
     ap.add_argument("--dds", default="fastdds", choices=["fastdds", "cyclonedds"])
+    ap.add_argument("--containers", action="store_true", help="also run the compose split set (podman)")
     args = ap.parse_args()
     if os.geteuid() != 0:
         sys.exit("deploy_bench: the veth run makes network namespaces: run it as root")
@@ -111,18 +162,22 @@ def main():
     rows.append(("loopback", lo))
     veth = run_veth(args.dds, args.cuts)
     rows.append(("veth", veth))
+    if args.containers:
+        rows.append(("containers", run_containers(args.dds, args.cuts)))
     print(f"\n{'setting':10} {'plan p50':>9} {'plan p99':>9} {'send p50':>9} {'send p99':>9}   (ms; {args.dds})")
     for name, r in rows:
         pl, s = r["planner"], r["sim"]
         print(f"{name:10} {pl.get('pose_to_trajectory_p50_ms', float('nan')):9.2f} "
               f"{pl.get('pose_to_trajectory_p99_ms', float('nan')):9.2f} "
               f"{s.get('trajectory_latency_p50_ms', float('nan')):9.2f} {s.get('trajectory_latency_p99_ms', float('nan')):9.2f}")
-    if veth["rest_s"]:
-        print(f"\nlink cut -> at rest: median {statistics.median(veth['rest_s']):.2f} s, max {max(veth['rest_s']):.2f} s "
-              f"over {len(veth['rest_s'])} cuts; bound (deadline + v/a_max) median {statistics.median(veth['bound_s']):.2f} s")
-    if veth["back_s"]:
-        print(f"link back -> tracking a new trajectory: median {statistics.median(veth['back_s']):.2f} s, "
-              f"p95 {p(veth['back_s'], 95):.2f} s over {len(veth['back_s'])}")
+    for name, r in rows:
+        if r.get("rest_s"):
+            print(f"{name}: link cut -> at rest: median {statistics.median(r['rest_s']):.2f} s, max "
+                  f"{max(r['rest_s']):.2f} s over {len(r['rest_s'])} cuts; bound (deadline + v/a_max) median "
+                  f"{statistics.median(r['bound_s']):.2f} s")
+        if r.get("back_s"):
+            print(f"{name}: link back -> tracking a new trajectory: median {statistics.median(r['back_s']):.2f} s, "
+                  f"max {max(r['back_s']):.2f} s over {len(r['back_s'])}")
     print(json.dumps({name: {k: v for k, v in r.items() if k != 'sim'} | {"sim": r["sim"]} for name, r in rows}))
 
 

@@ -5,8 +5,22 @@
 
 namespace dtrrt::sim {
 
-std::vector<core::State> CollisionMonitor::stopZone(const core::State& robot) const {
+std::vector<core::State> CollisionMonitor::stopZone(const core::State& robot,
+                                                    const std::vector<core::State>& intended) const {
   std::vector<core::State> poses{robot};
+  if (!intended.empty()) {
+    const double v = std::abs(robot.v);
+    const double stopping = v * params_.reactionTime + v * v / (2.0 * params_.limits.maxAccel);
+    double length = 0.0;
+    core::State last = robot;
+    for (const core::State& s : intended) {
+      if (length >= stopping) break;
+      length += std::hypot(s.x - last.x, s.y - last.y);
+      poses.push_back(s);
+      last = s;
+    }
+    return poses;
+  }
   core::State s = robot;
   const double dt = params_.step;
   for (double t = 0.0; t < params_.reactionTime; t += dt) {
@@ -24,20 +38,22 @@ std::vector<core::State> CollisionMonitor::stopZone(const core::State& robot) co
 namespace {
 
 /// Whether p is in the way of the robot at pose s: inside its disc, or within the margin straight ahead of
-/// it. The margin is not applied sideways, so that the walls of a corridor the planner threads with less
-/// clearance than the margin do not stop the robot.
+/// its middle half. The margin is not applied sideways, so that the walls and door jambs the planner passes
+/// with less clearance than the margin do not stop the robot.
 bool inTheWay(const core::State& s, core::Point2 p, double radius, double margin) {
   const double dx = p.x - s.x, dy = p.y - s.y;
   const double ahead = dx * std::cos(s.theta) + dy * std::sin(s.theta);
   const double side = -dx * std::sin(s.theta) + dy * std::cos(s.theta);
   if (dx * dx + dy * dy < radius * radius) return true;
-  return ahead > 0.0 && std::abs(side) < radius && ahead < std::sqrt(radius * radius - side * side) + margin;
+  return ahead > 0.0 && std::abs(side) < 0.5 * radius &&
+         ahead < std::sqrt(radius * radius - side * side) + margin;
 }
 
 }  // namespace
 
-Intrusion CollisionMonitor::check(const core::State& robot, const std::vector<core::Point2>& points) const {
-  const std::vector<core::State> zone = stopZone(robot);
+Intrusion CollisionMonitor::check(const core::State& robot, const std::vector<core::Point2>& points,
+                                  const std::vector<core::State>& intended) const {
+  const std::vector<core::State> zone = stopZone(robot, intended);
   const double radius = params_.limits.radius;
   const double reach = radius + params_.margin;
   double length = 0.0;

@@ -3,9 +3,11 @@
 // nothing offboard can react to something that steps in front of the robot (Nav2's collision_monitor exists
 // for the same reason). The stop zone is the disc of the robot swept along the motion it would make if it
 // started braking now: a reaction time at the current velocities (the age of a scan), then braking at the
-// limits. A scan point in that zone, which the motion brings closer, is an intrusion: the robot brakes,
-// whatever the planner sends. Points beside a corridor the robot drives along are not approached, so they
-// do not stop it.
+// limits. While the robot tracks a trajectory, the zone follows the trajectory instead, for the stopping
+// distance: where the robot is going, not the arc it would brake on, so that a doorway the plan threads with
+// a few centimetres to spare does not stop it. A scan point in the zone, which the motion brings closer, is an
+// intrusion: the robot brakes, whatever the planner sends. Points beside a corridor the robot drives along
+// are not approached, so they do not stop it.
 #include <string>
 #include <vector>
 
@@ -31,10 +33,14 @@ class CollisionMonitor {
  public:
   explicit CollisionMonitor(CollisionMonitorParams params) : params_(params) {}
 
-  /// The poses the robot would pass through if it braked now (the first is `robot`).
-  std::vector<core::State> stopZone(const core::State& robot) const;
-  /// Checks obstacle points (world frame) against the stop zone of `robot`.
-  Intrusion check(const core::State& robot, const std::vector<core::Point2>& points) const;
+  /// The poses of the stop zone, the first is `robot`: along `intended` (the trajectory ahead, sampled
+  /// densely) for the stopping distance from the robot's speed, or, when it is empty, along the braking motion.
+  std::vector<core::State> stopZone(const core::State& robot, const std::vector<core::State>& intended = {}) const;
+  /// Checks obstacle points (world frame) against the stop zone.
+  Intrusion check(const core::State& robot, const std::vector<core::Point2>& points,
+                  const std::vector<core::State>& intended = {}) const;
+  /// Seconds of trajectory that `intended` must cover to hold the stopping distance at any speed.
+  double horizon() const { return params_.reactionTime + params_.limits.maxV / params_.limits.maxAccel + 0.5; }
 
  private:
   CollisionMonitorParams params_;

@@ -104,6 +104,17 @@ core::TrajectoryPoint OnboardController::referenceAt(double now) const {
   return r;
 }
 
+std::vector<core::State> OnboardController::intendedPath(double now, double horizon, double step) const {
+  std::vector<core::State> out;
+  if (!active_ || !protective_.empty() || mode_ != ControlMode::Tracking) return out;
+  const double end = current_.start + current_.trajectory.points.back().t;
+  for (double t = now; t <= std::min(now + horizon, end) + 1e-9; t += step) {
+    const core::TrajectoryPoint p = referenceAt(t);
+    out.push_back({p.x, p.y, p.theta, p.v, p.omega});
+  }
+  return out;
+}
+
 core::Velocity OnboardController::update(const core::State& robot, double now, double dt) {
   if (active_ && lastReceived_ >= 0.0 && now - lastReceived_ > params_.stalePeriod) {
     active_ = false;

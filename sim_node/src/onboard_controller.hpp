@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "clock_skew.hpp"
 #include "dtrrt/core/dynamics.hpp"
@@ -48,6 +49,10 @@ class OnboardController {
   void protectiveStop(const std::string& reason) { protective_ = reason; }
   void clearProtectiveStop() { protective_.clear(); }
   bool protectiveStopActive() const { return !protective_.empty(); }
+
+  /// Where the trajectory being tracked takes the robot from `now`, every `step` s for `horizon` s; empty
+  /// when nothing is tracked (idle, braking, a protective stop).
+  std::vector<core::State> intendedPath(double now, double horizon, double step) const;
 
   /// The velocities to command this cycle (already within the acceleration and velocity limits).
   core::Velocity update(const core::State& robot, double now, double dt);

@@ -163,7 +163,8 @@ void SimNode::takeInbox(double now) {
 
 void SimNode::monitorStopZone(double now) {
   if (!params_.collision_monitor) return;
-  const Intrusion in = monitor_.check(state_, scanPoints_);
+  const Intrusion in =
+      monitor_.check(state_, scanPoints_, controller_.intendedPath(now, monitor_.horizon(), 0.02));
   if (in.intruded) {
     if (!controller_.protectiveStopActive()) {
       ++protectiveStops_;

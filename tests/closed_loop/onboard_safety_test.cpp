@@ -116,6 +116,22 @@ TEST(CollisionMonitor, WallsBesideACorridorAreNotApproachedAndDoNotStopTheRobot)
   // The same corridor with its end ahead does.
   walls.push_back({1.2, 0.0});
   EXPECT_TRUE(monitor().check({0, 0, 0, 1.0, 0}, walls).intruded);
+  // A door jamb just inside the robot's width but off its middle half, in the margin only: not in the way.
+  EXPECT_FALSE(monitor().check({0, 0, 0, 1.0, 0}, {{1.24, 0.2}}).intruded);
+}
+
+TEST(CollisionMonitor, WhileTrackingTheZoneFollowsTheTrajectoryNotTheBrakingArc) {
+  // Turning left at speed, but the trajectory goes straight on past a door jamb 2 cm beside it.
+  const core::State robot{0, 0, 0, 1.0, 0.5};
+  std::vector<core::State> straightOn;
+  for (double x = 0.02; x <= 3.0; x += 0.02) straightOn.push_back({x, 0.0, 0.0, 1.0, 0.0});
+  const std::vector<core::Point2> jamb{{0.8, 0.27}, {0.8, 0.35}};
+  EXPECT_TRUE(monitor().check(robot, jamb).intruded);  // the braking arc would clip it
+  EXPECT_FALSE(monitor().check(robot, jamb, straightOn).intruded);
+  // Something on the trajectory within the stopping distance does stop it.
+  EXPECT_TRUE(monitor().check(robot, {{1.0, 0.0}}, straightOn).intruded);
+  // Beyond the stopping distance along the trajectory it does not yet.
+  EXPECT_FALSE(monitor().check(robot, {{2.0, 0.0}}, straightOn).intruded);
 }
 
 TEST(CollisionMonitor, AProtectiveStopBrakesWithinTheLimitsWhateverTheTrajectorySays) {

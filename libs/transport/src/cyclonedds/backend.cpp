@@ -34,9 +34,13 @@ std::string domainConfig(const TransportOptions& o) {
     x += (isIpv4(i) ? "<NetworkInterface address=\"" + i : "<NetworkInterface name=\"" + i) +
          "\" priority=\"10\"/>";
   }
+  x += "</Interfaces>";
+  // A network may drop multicast while its interfaces claim it (Wi-Fi, cloud, a switch without a querier):
+  // Cyclone would then send a sample with several readers to a multicast group and lose it. Discovery only.
+  if (!o.interfaces.empty()) x += "<AllowMulticast>spdp</AllowMulticast>";
   // Loopback's MTU is 64 KiB: large datagrams instead of Cyclone's default 1344-byte fragments cut the cost
   // of a 1 MB map from hundreds of fragments to a few (and Fast DDS readers reassemble them much faster).
-  x += "</Interfaces><MaxMessageSize>65000B</MaxMessageSize><FragmentSize>64000B</FragmentSize></General>";
+  x += "<MaxMessageSize>65000B</MaxMessageSize><FragmentSize>64000B</FragmentSize></General>";
   if (!o.peers.empty()) {
     x += "<Discovery><ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>20</"
          "MaxAutoParticipantIndex>"

@@ -1,0 +1,45 @@
+# The demo (deploy/demo-fastdds.yaml) in containers, one per process: run it with deploy/run.sh demo, or see
+# deploy/README.md for docker compose and podman-compose by hand. mission's exit code is the result; the summary,
+# the sim summary and demo.svg land in DTRRT_OUT_DIR.
+# Every container talks DDS on its own eth0 (and loopback), never the host's interfaces: the one network is
+# internal, and discovery also works without multicast, through unicast peers named by service.
+x-node: &node
+  image: ${DTRRT_IMAGE:-dtrrt:latest}
+  pull_policy: never
+  networks: [demo]
+  restart: on-failure
+  volumes: ["${DTRRT_OUT_DIR:-../../build/compose}:/out"]
+  environment:
+    DTRRT_DDS: ${DTRRT_DDS:-fastdds}
+    DTRRT_DOMAIN: ${DTRRT_DOMAIN:-7}
+    DTRRT_NAMESPACE: ${DTRRT_NAMESPACE:-demo}
+    DTRRT_DDS_INTERFACE: eth0
+    DTRRT_CYCLONEDDS_XML:  # no value: the caller's, when set (expert override, libs/transport/README.md)
+    # The long-running nodes; mission is found when it announces itself to them.
+    DTRRT_DDS_PEER: sim,mapping,localization,planner
+
+services:
+  sim:
+    <<: *node
+    command: [sim_node, --world, /dtrrt/deploy/worlds/demo.world.yaml, --robot, /dtrrt/deploy/config/robot.yaml,
+              --start-x, "1.5", --start-y, "2.0", --summary-file, /out/sim_summary.json]
+  mapping:
+    <<: *node
+    command: [mapping, --map, /dtrrt/deploy/maps/demo.map.yaml]
+  localization:
+    <<: *node
+    command: [localization, --noise-sigma-xy, "0.01", --noise-sigma-theta, "0.005", --noise-latency-s, "0.02",
+              --noise-rate-hz, "20"]
+  planner:
+    <<: *node
+    command: [planner_node, --robot, /dtrrt/deploy/config/robot.yaml]
+  mission:
+    <<: *node
+    restart: "no"
+    depends_on: [sim, mapping, localization, planner]
+    command: [mission, --goal-x, "14.5", --goal-y, "8.5", --robot, /dtrrt/deploy/config/robot.yaml,
+              --svg, /out/demo.svg, --summary, /out/summary.json, --timeout-s, "150"]
+
+networks:
+  demo:
+    internal: true

@@ -1,0 +1,147 @@
+"""The compose node sets in real containers (podman-compose), each case its own project, domain and image.
+
+Run one case: python3 cases.py CASE_NAME. ctest runs each case as its own test (label `deploy`). Without podman or
+podman-compose a case exits 77 (skipped), or fails when DTRRT_REQUIRE_CONTAINERS=1.
+"""
+import json
+import os
+import re
+import signal
+import sys
+import time
+
+import compose_harness as h
+
+sys.path.insert(0, os.path.join(h.SOURCE_DIR, "tests/integration"))
+from harness import read_scenario  # noqa: E402  (the integration tests' stdlib scenario reader)
+
+SCENARIOS = os.path.join(os.environ.get("DTRRT_SHARED_DIR") or os.path.join(h.SOURCE_DIR, "../shared"),
+                         "scenarios")
+LONG_RUNNING = ("sim", "localization", "mapping", "planner")
+DEADLINE_S, BRAKING_S = 1.0, 1.0 / 0.6  # the trajectory's deadline; v_max / a_max of the scenario robot
+
+
+def open_scenario(run):
+    """The open room (the shortest scenario), as the image holds it; the world file goes to the bound /out."""
+    sc = read_scenario(os.path.join(SCENARIOS, "open.scenario.yaml"))
+    with open(os.path.join(run.out_dir, "world.yaml"), "w") as f:
+        f.write("map: /dtrrt/scenarios/open.map.yaml\n")
+    return {"DTRRT_WORLD": "/out/world.yaml", "DTRRT_MAP": "/dtrrt/scenarios/open.map.yaml",
+            "DTRRT_ROBOT": "/dtrrt/scenarios/robot.yaml",
+            "DTRRT_START_X": str(sc["start"]["x"]), "DTRRT_START_Y": str(sc["start"]["y"]),
+            "DTRRT_START_THETA": str(sc["start"].get("theta", 0.0)),
+            "DTRRT_GOAL_X": str(sc["goal"]["x"]), "DTRRT_GOAL_Y": str(sc["goal"]["y"])}
+
+
+def check_mission(run, timeout_s):
+    code = run.wait_exit("mission", timeout_s)
+    path = os.path.join(run.out_dir, "summary.json")
+    s = json.load(open(path)) if os.path.exists(path) else h.last_json_line(run.logs("mission"), "arrived")
+    assert s is not None, "mission wrote no summary"
+    print("summary:", json.dumps(s))
+    assert code == 0, f"mission exit code {code}: {s.get('outcome')}"
+    assert s["arrived"] is True, "not arrived"
+    assert s["collisions"] == 0, f"{s['collisions']} collisions"
+    return s
+
+
+def case_demo():
+    """The demo node set, one container per process, reaches the goal as scripts/demo.sh does."""
+    with h.ComposeRun("demo", "demo.yaml", 120) as run:
+        run.build_image()
+        run.up()
+        check_mission(run, 240)
+        assert os.path.getsize(os.path.join(run.out_dir, "demo.svg")) > 0
+
+
+def split_case(case, vendor, domain, multicast):
+    """Offboard/onboard across the link network; the host's external interface carries none of it."""
+    with h.ComposeRun(case, "split.yaml", domain, {"DTRRT_DDS": vendor}) as run:
+        run.env.update(open_scenario(run))
+        run.build_image()
+        if not multicast:
+            run.block_multicast(run.create_network("link"))
+        ext = h.external_interface()
+        # The host's own background on that interface, over a quiet window, to tell it from ours.
+        base_before, base_t0 = h.interface_packets(ext), time.monotonic()
+        time.sleep(5.0)
+        base_after, t0 = h.interface_packets(ext), time.monotonic()
+        base_rate = (base_after[1] - base_before[1]) / (t0 - base_t0)
+        run.up()
+        check_mission(run, 200)
+        link_rx = link_tx = 0
+        for service in LONG_RUNNING:
+            rx, tx = run.eth0_packets(service)
+            link_rx, link_tx = link_rx + rx, link_tx + tx
+        after, duration = h.interface_packets(ext), time.monotonic() - t0
+        ext_rx, ext_tx = after[0] - base_after[0], after[1] - base_after[1]
+        allowed = 10 + base_rate * duration
+        print(f"{vendor}, multicast {'on' if multicast else 'dropped'}: link eth0 of {', '.join(LONG_RUNNING)}: "
+              f"tx {link_tx} rx {link_rx} packets; host {ext}: tx +{ext_tx} rx +{ext_rx} in {duration:.0f} s "
+              f"(background {base_rate:.2f} tx/s, allowed tx +{allowed:.0f})")
+        assert link_tx > 1000, f"only {link_tx} packets on the link: did DDS use it?"
+        assert ext_tx <= allowed, f"{ext} sent {ext_tx} packets during the run, more than {allowed:.0f}"
+        if not multicast:
+            dropped = run.multicast_dropped()
+            print(f"multicast packets dropped on the link: {dropped}")
+            assert dropped > 0, "no multicast was tried: the drop rule saw nothing"
+
+
+def stops_after(run, t):
+    """(time, reason) of every `mode: stopped` the simulator logged after wall time t."""
+    return [(lt, m.group(1)) for lt, text in run.log_lines("sim") if lt >= t
+            for m in [re.search(r"mode: stopped \(([^)]*)\)", text)] if m]
+
+
+def kill_case(service, domain):
+    """kill -9 of one service's process mid-trajectory: restarted by its restart policy, the robot safe."""
+    with h.ComposeRun(f"kill_{service}", "split.yaml", domain, {"DTRRT_TIMEOUT_S": "120"}) as run:
+        run.env.update(open_scenario(run))
+        run.build_image()
+        run.up()
+        assert run.wait_log("mission", r"speed 0\.[5-9]|speed 1\.0", 90), "the robot never got up to speed"
+        killed_at = time.time()
+        restarts = run.crash(service)
+        run.wait_restarted(service, restarts, 30)
+        print(f"{service} killed and restarted {time.time() - killed_at:.1f} s later")
+        if service == "planner":
+            assert run.wait_log("sim", r"(planner liveliness lost|trajectory deadline missed): braking", 10,
+                                after=killed_at), "the simulator did not brake for the lost planner"
+            assert run.wait_log("sim", r"mode: stopped", 10, after=killed_at), "the robot did not come to rest"
+            rest = stops_after(run, killed_at)[0][0] - killed_at
+            print(f"the robot was at rest {rest:.2f} s after the kill (deadline {DEADLINE_S} s + braking "
+                  f"{BRAKING_S:.2f} s)")
+            assert rest <= DEADLINE_S + BRAKING_S + 0.5, f"at rest only {rest:.2f} s after the kill"
+        if service in ("planner", "mapping"):
+            assert run.wait_log("planner", r"map: \d+x\d+ cells", 30, after=killed_at), \
+                "the map did not arrive again after the restart"
+        if service == "localization":
+            assert run.wait_log("localization", r"poses published [1-9]", 30, after=killed_at), \
+                "the restarted localization published no pose"
+        check_mission(run, 150)
+        stops = stops_after(run, killed_at)
+        print("stops after the kill:", [(round(t - killed_at, 2), why) for t, why in stops])
+        assert all(why.strip() for _, why in stops), "a stop without its reason"
+        assert "COLLISION" not in run.logs("sim")
+
+
+CASES = {
+    "demo": case_demo,
+    "split_fastdds": lambda: split_case("split_fastdds", "fastdds", 121, multicast=True),
+    "split_cyclonedds": lambda: split_case("split_cyclonedds", "cyclonedds", 122, multicast=True),
+    "split_fastdds_unicast": lambda: split_case("split_fastdds_unicast", "fastdds", 123, multicast=False),
+    "split_cyclonedds_unicast": lambda: split_case("split_cyclonedds_unicast", "cyclonedds", 124, multicast=False),
+    "kill_planner": lambda: kill_case("planner", 125),
+    "kill_mapping": lambda: kill_case("mapping", 126),
+    "kill_localization": lambda: kill_case("localization", 127),
+}
+
+if __name__ == "__main__":
+    if len(sys.argv) != 2 or sys.argv[1] not in CASES:
+        sys.exit(f"usage: cases.py {'|'.join(CASES)}")
+    h.require_engine()
+    signal.alarm(280)  # below ctest's timeout, so that the cleanup still runs
+    signal.signal(signal.SIGALRM, lambda *_: sys.exit("the case ran out of time"))
+    started = time.monotonic()
+    CASES[sys.argv[1]]()
+    print(f"{sys.argv[1]} passed in {time.monotonic() - started:.0f} s")
