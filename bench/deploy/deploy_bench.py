@@ -103,9 +103,14 @@ def run_veth(dds, cuts):
 def run_containers(dds, cuts):
     """The compose split set (deploy/compose/split.yaml); a cut drops everything the bridge forwards on the
     link network (nftables, bridge family), as a cable pulled between the two groups would."""
-    sys.path.insert(0, os.path.join(ROOT, "tests", "deploy", "containers"))
-    import cases as ccases  # noqa: E402
+    import importlib.util
+    containers = os.path.join(ROOT, "tests", "deploy", "containers")
+    sys.path.insert(0, containers)
     import compose_harness as h  # noqa: E402
+    # The netns cases module is `cases` already: load the container one under its own name.
+    spec = importlib.util.spec_from_file_location("container_cases", os.path.join(containers, "cases.py"))
+    ccases = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(ccases)
     rest, back, bounds = [], [], []
     with h.ComposeRun("bench", "split.yaml", 128, {"DTRRT_DDS": dds, "DTRRT_TIMEOUT_S": "300"}) as run:
         run.env.update(ccases.open_scenario(run))
