@@ -104,29 +104,30 @@ Expected<void> PlannerNode::connect(const transport::TransportOptions& transport
                        if (inbox_.goals.size() < 64) inbox_.goals.push_back(msg);
                      }),
                  goalSub_, "goal_pose");
-  err += created(p.createSubscriber<msgs::nav_msgs::Odometry>(
-                     "odom", QosProfile::kSensor,
-                     [this](const msgs::nav_msgs::Odometry& msg) {
-                       auto f = feedbackFromMsg(msg);
-                       std::lock_guard<std::mutex> lock(inboxMutex_);
-                       if (!f) {
-                         inbox_.refusals.push_back("odom: " + f.error());
-                         return;
-                       }
-                       // Odometry already too old on arrival: the robot's clock is behind ours. (One ahead
-                       // is let through: the robot sees our trajectories' stamps behind its clock and says so.)
-                       if (const double age = wallSeconds() - f->stamp; age > params_.max_feedback_age_s) {
-                         inbox_.refusals.push_back(fmt::format(
-                             "odom: stamped {:.3f} s behind this computer's clock on arrival (limit {:.3f} s): "
-                             "are the robot's and this computer's clocks synchronised?",
-                             age, params_.max_feedback_age_s));
-                         return;
-                       }
-                       const auto gate = odomGate_.check(f->state.x, f->state.y, f->state.theta, f->stamp);
-                       if (!gate.reason.empty()) inbox_.refusals.push_back("odom: " + gate.reason);
-                       if (gate.accepted()) inbox_.feedback = *f;
-                     }),
-                 odomSub_, "odom");
+  err +=
+      created(p.createSubscriber<msgs::nav_msgs::Odometry>(
+                  "odom", QosProfile::kSensor,
+                  [this](const msgs::nav_msgs::Odometry& msg) {
+                    auto f = feedbackFromMsg(msg);
+                    std::lock_guard<std::mutex> lock(inboxMutex_);
+                    if (!f) {
+                      inbox_.refusals.push_back("odom: " + f.error());
+                      return;
+                    }
+                    // Odometry already too old on arrival: the robot's clock is behind ours. (One ahead
+                    // is let through: the robot sees our trajectories' stamps behind its clock and says so.)
+                    if (const double age = wallSeconds() - f->stamp; age > params_.max_feedback_age_s) {
+                      inbox_.refusals.push_back(fmt::format(
+                          "odom: stamped {:.3f} s behind this computer's clock on arrival (limit {:.3f} s): "
+                          "are the robot's and this computer's clocks synchronised?",
+                          age, params_.max_feedback_age_s));
+                      return;
+                    }
+                    const auto gate = odomGate_.check(f->state.x, f->state.y, f->state.theta, f->stamp);
+                    if (!gate.reason.empty()) inbox_.refusals.push_back("odom: " + gate.reason);
+                    if (gate.accepted()) inbox_.feedback = *f;
+                  }),
+              odomSub_, "odom");
   using PoseMsg = msgs::geometry_msgs::PoseWithCovarianceStamped;
   if (!params_.pose_topic.empty()) {
     err += created(p.createSubscriber<PoseMsg>(params_.pose_topic, QosProfile::kSensor,

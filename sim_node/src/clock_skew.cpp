@@ -1,9 +1,9 @@
 #include "clock_skew.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
-
-#include <fmt/format.h>
 
 namespace dtrrt::sim {
 

@@ -5,8 +5,8 @@
 // started braking now: a reaction time at the current velocities (the age of a scan), then braking at the
 // limits. While the robot tracks a trajectory, the zone follows the trajectory instead, for the stopping
 // distance: where the robot is going, not the arc it would brake on, so that a doorway the plan threads with
-// a few centimetres to spare does not stop it. A scan point in the zone, which the motion brings closer, is an
-// intrusion: the robot brakes, whatever the planner sends. Points beside a corridor the robot drives along
+// a few centimetres to spare does not stop it. A scan point in the zone, which the motion brings closer, is
+// an intrusion: the robot brakes, whatever the planner sends. Points beside a corridor the robot drives along
 // are not approached, so they do not stop it.
 #include <string>
 #include <vector>
@@ -25,8 +25,8 @@ struct CollisionMonitorParams {
 
 struct Intrusion {
   bool intruded = false;
-  double distance = 0.0;   ///< m from the robot centre to the intruding point
-  double zoneLength = 0.0; ///< m the robot would travel before rest
+  double distance = 0.0;    ///< m from the robot centre to the intruding point
+  double zoneLength = 0.0;  ///< m the robot would travel before rest
 };
 
 class CollisionMonitor {
@@ -34,13 +34,17 @@ class CollisionMonitor {
   explicit CollisionMonitor(CollisionMonitorParams params) : params_(params) {}
 
   /// The poses of the stop zone, the first is `robot`: along `intended` (the trajectory ahead, sampled
-  /// densely) for the stopping distance from the robot's speed, or, when it is empty, along the braking motion.
-  std::vector<core::State> stopZone(const core::State& robot, const std::vector<core::State>& intended = {}) const;
+  /// densely) for the stopping distance from the robot's speed, or, when it is empty, along the braking
+  /// motion.
+  std::vector<core::State> stopZone(const core::State& robot,
+                                    const std::vector<core::State>& intended = {}) const;
   /// Checks obstacle points (world frame) against the stop zone.
   Intrusion check(const core::State& robot, const std::vector<core::Point2>& points,
                   const std::vector<core::State>& intended = {}) const;
   /// Seconds of trajectory that `intended` must cover to hold the stopping distance at any speed.
-  double horizon() const { return params_.reactionTime + params_.limits.maxV / params_.limits.maxAccel + 0.5; }
+  double horizon() const {
+    return params_.reactionTime + params_.limits.maxV / params_.limits.maxAccel + 0.5;
+  }
 
  private:
   CollisionMonitorParams params_;

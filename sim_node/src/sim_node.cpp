@@ -168,12 +168,13 @@ void SimNode::monitorStopZone(double now) {
   if (in.intruded) {
     if (!controller_.protectiveStopActive()) {
       ++protectiveStops_;
-      spdlog::warn("collision monitor: obstacle {:.2f} m away in the stop zone ({:.2f} m at v {:.2f}): braking",
-                   in.distance, in.zoneLength, state_.v);
+      spdlog::warn(
+          "collision monitor: obstacle {:.2f} m away in the stop zone ({:.2f} m at v {:.2f}): braking",
+          in.distance, in.zoneLength, state_.v);
     }
     lastIntrusion_ = now;
-    controller_.protectiveStop(fmt::format("collision monitor: obstacle {:.2f} m away in the stop zone",
-                                           in.distance));
+    controller_.protectiveStop(
+        fmt::format("collision monitor: obstacle {:.2f} m away in the stop zone", in.distance));
   } else if (controller_.protectiveStopActive() && now - lastIntrusion_ > 0.5) {
     // Held a little after the zone clears, so that a flickering beam does not start and stop the robot.
     spdlog::info("collision monitor: stop zone clear");
@@ -188,8 +189,8 @@ void SimNode::dropObstacleAhead() {
   const double d = params_.drop_obstacle_distance + s.radius;
   s.path = {{state_.x + d * std::cos(state_.theta), state_.y + d * std::sin(state_.theta)}};
   s.name = "dropped " + std::to_string(dropsSeen_);
-  spdlog::info("dropped a circle of radius {:.2f} m at ({:.2f}, {:.2f}), {:.2f} m ahead of the robot", s.radius,
-               s.path[0].x, s.path[0].y, params_.drop_obstacle_distance);
+  spdlog::info("dropped a circle of radius {:.2f} m at ({:.2f}, {:.2f}), {:.2f} m ahead of the robot",
+               s.radius, s.path[0].x, s.path[0].y, params_.drop_obstacle_distance);
   world_.addShape(std::move(s));
 }
 
@@ -242,8 +243,8 @@ void SimNode::publishScan(double now) {
     scan.ranges[k] =
         r >= params_.scan_range_max ? std::numeric_limits<float>::infinity() : static_cast<float>(r);
   }
-  scanPoints_ = scanPoints(state_, scan.angle_min, scan.angle_increment, scan.ranges, scan.range_min,
-                           scan.range_max);
+  scanPoints_ =
+      scanPoints(state_, scan.angle_min, scan.angle_increment, scan.ranges, scan.range_min, scan.range_max);
   if (auto st = scanPub_->publish(scan); !st) spdlog::warn("scan not sent: {}", st.error());
 }
 
@@ -287,8 +288,8 @@ std::string SimNode::summaryJson() const {
       R"("ticks": {}, "jitter_p50_us": {:.1f}, "jitter_p99_us": {:.1f}, "jitter_max_us": {:.1f}}})",
       collisions_, minClearance_, distance_, state_.x, state_.y, binding_.ignored(), refusedTrajectories_,
       protectiveStops_, controller_.clockSkewed(), controller_.clockOffset().value_or(0.0),
-      quantile(latencyMs_, 50), quantile(latencyMs_, 99),
-      jitterUs_.size(), quantile(jitterUs_, 50), quantile(jitterUs_, 99),
+      quantile(latencyMs_, 50), quantile(latencyMs_, 99), jitterUs_.size(), quantile(jitterUs_, 50),
+      quantile(jitterUs_, 99),
       jitterUs_.empty() ? 0.0 : *std::max_element(jitterUs_.begin(), jitterUs_.end()));
 }
 

@@ -7,11 +7,11 @@
 #include <string>
 #include <vector>
 
+#include "collision_monitor.hpp"
 #include "dtrrt/expected.hpp"
 #include "dtrrt/runtime/node_runtime.hpp"
 #include "dtrrt/runtime/throttled_log.hpp"
 #include "dtrrt/transport/transport.hpp"
-#include "collision_monitor.hpp"
 #include "onboard_controller.hpp"
 #include "sim_params.hpp"
 #include "world.hpp"

@@ -26,7 +26,8 @@ void bindParams(runtime::ParamBinder& b, SimParams& p) {
   b.add("max_position_jump", p.max_position_jump, "Refuse trajectories starting this far away (m)");
   b.add("max_clock_skew_s", p.max_clock_skew_s,
         "Refuse trajectories whose stamps are further than this from the robot's clock (s)");
-  b.add("clock_offset_s", p.clock_offset_s, "Offset this robot's clock by this much (s), as an unsynchronised robot");
+  b.add("clock_offset_s", p.clock_offset_s,
+        "Offset this robot's clock by this much (s), as an unsynchronised robot");
   b.add("collision_monitor", p.collision_monitor, "Brake when the laser sees something in the stop zone");
   b.add("monitor_margin_m", p.monitor_margin_m, "Collision monitor margin around the robot (m)");
   b.add("drop_obstacle_distance", p.drop_obstacle_distance,

@@ -26,9 +26,9 @@ struct SimParams {
   double stale_period_s = 1.0;  // brake when no trajectory arrived for this long (also the DDS deadline)
   double liveliness_lease_s = 0.5;
   double max_position_jump = 1.0;  // m: refuse a trajectory that starts this far from the robot
-  double max_clock_skew_s = 0.1;  // s: refuse trajectories timed on a clock further than this from ours
-  double clock_offset_s = 0.0;    // s added to this process's clock (a robot whose clock disagrees)
-  bool collision_monitor = true;  // brake when the laser sees something in the stop zone
+  double max_clock_skew_s = 0.1;   // s: refuse trajectories timed on a clock further than this from ours
+  double clock_offset_s = 0.0;     // s added to this process's clock (a robot whose clock disagrees)
+  bool collision_monitor = true;   // brake when the laser sees something in the stop zone
   double monitor_margin_m = 0.05;
   double drop_obstacle_distance = 1.5;  // m ahead of the robot (centre to the obstacle's edge), on SIGUSR1
   double drop_obstacle_radius = 0.3;

@@ -15,7 +15,8 @@ using namespace dtrrt;
 sim::TimedTrajectory straight(double start, double duration) {
   sim::TimedTrajectory t;
   t.start = start;
-  for (double s = 0.0; s <= duration + 1e-9; s += 0.1) t.trajectory.points.push_back({s, s, 0.0, 0.0, 1.0, 0.0});
+  for (double s = 0.0; s <= duration + 1e-9; s += 0.1)
+    t.trajectory.points.push_back({s, s, 0.0, 0.0, 1.0, 0.0});
   return t;
 }
 
@@ -162,7 +163,8 @@ TEST(CollisionMonitor, AProtectiveStopBrakesWithinTheLimitsWhateverTheTrajectory
 }
 
 TEST(CollisionMonitor, ScanPointsAreInTheWorldFrame) {
-  const auto pts = sim::scanPoints({1.0, 2.0, M_PI / 2, 0, 0}, 0.0, M_PI / 2, {1.0F, INFINITY, 0.01F}, 0.05, 8.0);
+  const auto pts =
+      sim::scanPoints({1.0, 2.0, M_PI / 2, 0, 0}, 0.0, M_PI / 2, {1.0F, INFINITY, 0.01F}, 0.05, 8.0);
   ASSERT_EQ(pts.size(), 1U);
   EXPECT_NEAR(pts[0].x, 1.0, 1e-6);
   EXPECT_NEAR(pts[0].y, 3.0, 1e-6);

@@ -16,3 +16,6 @@ endforeach()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/containers/CMakeLists.txt)
   add_subdirectory(containers)
 endif()
+add_test(NAME deploy.no_engine COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/no_engine.py)
+set_tests_properties(deploy.no_engine PROPERTIES LABELS deploy TIMEOUT 120
+  ENVIRONMENT "DTRRT_SOURCE_DIR=${CMAKE_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1")

@@ -6,11 +6,10 @@
 #include <netdb.h>
 #include <spdlog/spdlog.h>
 
-#include <chrono>
-#include <thread>
-
 #include <cctype>
+#include <chrono>
 #include <set>
+#include <thread>
 
 namespace dtrrt::transport {
 

@@ -31,7 +31,7 @@ struct TransportOptions {
   // network comes up after its nodes): Fast DDS 2.9.1 leaves out an interface that is down when the
   // participant is made, and never hears a peer on it.
   double interface_wait_s = 15.0;
-  bool shared_memory = false;      // Fast DDS only: add the shared-memory transport between local processes
+  bool shared_memory = false;  // Fast DDS only: add the shared-memory transport between local processes
   std::string participant_name = "dtrrt";
 };
 
