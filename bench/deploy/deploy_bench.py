@@ -77,13 +77,10 @@ def run_veth(dds, cuts):
             time.sleep(3.0)
             link.restore()
             restored = time.time()
-            out = sim.output()
-            braking = cases.first_line_after(out, r"mode: braking", cut_at)
-            stopped = cases.first_line_after(out, r"mode: stopped", cut_at)
-            if braking and stopped:
-                v = float(re.search(r"v (-?[0-9.]+)", braking).group(1))
-                rest.append(cases.wall_time(stopped) - cut_at)
-                bounds.append(cases.DEADLINE_S + v / cases.A_MAX)
+            measured = cases.rest_after_cut(sim.output(), cut_at)
+            if measured:
+                rest.append(measured[0])
+                bounds.append(cases.DEADLINE_S + measured[1] / cases.A_MAX)
             deadline = time.time() + 20
             while time.time() < deadline:
                 line = cases.first_line_after(sim.output(), r"mode: tracking", restored)

@@ -13,7 +13,9 @@ import time
 import compose_harness as h
 
 sys.path.insert(0, os.path.join(h.SOURCE_DIR, "tests/integration"))
-from harness import read_scenario  # noqa: E402  (the integration tests' stdlib scenario reader)
+sys.path.insert(0, os.path.join(h.SOURCE_DIR, "tests/deploy"))
+import host  # noqa: E402
+from harness import last_json_line, read_scenario  # noqa: E402  (the integration tests' stdlib helpers)
 
 SCENARIOS = os.path.join(os.environ.get("DTRRT_SHARED_DIR") or os.path.join(h.SOURCE_DIR, "../shared"),
                          "scenarios")
@@ -36,7 +38,7 @@ def open_scenario(run):
 def check_mission(run, timeout_s):
     code = run.wait_exit("mission", timeout_s)
     path = os.path.join(run.out_dir, "summary.json")
-    s = json.load(open(path)) if os.path.exists(path) else h.last_json_line(run.logs("mission"), "arrived")
+    s = json.load(open(path)) if os.path.exists(path) else last_json_line(run.logs("mission"), "arrived")
     assert s is not None, "mission wrote no summary"
     print("summary:", json.dumps(s))
     assert code == 0, f"mission exit code {code}: {s.get('outcome')}"
@@ -61,11 +63,11 @@ def split_case(case, vendor, domain, multicast):
         run.build_image()
         if not multicast:
             run.block_multicast(run.create_network("link"))
-        ext = h.external_interface()
+        ext = host.external_interface()
         # The host's own background on that interface, over a quiet window, to tell it from ours.
-        base_before, base_t0 = h.interface_packets(ext), time.monotonic()
+        base_before, base_t0 = host.packets(ext), time.monotonic()
         time.sleep(5.0)
-        base_after, t0 = h.interface_packets(ext), time.monotonic()
+        base_after, t0 = host.packets(ext), time.monotonic()
         base_rate = (base_after[1] - base_before[1]) / (t0 - base_t0)
         run.up()
         check_mission(run, 200)
@@ -73,7 +75,7 @@ def split_case(case, vendor, domain, multicast):
         for service in LONG_RUNNING:
             rx, tx = run.eth0_packets(service)
             link_rx, link_tx = link_rx + rx, link_tx + tx
-        after, duration = h.interface_packets(ext), time.monotonic() - t0
+        after, duration = host.packets(ext), time.monotonic() - t0
         ext_rx, ext_tx = after[0] - base_after[0], after[1] - base_after[1]
         allowed = 10 + base_rate * duration
         print(f"{vendor}, multicast {'on' if multicast else 'dropped'}: link eth0 of {', '.join(LONG_RUNNING)}: "

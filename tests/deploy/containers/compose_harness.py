@@ -238,30 +238,3 @@ class ComposeRun:
         log = os.path.join(self.out_dir, "compose.log")
         if os.path.exists(log):
             sys.stderr.write("----- podman-compose\n" + open(log).read()[-5000:] + "\n")
-
-
-def external_interface():
-    """The interface of the host's default route."""
-    out = subprocess.run(["ip", "route", "show", "default"], capture_output=True, text=True, check=True).stdout
-    m = re.search(r"\bdev (\S+)", out)
-    assert m, f"no default route: {out!r}"
-    return m.group(1)
-
-
-def interface_packets(name):
-    stats = f"/sys/class/net/{name}/statistics"
-    return tuple(int(open(f"{stats}/{k}_packets").read()) for k in ("rx", "tx"))
-
-
-def last_json_line(text, key):
-    for line in reversed(text.splitlines()):
-        start = line.find("{")
-        if start < 0:
-            continue
-        try:
-            obj = json.loads(line[start:])
-        except json.JSONDecodeError:
-            continue
-        if key in obj:
-            return obj
-    return None

@@ -84,6 +84,17 @@ def first_line_after(text, pattern, after):
     return None
 
 
+def rest_after_cut(sim_text, cut_at):
+    """(seconds from the cut to rest, speed when braking began, the braking line) from the simulator's log,
+    or None when it did not brake to rest after `cut_at`."""
+    braking = first_line_after(sim_text, r"mode: braking", cut_at)
+    stopped = first_line_after(sim_text, r"mode: stopped", cut_at)
+    if not (braking and stopped):
+        return None
+    v = float(re.search(r"v (-?[0-9.]+)", braking).group(1))
+    return wall_time(stopped) - cut_at, v, braking
+
+
 def wait_at_speed(mission, timeout_s=60):
     assert mission.wait_for(r"speed 0\.[7-9]|speed 1\.0", timeout_s), "the robot never got up to speed"
 
@@ -132,18 +143,15 @@ def case_link_cut():
         time.sleep(3.0)
         link.restore()
         restored_at = time.time()
-        out = sim.output()
-        braking = first_line_after(out, r"mode: braking", cut_at)
-        stopped = first_line_after(out, r"mode: stopped", cut_at)
-        assert braking and stopped, "the robot did not brake to rest while the link was cut"
-        v = float(re.search(r"v (-?[0-9.]+)", braking).group(1))
-        rest_s = wall_time(stopped) - cut_at
+        rest = rest_after_cut(sim.output(), cut_at)
+        assert rest, "the robot did not brake to rest while the link was cut"
+        rest_s, v, braking = rest
         bound = DEADLINE_S + v / A_MAX + SCHEDULING_SLACK_S
         print(f"link cut: braking after {wall_time(braking) - cut_at:.2f} s ({braking.split('mode: ')[1]}), "
               f"at rest after {rest_s:.2f} s; bound {bound:.2f} s = deadline {DEADLINE_S} + {v:.2f}/{A_MAX} "
               f"+ {SCHEDULING_SLACK_S}")
         assert rest_s <= bound, f"at rest {rest_s:.2f} s after the cut, bound {bound:.2f} s"
-        assert wall_time(stopped) <= restored_at, "the robot was still moving when the link came back"
+        assert cut_at + rest_s <= restored_at, "the robot was still moving when the link came back"
         s = arrival(mission)
         resumed = first_line_after(sim.output(), r"mode: tracking", restored_at)
         assert resumed, "the robot never tracked a trajectory again"

@@ -10,8 +10,11 @@ import signal
 import subprocess
 import sys
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "integration"))
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(HERE, "..", "..", "integration"))
+sys.path.insert(0, os.path.join(HERE, ".."))
 import harness  # noqa: E402
+import host  # noqa: E402
 from harness import NodeSet  # noqa: E402
 
 
@@ -22,18 +25,9 @@ def run(*argv, check=True):
     return r
 
 
-def external_interface():
-    """The interface of the host's default route, or None."""
-    out = run("ip", "-o", "route", "show", "default", check=False).stdout.split()
-    return out[out.index("dev") + 1] if "dev" in out else None
-
-
 def counters(interface, netns=None):
-    prefix = ["ip", "netns", "exec", netns] if netns else []
-    def read(what):
-        r = run(*prefix, "cat", f"/sys/class/net/{interface}/statistics/{what}")
-        return int(r.stdout)
-    return {"tx_packets": read("tx_packets"), "rx_packets": read("rx_packets")}
+    rx, tx = host.packets(interface, netns)
+    return {"rx_packets": rx, "tx_packets": tx}
 
 
 def _on_sigterm(signum, frame):
@@ -50,8 +44,8 @@ class Link:
         self.on_if = f"vr{net}"
         self.off_ip = f"10.231.{net}.1"
         self.on_ip = f"10.231.{net}.2"
-        self.external = external_interface()
-        self.external_before = counters(self.external) if self.external else None
+        self.external = host.external_interface()
+        self.external_before = counters(self.external)
         self.closed = False
         atexit.register(self.close)
         signal.signal(signal.SIGTERM, _on_sigterm)
@@ -121,8 +115,6 @@ class Link:
 
     def external_moved(self):
         """Packets the host's external interface sent and received since this link was made."""
-        if not self.external:
-            return {"tx_packets": 0, "rx_packets": 0}
         now = counters(self.external)
         return {k: now[k] - self.external_before[k] for k in now}
 
