@@ -29,4 +29,16 @@ msgs::nav_msgs::Odometry toOdometry(const core::State& s, double stamp, const st
   return odom;
 }
 
+msgs::geometry_msgs::TransformStamped toTransform(const core::State& childPose, double stamp,
+                                                  const std::string& parent, const std::string& child) {
+  msgs::geometry_msgs::TransformStamped t;
+  t.header.stamp = toStamp(stamp);
+  t.header.frame_id = parent;
+  t.child_frame_id = child;
+  t.transform.translation.x = childPose.x;
+  t.transform.translation.y = childPose.y;
+  t.transform.rotation = runtime::quaternionFromYaw(childPose.theta);
+  return t;
+}
+
 }  // namespace dtrrt::sim

@@ -13,5 +13,8 @@ using runtime::toStamp;
 TimedTrajectory fromMsg(const msgs::dtrrt_msgs::Trajectory& msg);
 msgs::nav_msgs::Odometry toOdometry(const core::State& s, double stamp, const std::string& frame,
                                     const std::string& childFrame);
+/// One planar transform parent -> child (the child's pose in the parent frame), as tf carries it.
+msgs::geometry_msgs::TransformStamped toTransform(const core::State& childPose, double stamp,
+                                                  const std::string& parent, const std::string& child);
 
 }  // namespace dtrrt::sim

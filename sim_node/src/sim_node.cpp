@@ -91,9 +91,16 @@ Expected<void> SimNode::connect(const transport::TransportOptions& transport) {
       participant_->createPublisher<msgs::sensor_msgs::LaserScan>("scan", transport::QosProfile::kSensor);
   auto status = participant_->createPublisher<msgs::dtrrt_msgs::SimStatus>("sim_status",
                                                                            transport::QosProfile::kSensor);
-  if (!odom || !truth || !scan || !status) {
-    return Error{"cannot create publishers: " + odom.error() + truth.error() + scan.error() + status.error()};
+  // tf as ROS 2's broadcasters publish it: reliable and volatile, and tf_static transient-local.
+  auto tf = participant_->createPublisher<msgs::tf2_msgs::TFMessage>("tf", transport::QosProfile::kCommand);
+  auto tfStatic =
+      participant_->createPublisher<msgs::tf2_msgs::TFMessage>("tf_static", transport::QosProfile::kMap);
+  if (!odom || !truth || !scan || !status || !tf || !tfStatic) {
+    return Error{"cannot create publishers: " + odom.error() + truth.error() + scan.error() + status.error() +
+                 tf.error() + tfStatic.error()};
   }
+  tfPub_ = std::move(tf.value());
+  tfStaticPub_ = std::move(tfStatic.value());
   odomPub_ = std::move(odom.value());
   truthPub_ = std::move(truth.value());
   scanPub_ = std::move(scan.value());
@@ -224,7 +231,7 @@ void SimNode::step(double now, double dt) {
 void SimNode::publishScan(double now) {
   msgs::sensor_msgs::LaserScan scan;
   scan.header.stamp = toStamp(now);
-  scan.header.frame_id = params_.child_frame_id;
+  scan.header.frame_id = params_.laser_frame_id;
   const double fov = params_.scan_fov_deg * core::kPi / 180.0;
   const int n = params_.scan_beams;
   const bool full = params_.scan_fov_deg >= 360.0;
@@ -307,6 +314,9 @@ int SimNode::run() {
   spdlog::info("sim ready: robot at ({:.2f}, {:.2f}, {:.2f}), {} Hz, {} obstacles in the world", state_.x,
                state_.y, state_.theta, params_.rate_hz, world_.shapes().size());
   jitterUs_.reserve(1 << 16);
+  msgs::tf2_msgs::TFMessage fixed;
+  fixed.transforms.push_back(toTransform({}, simStart_, params_.child_frame_id, params_.laser_frame_id));
+  if (auto st = tfStaticPub_->publish(fixed); !st) spdlog::warn("tf_static not sent: {}", st.error());
   auto next = Clock::now();
   for (long tick = 0; !runtime::stopRequested(); ++tick) {
     next += period;
@@ -316,9 +326,13 @@ int SimNode::run() {
     const double now = clock();
     step(now, dt);
     if (tick % odomEvery == 0) {
-      const auto odom = toOdometry(state_, now, params_.frame_id, params_.child_frame_id);
-      (void)odomPub_->publish(odom);
-      (void)truthPub_->publish(odom);
+      // The simulated odometry does not drift: odom and the world frame coincide, ground truth is in the
+      // latter.
+      (void)odomPub_->publish(toOdometry(state_, now, params_.odom_frame_id, params_.child_frame_id));
+      (void)truthPub_->publish(toOdometry(state_, now, params_.frame_id, params_.child_frame_id));
+      msgs::tf2_msgs::TFMessage tf;
+      tf.transforms.push_back(toTransform(state_, now, params_.odom_frame_id, params_.child_frame_id));
+      (void)tfPub_->publish(tf);
     }
     if (tick % scanEvery == 0) publishScan(now);
     if (tick % statusEvery == 0) publishStatus(now);

@@ -64,6 +64,8 @@ class SimNode {
   std::unique_ptr<transport::Publisher<msgs::nav_msgs::Odometry>> truthPub_;
   std::unique_ptr<transport::Publisher<msgs::sensor_msgs::LaserScan>> scanPub_;
   std::unique_ptr<transport::Publisher<msgs::dtrrt_msgs::SimStatus>> statusPub_;
+  std::unique_ptr<transport::Publisher<msgs::tf2_msgs::TFMessage>> tfPub_;
+  std::unique_ptr<transport::Publisher<msgs::tf2_msgs::TFMessage>> tfStaticPub_;
   std::unique_ptr<transport::Subscriber<msgs::dtrrt_msgs::Trajectory>> trajSub_;
 
   // What the tests and the summary count.

@@ -38,6 +38,8 @@ void bindParams(runtime::ParamBinder& b, SimParams& p) {
   b.add("ktheta", p.ktheta, "Kanayama gain ktheta");
   b.add("frame_id", p.frame_id, "World frame id");
   b.add("child_frame_id", p.child_frame_id, "Robot frame id");
+  b.add("odom_frame_id", p.odom_frame_id, "Odometry frame id (tf: odom -> robot)");
+  b.add("laser_frame_id", p.laser_frame_id, "Laser frame id (tf_static: robot -> laser)");
   b.add("log_level", p.log_level, "trace, debug, info, warn or error");
   b.add("summary_file", p.summary_file, "Write a JSON summary here on exit");
 }

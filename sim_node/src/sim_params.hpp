@@ -35,6 +35,8 @@ struct SimParams {
   double kx = 1.0, ky = 1.5, ktheta = 2.0;
   std::string frame_id = "map";
   std::string child_frame_id = "base_link";
+  std::string odom_frame_id = "odom";    // odometry's frame, the parent of base_link in tf
+  std::string laser_frame_id = "laser";  // the scan's frame, at the robot's centre (tf_static)
   std::string log_level = "info";
   std::string summary_file;  // written on exit: collisions, min clearance, distance travelled (JSON)
 };

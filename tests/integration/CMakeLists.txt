@@ -6,7 +6,7 @@ set(cases open obstacles narrow unknown_obstacle kill_planner mixed_fast_planner
 # The defects seen from outside (issue 7), each on both vendors.
 foreach(vendor fastdds cyclonedds)
   list(APPEND cases rviz_goal_${vendor} zero_quaternion_${vendor} refused_goal_keeps_${vendor}
-    two_planners_${vendor} odom_jump_${vendor})
+    two_planners_${vendor} odom_jump_${vendor} tf_${vendor})
 endforeach()
 foreach(case ${cases})
   add_test(NAME integration.${case}

@@ -204,6 +204,29 @@ def probe(ns, name, args, dds):
     return p
 
 
+def case_tf(dds):
+    """rviz2 places the robot and its scan: tf has map -> odom (localization) and odom -> base_link (the
+    robot), tf_static has base_link -> laser, heard with tf2's listener QoS by a late joiner."""
+    sc = read_scenario(OPEN)
+    with NodeSet(98 if dds == "fastdds" else 99, dds=dds) as ns:
+        world = write_world(ns.log_dir, sc["map"])
+        start_robot_side(ns, world, sc["start"], dds=dds)
+        time.sleep(1.0)  # tf_static was sent before the listener existed: transient-local must deliver it
+        out = probe(ns, "tf-listener", ["tf", "--timeout", "4"], dds).output()
+        edges = {}
+        for line in out.splitlines():
+            if line.startswith("TF "):
+                _, topic, parent, _, child, *values = line.split()
+                edges[(topic, parent, child)] = [float(v) for v in values]
+        print("heard:", sorted(edges))
+        for edge in [("tf", "map", "odom"), ("tf", "odom", "base_link"), ("tf_static", "base_link", "laser")]:
+            assert edge in edges, f"{edge[1]} -> {edge[2]} not heard on {edge[0]}: {out}"
+        x, y = edges[("tf", "odom", "base_link")][:2]
+        assert abs(x - sc["start"]["x"]) < 0.05 and abs(y - sc["start"]["y"]) < 0.05, "odom -> base_link is not the robot"
+        mx, my = edges[("tf", "map", "odom")][:2]
+        assert abs(mx) < 0.1 and abs(my) < 0.1, f"map -> odom ({mx}, {my}) is more than localization noise"
+
+
 def open_node_set(ns, dds, planners=1):
     sc = read_scenario(OPEN)
     world = write_world(ns.log_dir, sc["map"])
@@ -295,6 +318,9 @@ def odom_jump(dds):
 for _vendor in VENDOR_DOMAIN:
     for _case in (rviz_goal, zero_quaternion, refused_goal_keeps, two_planners, odom_jump):
         globals()[f"case_{_case.__name__}_{_vendor}"] = (lambda c, v: (lambda: c(v)))(_case, _vendor)
+
+case_tf_fastdds = lambda: case_tf("fastdds")  # noqa: E731
+case_tf_cyclonedds = lambda: case_tf("cyclonedds")  # noqa: E731
 
 
 if __name__ == "__main__":

@@ -4,6 +4,7 @@
 #include <limits>
 #include <vector>
 
+#include "dtrrt/localization/map_to_odom.hpp"
 #include "dtrrt/localization/pose_estimator.hpp"
 #include "dtrrt/localization/replay_schedule.hpp"
 
@@ -181,6 +182,36 @@ TEST(ReplaySchedule, RejectsUnusableRates) {
        {0.0, -1.0, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(), 1e6}) {
     EXPECT_FALSE(validateRate(bad).ok()) << bad;
   }
+}
+
+}  // namespace
+}  // namespace dtrrt::localization
+
+namespace dtrrt::localization {
+namespace {
+
+// map -> odom composed with odom -> base_link gives the estimate: what rviz2 shows as the robot in the map.
+TEST(MapToOdom, ComposedWithTheOdometryItIsTheEstimate) {
+  const Pose2 inMap{3.0, -1.0, 0.7};
+  const Pose2 inOdom{1.2, 0.4, -0.5};
+  const Pose2 t = mapToOdom(inMap, inOdom);
+  const double c = std::cos(t.theta), s = std::sin(t.theta);
+  EXPECT_NEAR(t.x + c * inOdom.x - s * inOdom.y, inMap.x, 1e-12);
+  EXPECT_NEAR(t.y + s * inOdom.x + c * inOdom.y, inMap.y, 1e-12);
+  EXPECT_NEAR(std::remainder(t.theta + inOdom.theta - inMap.theta, 2 * M_PI), 0.0, 1e-12);
+  // Odometry that agrees with the estimate: map and odom coincide.
+  const Pose2 same = mapToOdom(inMap, inMap);
+  EXPECT_NEAR(same.x, 0.0, 1e-12);
+  EXPECT_NEAR(same.y, 0.0, 1e-12);
+  EXPECT_NEAR(same.theta, 0.0, 1e-12);
+}
+
+TEST(MapToOdom, TheOdometryNearestTheEstimatesTimeIsUsedWithinTheTolerance) {
+  OdomHistory h;
+  h.add(1'000'000'000, {1.0, 0.0, 0.0});
+  h.add(1'020'000'000, {1.02, 0.0, 0.0});
+  EXPECT_NEAR(h.at(1'018'000'000, 50'000'000)->x, 1.02, 1e-12);
+  EXPECT_FALSE(h.at(1'200'000'000, 50'000'000).has_value());
 }
 
 }  // namespace

@@ -2,6 +2,8 @@
 // careless user would, with ROS 2's QoS, and nothing of the node set's own code but the transport.
 //   ros2_probe goal --x X --y Y [--qx --qy --qz --qw] [--frame map]    rviz2's 2D Goal Pose (default QoS)
 //   ros2_probe odom-jump --dx 100                                        one odometry sample 100 m away
+//   ros2_probe tf --timeout 10     listens to tf and tf_static as rviz2's tf2 listener does, prints each
+//                                  parent -> child once with its translation, exits 0 after the timeout
 // It waits until a reader has matched (and a little more: matched on the writer is not matched on the
 // reader), publishes, prints "SENT", lingers so that reliable samples are delivered, and exits 0.
 #include <CLI/CLI.hpp>
@@ -9,6 +11,8 @@
 #include <cstdio>
 #include <mutex>
 #include <optional>
+#include <set>
+#include <string>
 #include <thread>
 
 #include "dtrrt/runtime/node_runtime.hpp"
@@ -88,6 +92,34 @@ int odomJump(tr::Participant& p, double dx) {
   return 0;
 }
 
+int listenTf(tr::Participant& p, double timeoutS) {
+  std::mutex m;
+  std::set<std::string> seen;
+  auto print = [&](const msgs::tf2_msgs::TFMessage& msg, const char* topic) {
+    std::lock_guard l(m);
+    for (const auto& t : msg.transforms) {
+      const std::string edge = t.header.frame_id + " -> " + t.child_frame_id;
+      if (!seen.insert(std::string(topic) + " " + edge).second) continue;
+      const auto& v = t.transform.translation;
+      const auto& q = t.transform.rotation;
+      std::printf("TF %s %s %.4f %.4f %.4f %.4f %.4f %.4f %.4f\n", topic, edge.c_str(), v.x, v.y, v.z, q.x,
+                  q.y, q.z, q.w);
+      std::fflush(stdout);
+    }
+  };
+  // tf2_ros::TransformListener: tf with the default profile (depth 100), tf_static latched.
+  tr::QosSettings dynamicQos = tr::ros2::defaultProfile();
+  dynamicQos.depth = 100;
+  auto dyn = p.createSubscriber<msgs::tf2_msgs::TFMessage>(
+      "tf", dynamicQos, [&](const msgs::tf2_msgs::TFMessage& msg) { print(msg, "tf"); });
+  auto fixed = p.createSubscriber<msgs::tf2_msgs::TFMessage>(
+      "tf_static", tr::ros2::latchedProfile(),
+      [&](const msgs::tf2_msgs::TFMessage& msg) { print(msg, "tf_static"); });
+  if (!dyn || !fixed) return std::printf("FAIL cannot subscribe to tf\n"), 1;
+  std::this_thread::sleep_for(std::chrono::duration<double>(timeoutS));
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -108,6 +140,10 @@ int main(int argc, char** argv) {
   goal->add_option("--frame", frame);
   goal->add_option("--repeat", repeat, "samples, 100 ms apart");
   auto* jump = app.add_subcommand("odom-jump", "publish one odometry sample far from the robot");
+  double tfTimeout = 10.0;
+  auto* tf = app.add_subcommand("tf", "listen to tf and tf_static as rviz2 does");
+  tf->add_option("--timeout", tfTimeout);
+  tf->fallthrough();
   jump->add_option("--dx", dx);
   goal->fallthrough();  // the transport flags may follow the subcommand's own
   jump->fallthrough();
@@ -115,5 +151,6 @@ int main(int argc, char** argv) {
   auto participant = tr::Participant::create(dds);
   if (!participant) return std::printf("FAIL %s\n", participant.error().c_str()), 1;
   if (*goal) return sendGoal(*participant.value(), x, y, qx, qy, qz, qw, frame, repeat);
+  if (*tf) return listenTf(*participant.value(), tfTimeout);
   return odomJump(*participant.value(), dx);
 }

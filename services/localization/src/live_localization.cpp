@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include <chrono>
+#include <cmath>
 #include <sstream>
 
 #include "dtrrt/runtime/node_runtime.hpp"
@@ -48,6 +49,14 @@ Expected<void> LiveLocalization::start() {
     return Error{"cannot create ground-truth subscriber: " + sub.error()};
   }
   truth_sub_ = std::move(sub.value());
+  // map -> odom on tf, as a localizer publishes it (reliable, volatile: ROS 2's tf broadcaster QoS).
+  auto tf = participant_->createPublisher<msgs::tf2_msgs::TFMessage>("tf", transport::QosProfile::kCommand);
+  auto odom = participant_->createSubscriber<msgs::nav_msgs::Odometry>(
+      "odom", transport::QosProfile::kSensor, [this](const auto& msg) { onOdom(msg); });
+  if (!tf || !odom)
+    return Error{"cannot create the tf publisher or odom subscriber: " + tf.error() + odom.error()};
+  tf_pub_ = std::move(tf.value());
+  odom_sub_ = std::move(odom.value());
   spdlog::info("ready: live, {} -> {} ({}){}", truth_sub_->topic(), pose_pub_->topic(),
                describe(params_.noise), recorder_ ? ", recording to " + params_.record_file : "");
   return {};
@@ -66,7 +75,39 @@ void LiveLocalization::onTruth(const msgs::nav_msgs::Odometry& msg) {
   }
 }
 
+void LiveLocalization::onOdom(const msgs::nav_msgs::Odometry& msg) {
+  const TruthSample o = toTruth(msg);
+  if (!std::isfinite(o.x) || !std::isfinite(o.y) || !std::isfinite(o.theta)) return;
+  std::lock_guard<std::mutex> lock(odom_mutex_);
+  odom_.add(o.stamp_ns, {o.x, o.y, o.theta});
+  odom_frame_ = msg.header.frame_id;
+}
+
+void LiveLocalization::publishMapToOdom(const PoseSample& sample) {
+  std::optional<Pose2> odom;
+  std::string frame;
+  {
+    std::lock_guard<std::mutex> lock(odom_mutex_);
+    odom = odom_.at(sample.stamp_ns, 50'000'000);  // odometry comes at 50 Hz
+    frame = odom_frame_;
+  }
+  if (!odom || frame.empty()) return;  // no odometry of that time: nothing to anchor the map to
+  const Pose2 t = mapToOdom({sample.x, sample.y, sample.theta}, *odom);
+  msgs::tf2_msgs::TFMessage msg;
+  auto& ts = msg.transforms.emplace_back();
+  ts.header.stamp = runtime::fromNs(sample.stamp_ns);
+  ts.header.frame_id = sample.frame_id;
+  ts.child_frame_id = frame;
+  ts.transform.translation.x = t.x;
+  ts.transform.translation.y = t.y;
+  ts.transform.rotation = runtime::quaternionFromYaw(t.theta);
+  if (const auto status = tf_pub_->publish(msg); !status) {
+    warnings_.warn("tf", "publishing map -> odom failed: " + status.error());
+  }
+}
+
 void LiveLocalization::publish(const PoseSample& sample) {
+  publishMapToOdom(sample);
   if (const auto status = pose_pub_->publish(toPoseMessage(sample)); !status) {
     warnings_.warn("publish", "publishing a pose failed: " + status.error());
     return;

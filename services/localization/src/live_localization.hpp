@@ -6,6 +6,7 @@
 #include <string>
 
 #include "dtrrt/expected.hpp"
+#include "dtrrt/localization/map_to_odom.hpp"
 #include "dtrrt/localization/pose_estimator.hpp"
 #include "dtrrt/localization/pose_log.hpp"
 #include "dtrrt/runtime/throttled_log.hpp"
@@ -25,7 +26,9 @@ class LiveLocalization {
 
  private:
   void onTruth(const msgs::nav_msgs::Odometry& msg);
+  void onOdom(const msgs::nav_msgs::Odometry& msg);
   void publish(const PoseSample& sample);
+  void publishMapToOdom(const PoseSample& sample);
 
   LocalizationParams params_;
   std::unique_ptr<transport::Participant> participant_;
@@ -36,6 +39,11 @@ class LiveLocalization {
   runtime::ThrottledLog warnings_;
   std::unique_ptr<transport::Publisher<msgs::geometry_msgs::PoseWithCovarianceStamped>> pose_pub_;
   std::unique_ptr<transport::Subscriber<msgs::nav_msgs::Odometry>> truth_sub_;
+  std::mutex odom_mutex_;  // guards odom_: the odometry callback fills it, the main loop reads it
+  OdomHistory odom_;
+  std::string odom_frame_;
+  std::unique_ptr<transport::Publisher<msgs::tf2_msgs::TFMessage>> tf_pub_;
+  std::unique_ptr<transport::Subscriber<msgs::nav_msgs::Odometry>> odom_sub_;
 };
 
 // Replay mode: publishes a log with its original timing (or scaled by --rate). Returns the exit code.
