@@ -10,6 +10,7 @@
 #include <chrono>
 #include <set>
 #include <thread>
+#include <vector>
 
 namespace dtrrt::transport {
 
@@ -32,6 +33,27 @@ bool validNameChars(std::string_view s) {
   return s.find("//") == std::string_view::npos;
 }
 
+struct Ipv4Interface {
+  std::string name;
+  std::string address;
+  bool running = false;  // up, with a carrier
+};
+
+/// Every IPv4 address of this host's interfaces (empty when they cannot be listed).
+std::vector<Ipv4Interface> ipv4Interfaces() {
+  std::vector<Ipv4Interface> out;
+  ifaddrs* list = nullptr;
+  if (getifaddrs(&list) != 0) return out;
+  for (ifaddrs* i = list; i != nullptr; i = i->ifa_next) {
+    if (i->ifa_addr == nullptr || i->ifa_addr->sa_family != AF_INET) continue;
+    char buf[INET_ADDRSTRLEN] = {};
+    inet_ntop(AF_INET, &reinterpret_cast<sockaddr_in*>(i->ifa_addr)->sin_addr, buf, sizeof buf);
+    out.push_back({i->ifa_name, buf, (i->ifa_flags & IFF_UP) != 0 && (i->ifa_flags & IFF_RUNNING) != 0});
+  }
+  freeifaddrs(list);
+  return out;
+}
+
 std::string_view trimSlashes(std::string_view s) {
   while (!s.empty() && s.front() == '/') s.remove_prefix(1);
   while (!s.empty() && s.back() == '/') s.remove_suffix(1);
@@ -52,19 +74,12 @@ Expected<std::string> topicName(std::string_view ns, std::string_view name) {
 }
 
 Expected<std::string> localInterfaceAddress(const std::string& nameOrAddress) {
-  ifaddrs* list = nullptr;
-  if (getifaddrs(&list) != 0) return Error{"cannot list the network interfaces"};
-  std::string found;
-  std::set<std::string> known;
-  for (ifaddrs* i = list; i != nullptr; i = i->ifa_next) {
-    if (i->ifa_addr == nullptr || i->ifa_addr->sa_family != AF_INET) continue;
-    char buf[INET_ADDRSTRLEN] = {};
-    inet_ntop(AF_INET, &reinterpret_cast<sockaddr_in*>(i->ifa_addr)->sin_addr, buf, sizeof buf);
-    known.insert(std::string(i->ifa_name) + " " + buf);
-    if (found.empty() && (nameOrAddress == i->ifa_name || nameOrAddress == buf)) found = buf;
+  const auto list = ipv4Interfaces();
+  for (const auto& i : list) {
+    if (nameOrAddress == i.name || nameOrAddress == i.address) return i.address;
   }
-  freeifaddrs(list);
-  if (!found.empty()) return found;
+  std::set<std::string> known;
+  for (const auto& i : list) known.insert(i.name + " " + i.address);
   std::string here;
   for (const auto& k : known) here += (here.empty() ? "" : ", ") + k;
   return Error{"network interface '" + nameOrAddress +
@@ -75,20 +90,10 @@ namespace {
 
 /// Whether the interface holding this name or address is up and has a carrier; nullopt when it is not there.
 std::optional<bool> interfaceRunning(const std::string& nameOrAddress) {
-  ifaddrs* list = nullptr;
-  if (getifaddrs(&list) != 0) return std::nullopt;
-  std::optional<bool> out;
-  for (ifaddrs* i = list; i != nullptr; i = i->ifa_next) {
-    if (i->ifa_addr == nullptr || i->ifa_addr->sa_family != AF_INET) continue;
-    char buf[INET_ADDRSTRLEN] = {};
-    inet_ntop(AF_INET, &reinterpret_cast<sockaddr_in*>(i->ifa_addr)->sin_addr, buf, sizeof buf);
-    if (nameOrAddress == i->ifa_name || nameOrAddress == buf) {
-      out = (i->ifa_flags & IFF_UP) != 0 && (i->ifa_flags & IFF_RUNNING) != 0;
-      break;
-    }
+  for (const auto& i : ipv4Interfaces()) {
+    if (nameOrAddress == i.name || nameOrAddress == i.address) return i.running;
   }
-  freeifaddrs(list);
-  return out;
+  return std::nullopt;
 }
 
 }  // namespace
