@@ -10,6 +10,7 @@ vars:
   goal_y: "8.5"
   start_x: "1.5"
   start_y: "2.0"
+  bridge_port: "8765"
 nodes:
   - name: sim
     exec: sim_node
@@ -36,6 +37,13 @@ nodes:
     args: [--robot, "${yaml_dir}/config/robot.yaml"]
     ready: "planner ready"
     ready_timeout_s: 20
+  - name: bridge
+    exec: bridge
+    dds: fastdds
+    args: [--port, "${bridge_port}"]
+    ready: "bridge ready"
+    ready_timeout_s: 20
+    required: false  # a busy port costs the viewer, not the demo
   - name: mission
     exec: mission
     dds: fastdds
