@@ -63,9 +63,12 @@ Expected<void> BridgeNode::connect(const transport::TransportOptions& transport)
                       refusals_.warn("map", "map ignored: " + ok.error());
                       return;
                     }
-                    std::lock_guard<std::mutex> lock(mutex_);
-                    map_ = m;
-                    mapDirty_ = true;
+                    {
+                      std::lock_guard<std::mutex> lock(mutex_);
+                      map_ = m;
+                      mapDirty_ = true;
+                    }
+                    runtime::wakeSleepers();
                   })),
               subscriptions_, "map");
   transport::QosSettings updatesQos = transport::readerQos(QosProfile::kMap);
@@ -133,8 +136,11 @@ Expected<void> BridgeNode::connect(const transport::TransportOptions& transport)
   err += keep(p.createSubscriber<dtrrt_msgs::PlannerTrees>(
                   "planner_trees", QosProfile::kMap,
                   std::function<void(const dtrrt_msgs::PlannerTrees&)>([this](const dtrrt_msgs::PlannerTrees& m) {
-                    std::lock_guard<std::mutex> lock(mutex_);
-                    trees_ = m;
+                    {
+                      std::lock_guard<std::mutex> lock(mutex_);
+                      trees_ = m;
+                    }
+                    runtime::wakeSleepers();  // the run loop sends it now, if its rate allows
                   })),
               subscriptions_, "planner_trees");
   err += keep(p.createSubscriber<dtrrt_msgs::PlannerStatus>(
@@ -177,12 +183,13 @@ void BridgeNode::flushThrottled(double now) {
   std::optional<msgs::dtrrt_msgs::PlannerTrees> trees;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (mapDirty_ && now - lastMapSent_ >= 1.0 / params_.map_rate_hz) {
+    // 0.9: a sample that comes at the rate limit itself must not wait for the next period.
+    if (mapDirty_ && now - lastMapSent_ >= 0.9 / params_.map_rate_hz) {
       map = map_;
       mapDirty_ = false;
       lastMapSent_ = now;
     }
-    if (trees_ && now - lastTreesSent_ >= 1.0 / params_.trees_rate_hz) {
+    if (trees_ && now - lastTreesSent_ >= 0.9 / params_.trees_rate_hz) {
       trees = std::move(trees_);
       trees_.reset();
       lastTreesSent_ = now;

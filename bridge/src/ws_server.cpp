@@ -227,6 +227,11 @@ Expected<std::unique_ptr<WsServer>> WsServer::start(const WsServerOptions& optio
   s.set_fail_handler([p](Hdl h) { p->onClose(h); });
   s.set_message_handler([p](Hdl h, Server::message_ptr m) { p->onMessage(h, std::move(m)); });
   s.set_http_handler([p](Hdl h) { p->onHttp(h); });
+  // Without TCP_NODELAY a small frame (a pose) after a large one waits for the peer's delayed ACK: tens of ms.
+  s.set_socket_init_handler([](Hdl, asio::ip::tcp::socket& socket) {
+    std::error_code ignored;
+    socket.set_option(asio::ip::tcp::no_delay(true), ignored);
+  });
   s.set_validate_handler([p](Hdl h) { return p->onValidate(h); });
   const auto address = asio::ip::make_address(options.bind, ec);
   if (ec) return Error{"--bind '" + options.bind + "' is not an IP address (" + ec.message() + ")"};
