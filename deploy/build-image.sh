@@ -5,7 +5,7 @@ set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 repo=$(dirname "$here")
 nodes=(planner_node sim_node mapping localization mission dtrrt_launch)
-optional=(dds_latency_bench)  # for figures across containers, when it was built
+optional=(dds_latency_bench bridge)  # when they were built: figures across containers, and the viewer
 
 usage() {
   cat <<EOF
