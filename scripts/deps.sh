@@ -11,11 +11,16 @@ packages=(
   iproute2 procps python3
   # containers (deploy/run.sh, tests/deploy/containers): podman as root, netavark for DNS on internal networks
   podman podman-compose runc netavark aardvark-dns iptables nftables
+  # the bridge's tests: Foxglove's own client (npm packages, tests/bridge) and the viewer in headless Chromium
+  nodejs chromium
 )
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
+# npm comes with nodejs from NodeSource; Debian's nodejs needs Debian's npm beside it.
+command -v npm >/dev/null 2>&1 || dpkg-query -W -f='${Status}' npm 2>/dev/null | grep -q "install ok installed" ||
+  missing+=(npm)
 if ((${#missing[@]})); then
   sudo_cmd=()
   [[ $(id -u) -ne 0 ]] && sudo_cmd=(sudo)

@@ -3,6 +3,10 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/build.sh
+# The bridge's tests use pinned npm packages (tests/bridge/package-lock.json).
+if [[ ! -d tests/bridge/node_modules || tests/bridge/package-lock.json -nt tests/bridge/node_modules ]]; then
+  (cd tests/bridge && npm ci --no-audit --no-fund)
+fi
 # Fast DDS leaves shared-memory segments behind when a process is killed; start from a clean /dev/shm.
 fastdds shm clean >/dev/null 2>&1 || true
 status=0
