@@ -19,6 +19,8 @@ using Server = websocketpp::server<websocketpp::config::asio>;
 using Hdl = websocketpp::connection_hdl;
 using websocketpp::frame::opcode::value;
 
+constexpr std::size_t kLargeFrameBytes = 64u << 10;
+
 std::string contentType(std::string_view name) {
   auto ends = [&](std::string_view ext) { return name.size() >= ext.size() && name.substr(name.size() - ext.size()) == ext; };
   if (ends(".html")) return "text/html; charset=utf-8";
@@ -64,14 +66,17 @@ struct WsServer::Impl {
   }
 
   // The one place a data frame is queued for a client: it goes only if the client's buffer has room (or is
-  // empty, so that a frame larger than the bound still reaches a client who keeps up).
+  // empty, so that a frame larger than the bound still reaches a client who keeps up). Large frames (map,
+  // trees) may fill only half of it: on a slow link they are shed first and the small ones (pose, tf,
+  // status) keep coming.
   void sendData(Hdl h, Client& c, std::uint32_t channel, std::uint32_t subscription, const Latest& m) {
     std::error_code ec;
     auto con = server.get_con_from_hdl(h, ec);
     if (ec || !con || con->get_state() != websocketpp::session::state::open) return;
     const std::size_t buffered = con->get_buffered_amount();
     const std::size_t size = kMessageDataHeaderBytes + m.payload->size();
-    if (buffered > 0 && buffered + size > options.clientBufferBytes) {
+    const std::size_t room = size > kLargeFrameBytes ? options.clientBufferBytes / 2 : options.clientBufferBytes;
+    if (buffered > 0 && buffered + size > room) {
       ++c.droppedSinceWarning[channel];
       ++framesDropped;
       return;
