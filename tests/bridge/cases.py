@@ -9,6 +9,7 @@ import importlib.util
 import json
 import os
 import re
+import shutil
 import signal
 import socket
 import subprocess
@@ -151,6 +152,11 @@ def case_viewer():
         assert summary and summary["ok"] is True, "viewer.mjs printed no summary"
         assert os.path.getsize(shot) > 0
         print("screenshots:", ", ".join(summary["screenshots"]))
+        keep = os.environ.get("DTRRT_SCREENSHOT_DIR")  # scripts/viewer_screenshot.sh keeps them
+        if keep:
+            os.makedirs(keep, exist_ok=True)
+            for path in summary["screenshots"]:
+                shutil.copy(path, keep)
         assert bridge.alive(), "the bridge died"
         check_no_collision(ns)
 

@@ -205,6 +205,8 @@ if (goalError > 0.1) fail(`the click meant (${round(lastGoal.x, 2)}, ${round(las
 log(`clicked at (${round(target.x, 1)}, ${round(target.y, 1)}) px: goal (${round(lastGoal.x, 3)}, ${round(lastGoal.y, 3)})`);
 
 let ack = null;
+let startDistance = null;
+let midrun = null;
 let lastReport = 0;
 let robot = null;
 for (;;) {
@@ -218,6 +220,11 @@ for (;;) {
     if (/^goal sent:/.test(s.lastStatus.message)) ack ??= s.lastStatus.message;
   }
   const d = Math.hypot(robot.x - args.goalX, robot.y - args.goalY);
+  startDistance ??= d;
+  if (!midrun && d < 0.6 * startDistance) {  // on the way, trees and trajectory drawn: the picture for docs/
+    midrun = sibling("-midrun");
+    await page.screenshot({ path: midrun });
+  }
   if (d < args.radius) break;
   if (Date.now() - clickedAt > args.timeoutS * 1000) {
     await page.screenshot({ path: sibling("-timeout") });
@@ -253,6 +260,6 @@ console.log(JSON.stringify({
   final_robot: [round(robot.x, 3), round(robot.y, 3)],
   counts: final.counts,
   console_errors: consoleErrors,
-  screenshots: [args.screenshot, sibling("-phone"), sibling("-arrived")],
+  screenshots: [args.screenshot, sibling("-phone"), midrun, sibling("-arrived")].filter(Boolean),
 }));
 await pass();
