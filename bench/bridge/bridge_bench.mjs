@@ -17,7 +17,7 @@ const here = path.dirname(fileURLToPath(import.meta.url));
 const require = createRequire(path.join(here, "../../tests/bridge/package.json"));
 const WebSocket = require("ws");
 
-const args = { binDir: path.join(here, "../../build/bin"), dds: "fastdds", domain: 117, seconds: 15, treeNodes: 3000 };
+const args = { binDir: path.join(here, "../../build/bin"), dds: "fastdds", domain: 117, seconds: 15, treeNodes: 3000, bridgeTreesHz: 10 };
 for (let i = 2; i < process.argv.length; i += 2) {
   const key = process.argv[i].slice(2).replace(/-([a-z])/g, (_, c) => c.toUpperCase());
   if (!(key in args)) throw new Error(`unknown option ${process.argv[i]}`);
@@ -103,7 +103,7 @@ function client(port, topics, record) {
 async function run(clients) {
   const port = await freePort();
   const transport = ["--dds", args.dds, "--domain", String(args.domain), "--namespace", "bench"];
-  const bridge = start("bridge", ["--port", String(port), "--trees-rate-hz", "10", ...transport]);
+  const bridge = start("bridge", ["--port", String(port), "--trees-rate-hz", String(args.bridgeTreesHz), ...transport]);
   await waitFor(bridge, /bridge ready/, 20000);
   const listener = start("bridge_bench_feed", ["listen", ...transport]);
   await waitFor(listener, /listener ready/, 20000);

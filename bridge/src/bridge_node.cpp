@@ -183,16 +183,13 @@ void BridgeNode::flushThrottled(double now) {
   std::optional<msgs::dtrrt_msgs::PlannerTrees> trees;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    // 0.9: a sample that comes at the rate limit itself must not wait for the next period.
-    if (mapDirty_ && now - lastMapSent_ >= 0.9 / params_.map_rate_hz) {
+    if (mapDirty_ && mapSlot_.take(now, params_.map_rate_hz)) {
       map = map_;
       mapDirty_ = false;
-      lastMapSent_ = now;
     }
-    if (trees_ && now - lastTreesSent_ >= 0.9 / params_.trees_rate_hz) {
+    if (trees_ && treesSlot_.take(now, params_.trees_rate_hz)) {
       trees = std::move(trees_);
       trees_.reset();
-      lastTreesSent_ = now;
     }
   }
   // Encoded here, on the run loop, so that a 16 MiB map never holds up a DDS thread.

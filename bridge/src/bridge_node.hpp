@@ -2,6 +2,7 @@
 // goals into goal_pose.
 #pragma once
 
+#include <algorithm>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -42,8 +43,18 @@ class BridgeNode {
   bool mapDirty_ = false;
   std::optional<msgs::dtrrt_msgs::PlannerTrees> trees_;
   msgs::geometry_msgs::Transform laserMount_;  // base_link -> laser, from tf_static
-  double lastMapSent_ = -1e9;
-  double lastTreesSent_ = -1e9;
+  // At most `hz` on average. A slot is a period after the previous slot, not after the previous send, so a
+  // source at the limit rate with some jitter is sent at once rather than a period late.
+  struct RateSlot {
+    double next = -1e9;
+    bool take(double now, double hz) {
+      if (now < next) return false;
+      next = std::max(next + 1.0 / hz, now - 0.5 / hz);
+      return true;
+    }
+  };
+  RateSlot mapSlot_;
+  RateSlot treesSlot_;
   std::uint64_t goalsSent_ = 0;
   runtime::ThrottledLog refusals_;
 };

@@ -1,6 +1,7 @@
 #include "foxglove_adapter.hpp"
 
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <nlohmann/json.hpp>
 
@@ -47,27 +48,72 @@ std::string serialized(const Proto& m) {
   return out;
 }
 
-foxglove::LinePrimitive* lineList(foxglove::SceneEntity* e, double r, double g, double b, double thickness) {
-  auto* line = e->add_lines();
-  line->set_type(foxglove::LinePrimitive::LINE_LIST);
-  line->set_thickness(thickness);
-  line->set_scale_invariant(true);  // in pixels: a tree stays readable at any zoom
-  line->mutable_pose()->mutable_orientation()->set_w(1.0);
-  auto* c = line->mutable_color();
+// The trees are tens of thousands of points: built as Point3 messages they took 20 ms to encode (one allocation
+// each), so their points are written in wire format directly. Everything around them is built with the
+// generated classes, and protobuf's rule that concatenated encodings merge joins the two.
+void appendVarint(std::string& out, std::uint64_t v) {
+  while (v >= 0x80) {
+    out += static_cast<char>((v & 0x7f) | 0x80);
+    v >>= 7;
+  }
+  out += static_cast<char>(v);
+}
+
+void appendTag(std::string& out, int field, int wireType) {
+  appendVarint(out, (static_cast<std::uint64_t>(field) << 3) | static_cast<std::uint64_t>(wireType));
+}
+
+void appendLengthDelimited(std::string& out, int field, std::string_view bytes) {
+  appendTag(out, field, 2);
+  appendVarint(out, bytes.size());
+  out.append(bytes);
+}
+
+void appendDouble(std::string& out, int field, double v) {
+  appendTag(out, field, 1);
+  char bytes[8];
+  std::memcpy(bytes, &v, 8);  // little-endian, as protobuf's fixed64 (x86 and ARM are both little-endian)
+  out.append(bytes, 8);
+}
+
+// One LinePrimitive.points entry: Point3 {x, y} (z = 0 is proto3's default and not written).
+constexpr std::size_t kPointBytes = 2 + 2 * 9;
+void appendPoint(std::string& out, double x, double y) {
+  appendTag(out, foxglove::LinePrimitive::kPointsFieldNumber, 2);
+  appendVarint(out, 2 * 9);
+  appendDouble(out, foxglove::Point3::kXFieldNumber, x);
+  appendDouble(out, foxglove::Point3::kYFieldNumber, y);
+}
+
+void appendSegment(std::string& out, double x0, double y0, double x1, double y1) {
+  appendPoint(out, x0, y0);
+  appendPoint(out, x1, y1);
+}
+
+// A LINE_LIST LinePrimitive around points already in wire format.
+std::string lineList(const std::string& points, double r, double g, double b, double thickness) {
+  foxglove::LinePrimitive line;
+  line.set_type(foxglove::LinePrimitive::LINE_LIST);
+  line.set_thickness(thickness);
+  line.set_scale_invariant(true);  // in pixels: a tree stays readable at any zoom
+  line.mutable_pose()->mutable_orientation()->set_w(1.0);
+  auto* c = line.mutable_color();
   c->set_r(r);
   c->set_g(g);
   c->set_b(b);
   c->set_a(0.8);
-  return line;
+  return serialized(line) + points;
 }
 
-void addSegment(foxglove::LinePrimitive* line, double x0, double y0, double x1, double y1) {
-  auto* a = line->add_points();
-  a->set_x(x0);
-  a->set_y(y0);
-  auto* b = line->add_points();
-  b->set_x(x1);
-  b->set_y(y1);
+std::string sceneEntity(const msgs::builtin_interfaces::Time& stamp, const std::string& frame, const char* id,
+                        const std::string& line) {
+  foxglove::SceneEntity e;
+  setStamp(e.mutable_timestamp(), stamp);
+  e.set_frame_id(frame);
+  e.set_id(id);
+  std::string out = serialized(e);
+  appendLengthDelimited(out, foxglove::SceneEntity::kLinesFieldNumber, line);
+  return out;
 }
 
 // The goal's fields, from whichever encoding the client used.
@@ -229,41 +275,41 @@ std::string pathMessage(const msgs::nav_msgs::Path& path) {
 
 std::string treesMessage(const msgs::dtrrt_msgs::PlannerTrees& trees, const std::string& frameId,
                          std::size_t maxPoints) {
-  foxglove::SceneUpdate update;
-  auto entity = [&](const char* id) {
-    auto* e = update.add_entities();
-    setStamp(e->mutable_timestamp(), trees.header.stamp);
-    e->set_frame_id(trees.header.frame_id.empty() ? frameId : trees.header.frame_id);
-    e->set_id(id);
-    return e;
-  };
   std::size_t budget = maxPoints;
-  auto* workspace = lineList(entity("workspace_tree"), 0.1, 0.6, 0.2, 1.0);
+  std::string workspace, state;  // the Point3 fields of each line list, in wire format
+  workspace.reserve(std::min(budget, 2 * trees.workspace_nodes.size()) * kPointBytes);
   const auto& w = trees.workspace_nodes;
   for (const auto& n : w) {
     if (budget < 2) break;
     if (n.parent < 0 || static_cast<std::size_t>(n.parent) >= w.size()) continue;
-    addSegment(workspace, w[n.parent].x, w[n.parent].y, n.x, n.y);
+    appendSegment(workspace, w[n.parent].x, w[n.parent].y, n.x, n.y);
     budget -= 2;
   }
-  auto* state = lineList(entity("state_tree"), 0.15, 0.35, 0.9, 1.5);
   const auto& s = trees.state_nodes;
   const auto& pts = trees.edge_points;
+  state.reserve(std::min(budget, 2 * (pts.size() + s.size())) * kPointBytes);
   for (const auto& n : s) {
     if (budget < 2) break;
     if (n.parent < 0 || static_cast<std::size_t>(n.parent) >= s.size()) continue;
     const std::size_t begin = n.edge_begin;
     const std::size_t end = std::min<std::size_t>(pts.size(), begin + n.edge_count);
     if (n.edge_count < 2 || begin >= end) {  // not sent: the chord from the parent
-      addSegment(state, s[n.parent].x, s[n.parent].y, n.x, n.y);
+      appendSegment(state, s[n.parent].x, s[n.parent].y, n.x, n.y);
       budget -= 2;
       continue;
     }
     for (std::size_t k = begin + 1; k < end && budget >= 2; ++k, budget -= 2) {
-      addSegment(state, pts[k - 1].x, pts[k - 1].y, pts[k].x, pts[k].y);
+      appendSegment(state, pts[k - 1].x, pts[k - 1].y, pts[k].x, pts[k].y);
     }
   }
-  return serialized(update);
+  const std::string frame = trees.header.frame_id.empty() ? frameId : trees.header.frame_id;
+  std::string out;
+  appendLengthDelimited(out, foxglove::SceneUpdate::kEntitiesFieldNumber,
+                        sceneEntity(trees.header.stamp, frame, "workspace_tree",
+                                    lineList(workspace, 0.1, 0.6, 0.2, 1.0)));
+  appendLengthDelimited(out, foxglove::SceneUpdate::kEntitiesFieldNumber,
+                        sceneEntity(trees.header.stamp, frame, "state_tree", lineList(state, 0.15, 0.35, 0.9, 1.5)));
+  return out;
 }
 
 std::string laserScanMessage(const msgs::sensor_msgs::LaserScan& scan, const std::string& robotFrame,
