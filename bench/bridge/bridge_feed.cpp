@@ -1,7 +1,9 @@
 // bridge_bench_feed: the DDS side of the bridge benchmark.
-//   feed:   publishes a map once, the robot's pose at --pose-hz and synthetic trees at --trees-hz, each stamped
+//   feed:   publishes a map once, the robot's pose at --pose-hz and synthetic trees at --trees-hz, each
+//   stamped
 //           with the wall-clock time it is sent (the bridge puts that stamp in its frames).
-//   listen: a plain DDS subscriber of the same topics; prints the sample -> callback latency (the baseline the
+//   listen: a plain DDS subscriber of the same topics; prints the sample -> callback latency (the baseline
+//   the
 //           bridge's sample -> WebSocket frame latency is compared with) as one JSON line when stopped.
 #include <spdlog/spdlog.h>
 
@@ -109,11 +111,11 @@ int listen(transport::Participant& p) {
         std::lock_guard<std::mutex> lock(mutex);
         poseMs.push_back(age(m.header.stamp));
       }));
-  auto trees = p.createSubscriber<PlannerTrees>(
-      "planner_trees", QosProfile::kMap, std::function<void(const PlannerTrees&)>([&](const auto& m) {
-        std::lock_guard<std::mutex> lock(mutex);
-        treesMs.push_back(age(m.header.stamp));
-      }));
+  auto trees = p.createSubscriber<PlannerTrees>("planner_trees", QosProfile::kMap,
+                                                std::function<void(const PlannerTrees&)>([&](const auto& m) {
+                                                  std::lock_guard<std::mutex> lock(mutex);
+                                                  treesMs.push_back(age(m.header.stamp));
+                                                }));
   if (!pose || !trees) {
     spdlog::error("cannot create subscribers: {}{}", pose.error(), trees.error());
     return 2;
@@ -123,10 +125,11 @@ int listen(transport::Participant& p) {
   }
   std::lock_guard<std::mutex> lock(mutex);
   // The first second is discovery and the late-joiner history: not a steady-state latency.
-  fmt::print("{{\"listener\": {{\"pose_n\": {}, \"pose_p50_ms\": {:.3f}, \"pose_p99_ms\": {:.3f}, \"trees_n\": {}, "
-             "\"trees_p50_ms\": {:.3f}, \"trees_p99_ms\": {:.3f}}}}}\n",
-             poseMs.size(), percentile(poseMs, 0.5), percentile(poseMs, 0.99), treesMs.size(),
-             percentile(treesMs, 0.5), percentile(treesMs, 0.99));
+  fmt::print(
+      "{{\"listener\": {{\"pose_n\": {}, \"pose_p50_ms\": {:.3f}, \"pose_p99_ms\": {:.3f}, \"trees_n\": {}, "
+      "\"trees_p50_ms\": {:.3f}, \"trees_p99_ms\": {:.3f}}}}}\n",
+      poseMs.size(), percentile(poseMs, 0.5), percentile(poseMs, 0.99), treesMs.size(),
+      percentile(treesMs, 0.5), percentile(treesMs, 0.99));
   std::fflush(stdout);
   return 0;
 }
@@ -135,7 +138,8 @@ int listen(transport::Participant& p) {
 
 int main(int argc, char** argv) {
   runtime::installStopSignals();
-  CLI::App app{"bridge_bench_feed: synthetic pose and trees for the bridge benchmark, or a plain DDS listener"};
+  CLI::App app{
+      "bridge_bench_feed: synthetic pose and trees for the bridge benchmark, or a plain DDS listener"};
   std::string mode = "feed";
   double poseHz = 50.0, treesHz = 10.0;
   int treeNodes = 3000, edgePoints = 10;

@@ -12,7 +12,8 @@ namespace dtrrt::bridge {
 namespace {
 
 template <typename T>
-std::string keep(Expected<std::unique_ptr<T>>&& r, std::vector<std::shared_ptr<void>>& into, const char* what) {
+std::string keep(Expected<std::unique_ptr<T>>&& r, std::vector<std::shared_ptr<void>>& into,
+                 const char* what) {
   if (!r) return std::string(what) + ": " + r.error() + "; ";
   into.push_back(std::shared_ptr<T>(std::move(r).value()));
   return "";
@@ -56,21 +57,22 @@ Expected<void> BridgeNode::connect(const transport::TransportOptions& transport)
   goalPub_ = std::move(goal.value());
 
   std::string err;
-  err += keep(p.createSubscriber<nav_msgs::OccupancyGrid>(
-                  "map", QosProfile::kMap,
-                  std::function<void(const nav_msgs::OccupancyGrid&)>([this](const nav_msgs::OccupancyGrid& m) {
-                    if (auto ok = runtime::gridFromMsg(m); !ok) {
-                      refusals_.warn("map", "map ignored: " + ok.error());
-                      return;
-                    }
-                    {
-                      std::lock_guard<std::mutex> lock(mutex_);
-                      map_ = m;
-                      mapDirty_ = true;
-                    }
-                    runtime::wakeSleepers();
-                  })),
-              subscriptions_, "map");
+  err +=
+      keep(p.createSubscriber<nav_msgs::OccupancyGrid>(
+               "map", QosProfile::kMap,
+               std::function<void(const nav_msgs::OccupancyGrid&)>([this](const nav_msgs::OccupancyGrid& m) {
+                 if (auto ok = runtime::gridFromMsg(m); !ok) {
+                   refusals_.warn("map", "map ignored: " + ok.error());
+                   return;
+                 }
+                 {
+                   std::lock_guard<std::mutex> lock(mutex_);
+                   map_ = m;
+                   mapDirty_ = true;
+                 }
+                 runtime::wakeSleepers();
+               })),
+           subscriptions_, "map");
   transport::QosSettings updatesQos = transport::readerQos(QosProfile::kMap);
   updatesQos.depth = 64;
   err += keep(p.createSubscriber<map_msgs::OccupancyGridUpdate>(
@@ -86,20 +88,22 @@ Expected<void> BridgeNode::connect(const transport::TransportOptions& transport)
                         mapDirty_ = true;
                       })),
               subscriptions_, "map_updates");
-  err += keep(p.createSubscriber<geometry_msgs::PoseWithCovarianceStamped>(
-                  params_.pose_topic, QosProfile::kSensor,
-                  std::function<void(const geometry_msgs::PoseWithCovarianceStamped&)>(
-                      [this](const geometry_msgs::PoseWithCovarianceStamped& m) {
-                        if (!runtime::isFinite(m.pose.pose)) {
-                          refusals_.warn("pose", params_.pose_topic + " ignored: a coordinate is not finite");
-                          return;
-                        }
-                        if (wanted(Channel::kTf)) {
-                          send(Channel::kTf, m.header.stamp, frameTransformMessage(m, params_.robot_frame_id));
-                        }
-                        if (wanted(Channel::kRobotPose)) send(Channel::kRobotPose, m.header.stamp, poseInFrameMessage(m));
-                      })),
-              subscriptions_, "pose");
+  err +=
+      keep(p.createSubscriber<geometry_msgs::PoseWithCovarianceStamped>(
+               params_.pose_topic, QosProfile::kSensor,
+               std::function<void(const geometry_msgs::PoseWithCovarianceStamped&)>(
+                   [this](const geometry_msgs::PoseWithCovarianceStamped& m) {
+                     if (!runtime::isFinite(m.pose.pose)) {
+                       refusals_.warn("pose", params_.pose_topic + " ignored: a coordinate is not finite");
+                       return;
+                     }
+                     if (wanted(Channel::kTf)) {
+                       send(Channel::kTf, m.header.stamp, frameTransformMessage(m, params_.robot_frame_id));
+                     }
+                     if (wanted(Channel::kRobotPose))
+                       send(Channel::kRobotPose, m.header.stamp, poseInFrameMessage(m));
+                   })),
+           subscriptions_, "pose");
   err += keep(p.createSubscriber<tf2_msgs::TFMessage>(
                   "tf_static", QosProfile::kMap,
                   std::function<void(const tf2_msgs::TFMessage&)>([this](const tf2_msgs::TFMessage& m) {
@@ -130,25 +134,28 @@ Expected<void> BridgeNode::connect(const transport::TransportOptions& transport)
               subscriptions_, "trajectory");
   err += keep(p.createSubscriber<nav_msgs::Path>(
                   "plan", QosProfile::kTrajectory,
-                  std::function<void(const nav_msgs::Path&)>(
-                      [this](const nav_msgs::Path& m) { send(Channel::kPlan, m.header.stamp, pathMessage(m)); })),
+                  std::function<void(const nav_msgs::Path&)>([this](const nav_msgs::Path& m) {
+                    send(Channel::kPlan, m.header.stamp, pathMessage(m));
+                  })),
               subscriptions_, "plan");
-  err += keep(p.createSubscriber<dtrrt_msgs::PlannerTrees>(
-                  "planner_trees", QosProfile::kMap,
-                  std::function<void(const dtrrt_msgs::PlannerTrees&)>([this](const dtrrt_msgs::PlannerTrees& m) {
-                    {
-                      std::lock_guard<std::mutex> lock(mutex_);
-                      trees_ = m;
-                    }
-                    runtime::wakeSleepers();  // the run loop sends it now, if its rate allows
-                  })),
-              subscriptions_, "planner_trees");
-  err += keep(p.createSubscriber<dtrrt_msgs::PlannerStatus>(
-                  "planner_status", QosProfile::kCommand,
-                  std::function<void(const dtrrt_msgs::PlannerStatus&)>([this](const dtrrt_msgs::PlannerStatus& m) {
-                    send(Channel::kPlannerStatus, m.header.stamp, plannerStatusJson(m));
-                  })),
-              subscriptions_, "planner_status");
+  err += keep(
+      p.createSubscriber<dtrrt_msgs::PlannerTrees>(
+          "planner_trees", QosProfile::kMap,
+          std::function<void(const dtrrt_msgs::PlannerTrees&)>([this](const dtrrt_msgs::PlannerTrees& m) {
+            {
+              std::lock_guard<std::mutex> lock(mutex_);
+              trees_ = m;
+            }
+            runtime::wakeSleepers();  // the run loop sends it now, if its rate allows
+          })),
+      subscriptions_, "planner_trees");
+  err += keep(
+      p.createSubscriber<dtrrt_msgs::PlannerStatus>(
+          "planner_status", QosProfile::kCommand,
+          std::function<void(const dtrrt_msgs::PlannerStatus&)>([this](const dtrrt_msgs::PlannerStatus& m) {
+            send(Channel::kPlannerStatus, m.header.stamp, plannerStatusJson(m));
+          })),
+      subscriptions_, "planner_status");
   err += keep(p.createSubscriber<dtrrt_msgs::SimStatus>(
                   "sim_status", QosProfile::kSensor,
                   std::function<void(const dtrrt_msgs::SimStatus&)>([this](const dtrrt_msgs::SimStatus& m) {
@@ -171,9 +178,9 @@ std::pair<StatusLevel, std::string> BridgeNode::onClientPublish(const ClientPubl
   }
   ++goalsSent_;
   const auto& p = goal->pose;
-  const std::string text = fmt::format("goal sent: ({:.2f}, {:.2f}, {:.2f} rad) on goal_pose{}", p.position.x,
-                                       p.position.y, runtime::yawOf(p.orientation),
-                                       extent ? "" : " (no map yet: not checked against one)");
+  const std::string text =
+      fmt::format("goal sent: ({:.2f}, {:.2f}, {:.2f} rad) on goal_pose{}", p.position.x, p.position.y,
+                  runtime::yawOf(p.orientation), extent ? "" : " (no map yet: not checked against one)");
   spdlog::info("{}", text);
   return {StatusLevel::kInfo, text};
 }
@@ -201,17 +208,20 @@ void BridgeNode::flushThrottled(double now) {
 }
 
 int BridgeNode::run() {
-  const std::string host = params_.bind.find(':') != std::string::npos ? "[" + params_.bind + "]" : params_.bind;
+  const std::string host =
+      params_.bind.find(':') != std::string::npos ? "[" + params_.bind + "]" : params_.bind;
   const std::string address = host + ":" + std::to_string(server_->port());
-  spdlog::info("bridge ready: Foxglove ws://{} (subprotocol {}), viewer http://{}/", address, kSubprotocol, address);
+  spdlog::info("bridge ready: Foxglove ws://{} (subprotocol {}), viewer http://{}/", address, kSubprotocol,
+               address);
   auto lastStats = std::chrono::steady_clock::now();
   while (!runtime::stopRequested()) {
     flushThrottled(runtime::wallSeconds());
     if (std::chrono::steady_clock::now() - lastStats > std::chrono::seconds(30)) {
       lastStats = std::chrono::steady_clock::now();
       const auto s = server_->stats();
-      spdlog::info("clients {} | frames sent {} | dropped for slow clients {} | bad client inputs {} | goals {}",
-                   s.clients, s.framesSent, s.framesDropped, s.badInputs, goalsSent_);
+      spdlog::info(
+          "clients {} | frames sent {} | dropped for slow clients {} | bad client inputs {} | goals {}",
+          s.clients, s.framesSent, s.framesDropped, s.badInputs, goalsSent_);
     }
     runtime::sleepUntil(std::chrono::steady_clock::now() + std::chrono::milliseconds(20));
   }

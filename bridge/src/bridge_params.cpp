@@ -6,7 +6,8 @@ void bindParams(runtime::ParamBinder& b, BridgeParams& p) {
   b.add("bind", p.bind, "Address to listen on (127.0.0.1: this computer only; 0.0.0.0: every interface)",
         "--bind");
   b.add("port", p.port, "TCP port of the WebSocket server and the viewer (0: any free port)", "--port");
-  b.add("client_buffer_kib", p.client_buffer_kib, "Send buffer per client; a slow client loses frames beyond it (KiB)");
+  b.add("client_buffer_kib", p.client_buffer_kib,
+        "Send buffer per client; a slow client loses frames beyond it (KiB)");
   b.add("max_client_frame_kib", p.max_client_frame_kib, "Largest binary frame a client may send (KiB)");
   b.add("map_rate_hz", p.map_rate_hz, "The map is re-sent after updates at most this often (Hz)");
   b.add("trees_rate_hz", p.trees_rate_hz, "The trees are sent at most this often (Hz)", "--trees-rate-hz");
@@ -24,8 +25,10 @@ Expected<void> validate(const BridgeParams& p) {
   };
   need(!p.bind.empty(), "bind must name an address (127.0.0.1 for this computer only)");
   need(p.port >= 0 && p.port <= 65535, "port must be in [0, 65535]");
-  need(p.client_buffer_kib >= 64 && p.client_buffer_kib <= (1 << 20), "client_buffer_kib must be in [64, 1048576]");
-  need(p.max_client_frame_kib >= 1 && p.max_client_frame_kib <= 4096, "max_client_frame_kib must be in [1, 4096]");
+  need(p.client_buffer_kib >= 64 && p.client_buffer_kib <= (1 << 20),
+       "client_buffer_kib must be in [64, 1048576]");
+  need(p.max_client_frame_kib >= 1 && p.max_client_frame_kib <= 4096,
+       "max_client_frame_kib must be in [1, 4096]");
   need(p.map_rate_hz > 0.0 && p.map_rate_hz <= 50.0, "map_rate_hz must be in (0, 50]");
   need(p.trees_rate_hz > 0.0 && p.trees_rate_hz <= 50.0, "trees_rate_hz must be in (0, 50]");
   need(p.trees_max_points >= 2, "trees_max_points must be >= 2");

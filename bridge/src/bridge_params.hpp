@@ -15,7 +15,7 @@ struct BridgeParams {
   int max_client_frame_kib = 64;   // a client's binary frame larger than this is refused
   double map_rate_hz = 2.0;        // the map is re-sent whole after updates, at most this often
   double trees_rate_hz = 2.0;
-  int trees_max_points = 400000;   // line points per trees message at most
+  int trees_max_points = 400000;  // line points per trees message at most
   std::string pose_topic = "pose";
   std::string robot_frame_id = "base_link";
   std::string frame_id = "map";

@@ -60,7 +60,8 @@ const std::vector<ChannelSpec>& channelSpecs() {
       protobufChannel(Channel::kPlan, "/plan", "foxglove.PosesInFrame"),
       protobufChannel(Channel::kTrees, "/trees", "foxglove.SceneUpdate"),
       protobufChannel(Channel::kScan, "/scan", "foxglove.LaserScan"),
-      jsonChannel(Channel::kPlannerStatus, "/planner_status", "dtrrt_msgs/PlannerStatus", kPlannerStatusSchema),
+      jsonChannel(Channel::kPlannerStatus, "/planner_status", "dtrrt_msgs/PlannerStatus",
+                  kPlannerStatusSchema),
       jsonChannel(Channel::kSimStatus, "/sim_status", "dtrrt_msgs/SimStatus", kSimStatusSchema),
   };
   return specs;
@@ -78,8 +79,8 @@ std::string base64(std::string_view bytes) {
   out.reserve((bytes.size() + 2) / 3 * 4);
   std::size_t i = 0;
   for (; i + 2 < bytes.size(); i += 3) {
-    const auto n = (std::uint32_t(std::uint8_t(bytes[i])) << 16) | (std::uint32_t(std::uint8_t(bytes[i + 1])) << 8) |
-                   std::uint8_t(bytes[i + 2]);
+    const auto n = (std::uint32_t(std::uint8_t(bytes[i])) << 16) |
+                   (std::uint32_t(std::uint8_t(bytes[i + 1])) << 8) | std::uint8_t(bytes[i + 2]);
     for (int shift : {18, 12, 6, 0}) out += kAlphabet[(n >> shift) & 63];
   }
   if (const std::size_t rest = bytes.size() - i; rest > 0) {

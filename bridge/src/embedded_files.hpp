@@ -1,5 +1,5 @@
-// Files compiled into the bridge at build time (bridge/cmake/embed_files.cmake): the channels' schemas and the
-// viewer, so that the binary needs nothing installed beside it.
+// Files compiled into the bridge at build time (bridge/cmake/embed_files.cmake): the channels' schemas and
+// the viewer, so that the binary needs nothing installed beside it.
 #pragma once
 
 #include <string_view>

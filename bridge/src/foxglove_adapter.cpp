@@ -48,9 +48,9 @@ std::string serialized(const Proto& m) {
   return out;
 }
 
-// The trees are tens of thousands of points: built as Point3 messages they took 20 ms to encode (one allocation
-// each), so their points are written in wire format directly. Everything around them is built with the
-// generated classes, and protobuf's rule that concatenated encodings merge joins the two.
+// The trees are tens of thousands of points: built as Point3 messages they took 20 ms to encode (one
+// allocation each), so their points are written in wire format directly. Everything around them is built with
+// the generated classes, and protobuf's rule that concatenated encodings merge joins the two.
 void appendVarint(std::string& out, std::uint64_t v) {
   while (v >= 0x80) {
     out += static_cast<char>((v & 0x7f) | 0x80);
@@ -157,7 +157,8 @@ Expected<GoalFields> goalFromJson(std::string_view payload, bool poseStamped) {
   // No orientation is the identity, as rviz2 would have it; a partial one is an error.
   if (j.at("pose").contains("orientation")) {
     double* targets[] = {&g.q.x, &g.q.y, &g.q.z, &g.q.w};
-    const char* names[] = {"pose.orientation.x", "pose.orientation.y", "pose.orientation.z", "pose.orientation.w"};
+    const char* names[] = {"pose.orientation.x", "pose.orientation.y", "pose.orientation.z",
+                           "pose.orientation.w"};
     for (int i = 0; i < 4; ++i) {
       auto v = number(j, names[i]);
       if (!v) return Error{v.error()};
@@ -304,11 +305,12 @@ std::string treesMessage(const msgs::dtrrt_msgs::PlannerTrees& trees, const std:
   }
   const std::string frame = trees.header.frame_id.empty() ? frameId : trees.header.frame_id;
   std::string out;
-  appendLengthDelimited(out, foxglove::SceneUpdate::kEntitiesFieldNumber,
-                        sceneEntity(trees.header.stamp, frame, "workspace_tree",
-                                    lineList(workspace, 0.1, 0.6, 0.2, 1.0)));
-  appendLengthDelimited(out, foxglove::SceneUpdate::kEntitiesFieldNumber,
-                        sceneEntity(trees.header.stamp, frame, "state_tree", lineList(state, 0.15, 0.35, 0.9, 1.5)));
+  appendLengthDelimited(
+      out, foxglove::SceneUpdate::kEntitiesFieldNumber,
+      sceneEntity(trees.header.stamp, frame, "workspace_tree", lineList(workspace, 0.1, 0.6, 0.2, 1.0)));
+  appendLengthDelimited(
+      out, foxglove::SceneUpdate::kEntitiesFieldNumber,
+      sceneEntity(trees.header.stamp, frame, "state_tree", lineList(state, 0.15, 0.35, 0.9, 1.5)));
   return out;
 }
 
@@ -337,8 +339,8 @@ std::string laserScanMessage(const msgs::sensor_msgs::LaserScan& scan, const std
 }
 
 std::string plannerStatusJson(const msgs::dtrrt_msgs::PlannerStatus& s) {
-  static const char* kNames[] = {"idle",         "planning",     "path found",    "partial", "goal reached",
-                                 "no path",      "invalid goal", "invalid start", "no map",  "error"};
+  static const char* kNames[] = {"idle",    "planning",     "path found",    "partial", "goal reached",
+                                 "no path", "invalid goal", "invalid start", "no map",  "error"};
   const char* name = s.status < std::size(kNames) ? kNames[s.status] : "unknown";
   return json{{"status", name},
               {"status_code", s.status},
@@ -378,18 +380,21 @@ Expected<msgs::geometry_msgs::PoseStamped> goalFromClient(const ClientPublish& m
     fields = goalFromJson(message.payload, false);
   } else if (ch.schemaName == "foxglove.PoseInFrame" && ch.encoding == "protobuf") {
     fields = goalFromProtobuf(message.payload);
-  } else if ((ch.schemaName == "geometry_msgs/msg/PoseStamped" || ch.schemaName == "geometry_msgs/PoseStamped") &&
+  } else if ((ch.schemaName == "geometry_msgs/msg/PoseStamped" ||
+              ch.schemaName == "geometry_msgs/PoseStamped") &&
              ch.encoding == "json") {
     fields = goalFromJson(message.payload, true);
   } else {
-    return Error{"goal: schema '" + ch.schemaName + "' in " + ch.encoding +
-                 " is not taken; send foxglove.PoseInFrame (json or protobuf) or geometry_msgs/msg/PoseStamped "
-                 "(json)"};
+    return Error{
+        "goal: schema '" + ch.schemaName + "' in " + ch.encoding +
+        " is not taken; send foxglove.PoseInFrame (json or protobuf) or geometry_msgs/msg/PoseStamped "
+        "(json)"};
   }
   if (!fields) return Error{fields.error()};
   const GoalFields& g = *fields;
   if (!std::isfinite(g.x) || !std::isfinite(g.y) || !std::isfinite(g.z)) {
-    return Error{"goal: the position is not finite (" + std::to_string(g.x) + ", " + std::to_string(g.y) + ")"};
+    return Error{"goal: the position is not finite (" + std::to_string(g.x) + ", " + std::to_string(g.y) +
+                 ")"};
   }
   msgs::geometry_msgs::PoseStamped out;
   out.pose.orientation = g.q;
@@ -401,9 +406,10 @@ Expected<msgs::geometry_msgs::PoseStamped> goalFromClient(const ClientPublish& m
   }
   if (map && (g.x < map->originX || g.y < map->originY || g.x > map->originX + map->width ||
               g.y > map->originY + map->height)) {
-    return Error{"goal: (" + std::to_string(g.x) + ", " + std::to_string(g.y) + ") is outside the map, which spans [" +
-                 std::to_string(map->originX) + ", " + std::to_string(map->originX + map->width) + "] x [" +
-                 std::to_string(map->originY) + ", " + std::to_string(map->originY + map->height) + "]"};
+    return Error{"goal: (" + std::to_string(g.x) + ", " + std::to_string(g.y) +
+                 ") is outside the map, which spans [" + std::to_string(map->originX) + ", " +
+                 std::to_string(map->originX + map->width) + "] x [" + std::to_string(map->originY) + ", " +
+                 std::to_string(map->originY + map->height) + "]"};
   }
   out.header.frame_id = mapFrame;
   out.header.stamp = runtime::wallNow();

@@ -26,16 +26,18 @@ struct MapExtent {
 MapExtent extentOf(const msgs::nav_msgs::OccupancyGrid& map);
 
 // Applies a map patch in place, after checking that it fits the map. "" / error naming what is wrong.
-Expected<void> patchMap(msgs::nav_msgs::OccupancyGrid& map, const msgs::map_msgs::OccupancyGridUpdate& update);
+Expected<void> patchMap(msgs::nav_msgs::OccupancyGrid& map,
+                        const msgs::map_msgs::OccupancyGridUpdate& update);
 
 // Each returns a serialized Foxglove protobuf message.
-std::string gridMessage(const msgs::nav_msgs::OccupancyGrid& map);                       // foxglove.Grid
+std::string gridMessage(const msgs::nav_msgs::OccupancyGrid& map);  // foxglove.Grid
 std::string frameTransformMessage(const msgs::geometry_msgs::PoseWithCovarianceStamped& pose,
-                                  const std::string& childFrame);                       // foxglove.FrameTransform
-std::string poseInFrameMessage(const msgs::geometry_msgs::PoseWithCovarianceStamped& pose);  // foxglove.PoseInFrame
+                                  const std::string& childFrame);  // foxglove.FrameTransform
+std::string poseInFrameMessage(
+    const msgs::geometry_msgs::PoseWithCovarianceStamped& pose);  // foxglove.PoseInFrame
 std::string trajectoryMessage(const msgs::dtrrt_msgs::Trajectory& trajectory,
-                              const std::string& frameId);                               // foxglove.PosesInFrame
-std::string pathMessage(const msgs::nav_msgs::Path& path);                               // foxglove.PosesInFrame
+                              const std::string& frameId);  // foxglove.PosesInFrame
+std::string pathMessage(const msgs::nav_msgs::Path& path);  // foxglove.PosesInFrame
 // foxglove.SceneUpdate with entities workspace_tree and state_tree (LINE_LIST each), at most maxPoints
 // line points in all, so that a huge tree cannot make a huge frame.
 std::string treesMessage(const msgs::dtrrt_msgs::PlannerTrees& trees, const std::string& frameId,

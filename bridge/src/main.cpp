@@ -12,7 +12,8 @@ int main(int argc, char** argv) {
   mallopt(M_MMAP_THRESHOLD, 64 << 20);
   mallopt(M_TRIM_THRESHOLD, 128 << 20);
   return runtime::runNodeMain<bridge::BridgeNode, bridge::BridgeParams>(
-      argc, argv, "bridge", "a Foxglove WebSocket server and a web viewer for the node set; goals from either",
+      argc, argv, "bridge",
+      "a Foxglove WebSocket server and a web viewer for the node set; goals from either",
       [](runtime::ParamBinder& b, bridge::BridgeParams& p) { bridge::bindParams(b, p); },
       [](const bridge::BridgeParams& p) { return bridge::validate(p); });
 }

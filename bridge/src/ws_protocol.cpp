@@ -8,9 +8,13 @@ namespace {
 using nlohmann::json;
 
 // Topics a client may publish on; anything else is refused when advertised.
-bool isGoalTopic(const std::string& topic) { return topic == "/goal_pose" || topic == "goal_pose"; }
+bool isGoalTopic(const std::string& topic) {
+  return topic == "/goal_pose" || topic == "goal_pose";
+}
 
-const json& asJson(const void* p) { return *static_cast<const json*>(p); }
+const json& asJson(const void* p) {
+  return *static_cast<const json*>(p);
+}
 
 // An unsigned 32-bit id at json[key], or why not.
 Expected<std::uint32_t> idField(const json& j, const char* key, const std::string& where) {
@@ -86,7 +90,8 @@ std::string messageDataFrame(std::uint32_t subscriptionId, std::uint64_t stampNs
 TextReply ClientSession::onText(std::string_view text) {
   json j = json::parse(text, nullptr, false);
   if (j.is_discarded()) {
-    return error("malformed JSON: not a JSON text (" + std::to_string(text.size()) + " bytes); nothing was done");
+    return error("malformed JSON: not a JSON text (" + std::to_string(text.size()) +
+                 " bytes); nothing was done");
   }
   if (!j.is_object() || !j.contains("op") || !j.at("op").is_string()) {
     return error("a text message must be a JSON object with a string field 'op'");
@@ -96,8 +101,9 @@ TextReply ClientSession::onText(std::string_view text) {
   if (op == "unsubscribe") return unsubscribe(&j);
   if (op == "advertise") return advertise(&j);
   if (op == "unadvertise") return unadvertise(&j);
-  return error("unknown op '" + op +
-               "': this server takes subscribe, unsubscribe, advertise and unadvertise (capability clientPublish)");
+  return error(
+      "unknown op '" + op +
+      "': this server takes subscribe, unsubscribe, advertise and unadvertise (capability clientPublish)");
 }
 
 TextReply ClientSession::subscribe(const void* p) {
@@ -112,9 +118,9 @@ TextReply ClientSession::subscribe(const void* p) {
       continue;
     }
     if (!findChannel(*channel)) {
-      reply.statuses.push_back(statusJson(StatusLevel::kError, "subscribe: unknown channel " +
-                                                                   std::to_string(*channel) +
-                                                                   " (not advertised by this server)"));
+      reply.statuses.push_back(statusJson(
+          StatusLevel::kError,
+          "subscribe: unknown channel " + std::to_string(*channel) + " (not advertised by this server)"));
       continue;
     }
     if (subscriptions_.count(*id)) {
@@ -123,9 +129,10 @@ TextReply ClientSession::subscribe(const void* p) {
       continue;
     }
     if (byChannel_.count(*channel)) {
-      reply.statuses.push_back(statusJson(StatusLevel::kError, "subscribe: channel " + std::to_string(*channel) +
-                                                                   " is already subscribed (subscription " +
-                                                                   std::to_string(byChannel_[*channel]) + ")"));
+      reply.statuses.push_back(
+          statusJson(StatusLevel::kError, "subscribe: channel " + std::to_string(*channel) +
+                                              " is already subscribed (subscription " +
+                                              std::to_string(byChannel_[*channel]) + ")"));
       continue;
     }
     subscriptions_[*id] = *channel;
@@ -141,12 +148,14 @@ TextReply ClientSession::unsubscribe(const void* p) {
   TextReply reply;
   for (const json& v : *ids) {
     if (!v.is_number_unsigned()) {
-      reply.statuses.push_back(statusJson(StatusLevel::kError, "unsubscribe: bad subscription id " + v.dump()));
+      reply.statuses.push_back(
+          statusJson(StatusLevel::kError, "unsubscribe: bad subscription id " + v.dump()));
       continue;
     }
     const auto it = subscriptions_.find(static_cast<std::uint32_t>(v.get<std::uint64_t>()));
     if (it == subscriptions_.end()) {
-      reply.statuses.push_back(statusJson(StatusLevel::kError, "unsubscribe: unknown subscription " + v.dump()));
+      reply.statuses.push_back(
+          statusJson(StatusLevel::kError, "unsubscribe: unknown subscription " + v.dump()));
       continue;
     }
     byChannel_.erase(it->second);
@@ -164,9 +173,14 @@ TextReply ClientSession::advertise(const void* p) {
     auto topic = stringField(c, "topic", "advertise");
     auto encoding = stringField(c, "encoding", "advertise");
     auto schemaName = stringField(c, "schemaName", "advertise");
-    std::string bad = !id ? id.error() : !topic ? topic.error() : !encoding ? encoding.error() : !schemaName ? schemaName.error() : "";
+    std::string bad = !id           ? id.error()
+                      : !topic      ? topic.error()
+                      : !encoding   ? encoding.error()
+                      : !schemaName ? schemaName.error()
+                                    : "";
     if (bad.empty() && !isGoalTopic(*topic)) {
-      bad = "advertise: topic '" + *topic + "' cannot be published to; clients may publish goals on /goal_pose";
+      bad =
+          "advertise: topic '" + *topic + "' cannot be published to; clients may publish goals on /goal_pose";
     }
     if (bad.empty() && *encoding != "json" && *encoding != "protobuf") {
       bad = "advertise: encoding '" + *encoding + "' is not supported (json or protobuf)";
@@ -185,8 +199,10 @@ TextReply ClientSession::unadvertise(const void* p) {
   if (!ids) return error("unadvertise: 'channelIds' must be an array of numbers");
   TextReply reply;
   for (const json& v : *ids) {
-    if (!v.is_number_unsigned() || !clientChannels_.erase(static_cast<std::uint32_t>(v.get<std::uint64_t>()))) {
-      reply.statuses.push_back(statusJson(StatusLevel::kError, "unadvertise: unknown client channel " + v.dump()));
+    if (!v.is_number_unsigned() ||
+        !clientChannels_.erase(static_cast<std::uint32_t>(v.get<std::uint64_t>()))) {
+      reply.statuses.push_back(
+          statusJson(StatusLevel::kError, "unadvertise: unknown client channel " + v.dump()));
     }
   }
   return reply;
@@ -210,7 +226,8 @@ Expected<ClientPublish> ClientSession::onBinary(std::string_view frame) const {
   for (int i = 0; i < 4; ++i) channel |= std::uint32_t(std::uint8_t(frame[1 + i])) << (8 * i);
   const auto it = clientChannels_.find(channel);
   if (it == clientChannels_.end()) {
-    return Error{"client message data on channel " + std::to_string(channel) + ", which this client never advertised"};
+    return Error{"client message data on channel " + std::to_string(channel) +
+                 ", which this client never advertised"};
   }
   return ClientPublish{it->second, std::string(frame.substr(5))};
 }

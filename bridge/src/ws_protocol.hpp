@@ -1,5 +1,5 @@
-// The Foxglove WebSocket protocol (foxglove.websocket.v1) as plain functions and one per-client state, with no
-// sockets: what a client may send, what the server answers, and the binary frame layouts.
+// The Foxglove WebSocket protocol (foxglove.websocket.v1) as plain functions and one per-client state, with
+// no sockets: what a client may send, what the server answers, and the binary frame layouts.
 #pragma once
 
 #include <cstdint>
@@ -42,7 +42,7 @@ struct ClientPublish {
 
 // What the server does after a client's text frame.
 struct TextReply {
-  std::vector<std::string> statuses;             // status messages for that client (errors, warnings)
+  std::vector<std::string> statuses;              // status messages for that client (errors, warnings)
   std::vector<std::uint32_t> subscribedChannels;  // channels newly subscribed: send them their latest message
 };
 

@@ -22,7 +22,9 @@ using websocketpp::frame::opcode::value;
 constexpr std::size_t kLargeFrameBytes = 64u << 10;
 
 std::string contentType(std::string_view name) {
-  auto ends = [&](std::string_view ext) { return name.size() >= ext.size() && name.substr(name.size() - ext.size()) == ext; };
+  auto ends = [&](std::string_view ext) {
+    return name.size() >= ext.size() && name.substr(name.size() - ext.size()) == ext;
+  };
   if (ends(".html")) return "text/html; charset=utf-8";
   if (ends(".js")) return "text/javascript; charset=utf-8";
   if (ends(".css")) return "text/css; charset=utf-8";
@@ -75,7 +77,8 @@ struct WsServer::Impl {
     if (ec || !con || con->get_state() != websocketpp::session::state::open) return;
     const std::size_t buffered = con->get_buffered_amount();
     const std::size_t size = kMessageDataHeaderBytes + m.payload->size();
-    const std::size_t room = size > kLargeFrameBytes ? options.clientBufferBytes / 2 : options.clientBufferBytes;
+    const std::size_t room =
+        size > kLargeFrameBytes ? options.clientBufferBytes / 2 : options.clientBufferBytes;
     if (buffered > 0 && buffered + size > room) {
       ++c.droppedSinceWarning[channel];
       ++framesDropped;
@@ -128,7 +131,8 @@ struct WsServer::Impl {
     Client& c = it->second;
     if (msg->get_opcode() == value::text) {
       std::array<bool, kChannelCount + 1> before{};
-      for (std::uint32_t ch = 1; ch <= kChannelCount; ++ch) before[ch] = c.session.subscriptionFor(ch).has_value();
+      for (std::uint32_t ch = 1; ch <= kChannelCount; ++ch)
+        before[ch] = c.session.subscriptionFor(ch).has_value();
       TextReply reply = c.session.onText(msg->get_payload());
       for (std::uint32_t ch = 1; ch <= kChannelCount; ++ch) {
         const bool now = c.session.subscriptionFor(ch).has_value();
@@ -200,9 +204,10 @@ struct WsServer::Impl {
         where += (where.empty() ? "" : ", ") + findChannel(ch)->topic + ": " + std::to_string(n);
       }
       c.droppedSinceWarning.clear();
-      const std::string message = "dropped " + std::to_string(total) + " frames in the last second (" + where +
-                                  "): this client reads slower than the data comes, and the bridge keeps at most " +
-                                  std::to_string(options.clientBufferBytes >> 10) + " KiB queued for it";
+      const std::string message =
+          "dropped " + std::to_string(total) + " frames in the last second (" + where +
+          "): this client reads slower than the data comes, and the bridge keeps at most " +
+          std::to_string(options.clientBufferBytes >> 10) + " KiB queued for it";
       log.warn("slow " + c.peer, "client " + c.peer + ": " + message);
       sendText(h, statusJson(StatusLevel::kWarning, message));
     }
@@ -213,7 +218,8 @@ struct WsServer::Impl {
   }
 };
 
-Expected<std::unique_ptr<WsServer>> WsServer::start(const WsServerOptions& options, ClientPublishHandler onPublish) {
+Expected<std::unique_ptr<WsServer>> WsServer::start(const WsServerOptions& options,
+                                                    ClientPublishHandler onPublish) {
   auto impl = std::make_unique<Impl>();
   impl->options = options;
   impl->onPublish = std::move(onPublish);
@@ -232,7 +238,8 @@ Expected<std::unique_ptr<WsServer>> WsServer::start(const WsServerOptions& optio
   s.set_fail_handler([p](Hdl h) { p->onClose(h); });
   s.set_message_handler([p](Hdl h, Server::message_ptr m) { p->onMessage(h, std::move(m)); });
   s.set_http_handler([p](Hdl h) { p->onHttp(h); });
-  // Without TCP_NODELAY a small frame (a pose) after a large one waits for the peer's delayed ACK: tens of ms.
+  // Without TCP_NODELAY a small frame (a pose) after a large one waits for the peer's delayed ACK: tens of
+  // ms.
   s.set_socket_init_handler([](Hdl, asio::ip::tcp::socket& socket) {
     std::error_code ignored;
     socket.set_option(asio::ip::tcp::no_delay(true), ignored);
@@ -242,10 +249,13 @@ Expected<std::unique_ptr<WsServer>> WsServer::start(const WsServerOptions& optio
   if (ec) return Error{"--bind '" + options.bind + "' is not an IP address (" + ec.message() + ")"};
   s.listen(asio::ip::tcp::endpoint(address, options.port), ec);
   if (ec) {
-    return Error{"cannot listen on " + options.bind + ":" + std::to_string(options.port) + ": " + ec.message()};
+    return Error{"cannot listen on " + options.bind + ":" + std::to_string(options.port) + ": " +
+                 ec.message()};
   }
   s.start_accept(ec);
-  if (ec) return Error{"cannot accept on " + options.bind + ":" + std::to_string(options.port) + ": " + ec.message()};
+  if (ec)
+    return Error{"cannot accept on " + options.bind + ":" + std::to_string(options.port) + ": " +
+                 ec.message()};
   auto local = s.get_local_endpoint(ec);
   p->port = ec ? options.port : local.port();
   p->warnDrops();
@@ -267,7 +277,8 @@ WsServer::~WsServer() {
     std::error_code ec;
     p->server.stop_listening(ec);
     p->warnTimer.cancel();
-    for (auto& [h, c] : p->clients) p->server.close(h, websocketpp::close::status::going_away, "bridge stopping", ec);
+    for (auto& [h, c] : p->clients)
+      p->server.close(h, websocketpp::close::status::going_away, "bridge stopping", ec);
   });
   // Give the closing handshakes a moment, then stop whatever is left.
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
@@ -275,7 +286,8 @@ WsServer::~WsServer() {
   if (p->thread.joinable()) p->thread.join();
 }
 
-void WsServer::publish(std::uint32_t channelId, std::uint64_t stampNs, std::shared_ptr<const std::string> payload) {
+void WsServer::publish(std::uint32_t channelId, std::uint64_t stampNs,
+                       std::shared_ptr<const std::string> payload) {
   if (channelId < 1 || channelId > kChannelCount || !payload) return;
   Impl* p = impl_.get();
   asio::post(p->io, [p, channelId, stampNs, payload = std::move(payload)]() mutable {
@@ -287,7 +299,9 @@ bool WsServer::wanted(std::uint32_t channelId) const {
   return channelId >= 1 && channelId <= kChannelCount && impl_->subscribers[channelId] > 0;
 }
 
-std::uint16_t WsServer::port() const { return impl_->port; }
+std::uint16_t WsServer::port() const {
+  return impl_->port;
+}
 
 WsServerStats WsServer::stats() const {
   return {impl_->clientCount, impl_->framesSent, impl_->framesDropped, impl_->badInputs};

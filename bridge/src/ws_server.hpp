@@ -1,9 +1,9 @@
-// The WebSocket side of the bridge: a websocketpp server on standalone asio, in a thread of its own. It speaks
-// foxglove.websocket.v1 on "/" and serves the viewer's files over HTTP on the same port.
+// The WebSocket side of the bridge: a websocketpp server on standalone asio, in a thread of its own. It
+// speaks foxglove.websocket.v1 on "/" and serves the viewer's files over HTTP on the same port.
 //
 // Everything that touches a socket runs on the server's thread. publish() only hands a frame over, so a DDS
-// callback never waits on a client. Each client has a bounded send buffer: a frame that does not fit is dropped
-// for that client alone, who is told so once a second.
+// callback never waits on a client. Each client has a bounded send buffer: a frame that does not fit is
+// dropped for that client alone, who is told so once a second.
 #pragma once
 
 #include <atomic>
@@ -19,7 +19,7 @@ namespace dtrrt::bridge {
 
 struct WsServerOptions {
   std::string bind = "127.0.0.1";
-  std::uint16_t port = 8765;          // 0: any free port (see WsServer::port())
+  std::uint16_t port = 8765;  // 0: any free port (see WsServer::port())
   std::size_t clientBufferBytes = 8u << 20;
   std::size_t maxClientFrameBytes = 64u << 10;
   std::string name = "dtrrt bridge";
@@ -38,7 +38,8 @@ class WsServer {
   using ClientPublishHandler = std::function<std::pair<StatusLevel, std::string>(const ClientPublish&)>;
 
   // Starts listening; fails with a message naming the address when it cannot.
-  static Expected<std::unique_ptr<WsServer>> start(const WsServerOptions& options, ClientPublishHandler onPublish);
+  static Expected<std::unique_ptr<WsServer>> start(const WsServerOptions& options,
+                                                   ClientPublishHandler onPublish);
   ~WsServer();
   WsServer(const WsServer&) = delete;
   WsServer& operator=(const WsServer&) = delete;

@@ -1,5 +1,5 @@
-// DDS samples to Foxglove messages and clients' goals to goal_pose, decoded back with the schemas the channels
-// send, and checked against the field numbers Foxglove publishes.
+// DDS samples to Foxglove messages and clients' goals to goal_pose, decoded back with the schemas the
+// channels send, and checked against the field numbers Foxglove publishes.
 #include <google/protobuf/descriptor.h>
 #include <google/protobuf/descriptor.pb.h>
 #include <google/protobuf/dynamic_message.h>
@@ -59,7 +59,8 @@ TEST(Schemas, EveryProtobufChannelAdvertisesItsSchemaWithImports) {
   for (const auto& spec : channelSpecs()) {
     if (spec.encoding != "protobuf") continue;
     gp::DescriptorPool pool;
-    EXPECT_NE(advertised(static_cast<Channel>(spec.id), pool), nullptr) << spec.topic << " " << spec.schemaName;
+    EXPECT_NE(advertised(static_cast<Channel>(spec.id), pool), nullptr)
+        << spec.topic << " " << spec.schemaName;
   }
 }
 
@@ -193,9 +194,9 @@ TEST(FoxgloveAdapter, JsonGoalBecomesPoseStamped) {
   EXPECT_EQ(g->header.frame_id, "map");
   EXPECT_DOUBLE_EQ(g->pose.position.x, 0.5);
   EXPECT_NEAR(g->pose.orientation.z, std::sqrt(0.5), 1e-6);
-  auto stamped = goalFromClient(
-      goal("json", "geometry_msgs/msg/PoseStamped", R"({"header":{"frame_id":"map"},"pose":{"position":{"x":0,"y":0.2}}})"),
-      kMap);
+  auto stamped = goalFromClient(goal("json", "geometry_msgs/msg/PoseStamped",
+                                     R"({"header":{"frame_id":"map"},"pose":{"position":{"x":0,"y":0.2}}})"),
+                                kMap);
   ASSERT_TRUE(stamped) << stamped.error();
   EXPECT_DOUBLE_EQ(stamped->pose.orientation.w, 1.0);
 }
@@ -205,21 +206,28 @@ TEST(FoxgloveAdapter, BadGoalsAreRefusedWithTheFieldNamed) {
   foxglove::PoseInFrame nan;
   nan.mutable_pose()->mutable_position()->set_x(std::numeric_limits<double>::quiet_NaN());
   nan.mutable_pose()->mutable_orientation()->set_w(1);
-  EXPECT_NE(err(goal("protobuf", "foxglove.PoseInFrame", nan.SerializeAsString())).find("not finite"), std::string::npos);
-  EXPECT_NE(err(goal("json", "foxglove.PoseInFrame", R"({"pose":{"position":{"x":1e6,"y":0}}})")).find("outside the map"),
+  EXPECT_NE(err(goal("protobuf", "foxglove.PoseInFrame", nan.SerializeAsString())).find("not finite"),
             std::string::npos);
-  EXPECT_NE(err(goal("json", "foxglove.PoseInFrame", R"({"pose":{"position":{"x":"NaN","y":0}}})")).find("pose.position.x"),
+  EXPECT_NE(err(goal("json", "foxglove.PoseInFrame", R"({"pose":{"position":{"x":1e6,"y":0}}})"))
+                .find("outside the map"),
             std::string::npos);
-  EXPECT_NE(err(goal("json", "foxglove.PoseInFrame", R"({"pose":{"position":{"y":0}}})")).find("missing"), std::string::npos);
+  EXPECT_NE(err(goal("json", "foxglove.PoseInFrame", R"({"pose":{"position":{"x":"NaN","y":0}}})"))
+                .find("pose.position.x"),
+            std::string::npos);
+  EXPECT_NE(err(goal("json", "foxglove.PoseInFrame", R"({"pose":{"position":{"y":0}}})")).find("missing"),
+            std::string::npos);
   EXPECT_NE(err(goal("json", "foxglove.PoseInFrame",
                      R"({"pose":{"position":{"x":0,"y":0},"orientation":{"x":0,"y":0,"z":0,"w":0}}})"))
                 .find("orientation"),
             std::string::npos);
-  EXPECT_NE(err(goal("json", "foxglove.PoseInFrame", R"({"frame_id":"odom","pose":{"position":{"x":0,"y":0}}})"))
-                .find("frame_id 'odom'"),
+  EXPECT_NE(
+      err(goal("json", "foxglove.PoseInFrame", R"({"frame_id":"odom","pose":{"position":{"x":0,"y":0}}})"))
+          .find("frame_id 'odom'"),
+      std::string::npos);
+  EXPECT_NE(err(goal("json", "foxglove.PoseInFrame", "{not json")).find("not a JSON object"),
             std::string::npos);
-  EXPECT_NE(err(goal("json", "foxglove.PoseInFrame", "{not json")).find("not a JSON object"), std::string::npos);
-  EXPECT_NE(err(goal("protobuf", "foxglove.PoseInFrame", "\xff\xff\xff")).find("protobuf"), std::string::npos);
+  EXPECT_NE(err(goal("protobuf", "foxglove.PoseInFrame", "\xff\xff\xff")).find("protobuf"),
+            std::string::npos);
   EXPECT_NE(err(goal("json", "my.Goal", "{}")).find("schema 'my.Goal'"), std::string::npos);
 }
 

@@ -73,7 +73,8 @@ TEST(ClientSession, MalformedJsonIsNamed) {
 
 TEST(ClientSession, UnknownOpIsNamed) {
   ClientSession s(1024);
-  EXPECT_NE(onlyError(s.onText(R"({"op":"getParameters"})")).find("unknown op 'getParameters'"), std::string::npos);
+  EXPECT_NE(onlyError(s.onText(R"({"op":"getParameters"})")).find("unknown op 'getParameters'"),
+            std::string::npos);
 }
 
 TEST(ClientSession, UnknownChannelAndReusedIdsAreRefused) {
@@ -83,26 +84,35 @@ TEST(ClientSession, UnknownChannelAndReusedIdsAreRefused) {
             std::string::npos);
   EXPECT_FALSE(s.subscriptionFor(999));
   (void)s.onText(R"({"op":"subscribe","subscriptions":[{"id":1,"channelId":2}]})");
-  EXPECT_NE(onlyError(s.onText(R"({"op":"subscribe","subscriptions":[{"id":1,"channelId":3}]})")).find("already in use"),
+  EXPECT_NE(onlyError(s.onText(R"({"op":"subscribe","subscriptions":[{"id":1,"channelId":3}]})"))
+                .find("already in use"),
             std::string::npos);
-  EXPECT_NE(onlyError(s.onText(R"({"op":"subscribe","subscriptions":[{"id":-4,"channelId":3}]})")).find("'id'"),
-            std::string::npos);
+  EXPECT_NE(
+      onlyError(s.onText(R"({"op":"subscribe","subscriptions":[{"id":-4,"channelId":3}]})")).find("'id'"),
+      std::string::npos);
   EXPECT_EQ(s.subscriptionFor(2), 1u);  // the good subscription survives the bad ones
 }
 
 TEST(ClientSession, OnlyGoalTopicsMayBeAdvertised) {
   ClientSession s(1024);
-  EXPECT_NE(onlyError(s.onText(R"({"op":"advertise","channels":[{"id":1,"topic":"/trajectory","encoding":"json","schemaName":"x"}]})"))
-                .find("cannot be published to"),
-            std::string::npos);
-  EXPECT_NE(onlyError(s.onText(R"({"op":"advertise","channels":[{"id":1,"topic":"/goal_pose","encoding":"cdr","schemaName":"x"}]})"))
-                .find("encoding 'cdr'"),
-            std::string::npos);
+  EXPECT_NE(
+      onlyError(
+          s.onText(
+              R"({"op":"advertise","channels":[{"id":1,"topic":"/trajectory","encoding":"json","schemaName":"x"}]})"))
+          .find("cannot be published to"),
+      std::string::npos);
+  EXPECT_NE(
+      onlyError(
+          s.onText(
+              R"({"op":"advertise","channels":[{"id":1,"topic":"/goal_pose","encoding":"cdr","schemaName":"x"}]})"))
+          .find("encoding 'cdr'"),
+      std::string::npos);
 }
 
 TEST(ClientSession, BinaryFramesAreCheckedBeforeUse) {
   ClientSession s(64);
-  (void)s.onText(R"({"op":"advertise","channels":[{"id":5,"topic":"/goal_pose","encoding":"json","schemaName":"foxglove.PoseInFrame"}]})");
+  (void)s.onText(
+      R"({"op":"advertise","channels":[{"id":5,"topic":"/goal_pose","encoding":"json","schemaName":"foxglove.PoseInFrame"}]})");
   auto ok = s.onBinary(binary(5, "{}"));
   ASSERT_TRUE(ok) << ok.error();
   EXPECT_EQ(ok->channel.topic, "/goal_pose");
