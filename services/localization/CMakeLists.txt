@@ -17,6 +17,7 @@ set_target_properties(dtrrt_pose_log_proto PROPERTIES POSITION_INDEPENDENT_CODE 
 add_library(dtrrt_localization_logic
   src/pose_estimator.cpp
   src/pose_log.cpp
+  src/pose_log_writer.cpp
   src/replay_schedule.cpp)
 add_library(dtrrt::localization_logic ALIAS dtrrt_localization_logic)
 target_include_directories(dtrrt_localization_logic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -21,6 +21,15 @@ if(TARGET localization)
   # One ctest per test case would run them in parallel on the same domain; keep the file as one test.
   add_test(NAME localization_replay COMMAND test_localization_replay)
   set_tests_properties(localization_replay PROPERTIES LABELS "nodes;integration" TIMEOUT 180)
+
+  # kill -9 while recording: the log keeps every pose up to the kill, replay reports the torn tail.
+  add_executable(test_localization_kill test_localization_kill.cpp)
+  target_link_libraries(test_localization_kill PRIVATE dtrrt::localization_node dtrrt::transport dtrrt::proc
+    dtrrt::warnings GTest::gtest_main)
+  target_compile_definitions(test_localization_kill PRIVATE DTRRT_LOCALIZATION_BIN="$<TARGET_FILE:localization>")
+  add_dependencies(test_localization_kill localization)
+  add_test(NAME localization_kill COMMAND test_localization_kill)
+  set_tests_properties(localization_kill PROPERTIES LABELS "nodes;integration" TIMEOUT 120)
 endif()
 
 if(TARGET mapping)

@@ -1,133 +1,25 @@
 // Multi-process: localization records what it publishes from a ground-truth stream, then replays the log;
 // the replayed pose stream must equal the recorded one, with the recorded timing.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <filesystem>
-#include <mutex>
 #include <sstream>
 #include <thread>
 
 #include "dtrrt/localization/pose_log.hpp"
-#include "dtrrt/proc/child_process.hpp"
-#include "dtrrt/runtime/node_runtime.hpp"
-#include "dtrrt/transport/transport.hpp"
-#include "localization_adapter.hpp"
+#include "localization_process_test.hpp"
 
 namespace dtrrt::localization {
 namespace {
 
-using namespace std::chrono_literals;
-namespace tp = dtrrt::transport;
-using PoseMsg = msgs::geometry_msgs::PoseWithCovarianceStamped;
-
 constexpr int kDomain = 62;                        // this file's DDS domain (node tests use 60-79)
 constexpr std::int64_t kToleranceNs = 20'000'000;  // per-sample timing tolerance
 
-class Collector {
- public:
-  void add(const PoseMsg& msg) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    samples_.push_back(fromPoseMessage(msg, runtime::steadyNowNs()));
-  }
-  std::vector<PoseSample> samples() {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return samples_;
-  }
-  std::size_t size() {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return samples_.size();
-  }
-  void clear() {
-    std::lock_guard<std::mutex> lock(mutex_);
-    samples_.clear();
-  }
-
- private:
-  std::mutex mutex_;
-  std::vector<PoseSample> samples_;
-};
-
-class LocalizationReplayTest : public ::testing::Test {
+class LocalizationReplayTest : public LocalizationProcessTest {
  protected:
-  void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() / ("dtrrt_loc_replay_" + std::to_string(::getpid()));
-    std::filesystem::create_directories(dir_);
-    tp::TransportOptions options;
-    options.domain = kDomain;
-    options.participant_name = "test_localization_replay";
-    auto participant = tp::Participant::create(options);
-    ASSERT_TRUE(participant) << participant.error();
-    participant_ = std::move(participant.value());
-    auto truth =
-        participant_->createPublisher<msgs::nav_msgs::Odometry>("ground_truth", tp::QosProfile::kSensor);
-    ASSERT_TRUE(truth) << truth.error();
-    truth_pub_ = std::move(truth.value());
-    auto sub = participant_->createSubscriber<PoseMsg>("pose", tp::QosProfile::kSensor,
-                                                       [this](const PoseMsg& m) { received_.add(m); });
-    ASSERT_TRUE(sub) << sub.error();
-    pose_sub_ = std::move(sub.value());
-  }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
-
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-
-  // A robot driving a circle, at 100 Hz, for `duration`.
-  void publishGroundTruth(std::chrono::milliseconds duration) {
-    const auto start = std::chrono::steady_clock::now();
-    auto next = start;
-    for (int i = 0; std::chrono::steady_clock::now() - start < duration; ++i) {
-      msgs::nav_msgs::Odometry odom;
-      odom.header.stamp = runtime::fromNs(1'000'000'000LL + i * 10'000'000LL);
-      odom.header.frame_id = "map";
-      const double a = 0.01 * i;
-      odom.pose.pose.position.x = 5.0 + 2.0 * std::cos(a);
-      odom.pose.pose.position.y = 5.0 + 2.0 * std::sin(a);
-      odom.pose.pose.orientation = runtime::quaternionFromYaw(a + M_PI / 2);
-      ASSERT_TRUE(truth_pub_->publish(odom));
-      next += 10ms;
-      std::this_thread::sleep_until(next);
-    }
-  }
-
-  std::unique_ptr<proc::ChildProcess> startNode(const std::vector<std::string>& args) {
-    std::vector<std::string> argv{DTRRT_LOCALIZATION_BIN, "--domain", std::to_string(kDomain)};
-    argv.insert(argv.end(), args.begin(), args.end());
-    auto c = proc::ChildProcess::spawn(argv);
-    EXPECT_NE(c, nullptr);
-    return c;
-  }
-
-  // Starts a replay and lets it begin only once the collecting reader has matched the replay's writer. The
-  // writer seeing a reader does not mean the reader sees the writer yet, and best-effort samples sent in
-  // between are lost; so the replay waits for two subscribers, and the second (a gate) is created only after
-  // the collector has matched. No timing guess is involved.
-  std::unique_ptr<proc::ChildProcess> startReplay(std::vector<std::string> args) {
-    args.insert(args.end(), {"--replay-min-subscribers", "2", "--replay-wait-s", "60"});
-    return startNode(args);
-  }
-  void openGate(proc::ChildProcess& node) {
-    EXPECT_TRUE(node.waitForLine("ready", 20s)) << node.output();
-    const auto give_up = std::chrono::steady_clock::now() + 30s;
-    while (pose_sub_->matchedCount() < 1 && std::chrono::steady_clock::now() < give_up && node.running()) {
-      std::this_thread::sleep_for(10ms);
-    }
-    EXPECT_GE(pose_sub_->matchedCount(), 1) << "collector never matched the replay\n" << node.output();
-    auto gate =
-        participant_->createSubscriber<PoseMsg>("pose", tp::QosProfile::kSensor, [](const PoseMsg&) {});
-    EXPECT_TRUE(gate) << gate.error();
-    if (gate) gate_ = std::move(gate.value());
-  }
-
-  bool waitForSamples(std::size_t n, std::chrono::milliseconds timeout) {
-    const auto give_up = std::chrono::steady_clock::now() + timeout;
-    while (received_.size() < n && std::chrono::steady_clock::now() < give_up)
-      std::this_thread::sleep_for(10ms);
-    return received_.size() >= n;
-  }
+  LocalizationReplayTest() : LocalizationProcessTest(kDomain, "loc_replay") {}
 
   // Records a log of about 3 s and returns its samples.
   std::vector<PoseSample> record(const std::string& log_file) {
@@ -148,13 +40,6 @@ class LocalizationReplayTest : public ::testing::Test {
     EXPECT_EQ(log.status, LogStatus::kOk) << log.error;
     return log.samples;
   }
-
-  std::filesystem::path dir_;
-  std::unique_ptr<tp::Participant> participant_;
-  std::unique_ptr<tp::Publisher<msgs::nav_msgs::Odometry>> truth_pub_;
-  std::unique_ptr<tp::Subscriber<PoseMsg>> pose_sub_;
-  std::unique_ptr<tp::Subscriber<PoseMsg>> gate_;
-  Collector received_;
 };
 
 void expectSamePose(const PoseSample& got, const PoseSample& want, std::size_t i) {

@@ -80,8 +80,7 @@ TEST_F(PoseLogTest, TruncationAtEveryByteKeepsTheCompleteRecords) {
   const std::string bytes = readBytes(path("full.log"));
   std::size_t last_count = 0;
   for (std::size_t cut = 1; cut < bytes.size(); ++cut) {
-    writeBytes(path("cut.log"), bytes.substr(0, cut));
-    const LogReadResult r = readPoseLog(path("cut.log"));
+    const LogReadResult r = parsePoseLog(std::string_view(bytes).substr(0, cut));
     if (r.status == LogStatus::kNotALog) {
       EXPECT_TRUE(r.samples.empty());  // cut inside the header
       continue;
@@ -89,12 +88,115 @@ TEST_F(PoseLogTest, TruncationAtEveryByteKeepsTheCompleteRecords) {
     ASSERT_TRUE(r.status == LogStatus::kOk || r.status == LogStatus::kTruncated) << cut << ": " << r.error;
     if (r.status == LogStatus::kTruncated) {
       EXPECT_NE(r.error.find("record"), std::string::npos);
+      EXPECT_GT(r.dropped_bytes, 0U);
     }
     EXPECT_GE(r.samples.size(), last_count) << "fewer samples from a longer prefix at " << cut;
     last_count = r.samples.size();
     for (std::size_t i = 0; i < r.samples.size(); ++i) EXPECT_EQ(r.samples[i], sample(static_cast<int>(i)));
   }
   EXPECT_EQ(last_count, 4U);  // one byte short of the whole file: the last record is incomplete
+}
+
+// What a kill leaves: the file cut anywhere inside its last record. Every cut keeps all the complete
+// records and reports exactly the bytes of the torn one as dropped, naming it.
+TEST_F(PoseLogTest, ACutAtEveryByteOfTheLastRecordDropsExactlyThatRecord) {
+  constexpr int kSamples = 6;
+  writeLog(path("full.log"), kSamples - 1);
+  const std::size_t last_start = std::filesystem::file_size(path("full.log"));
+  writeLog(path("full.log"), kSamples);
+  const std::string bytes = readBytes(path("full.log"));
+  ASSERT_GT(bytes.size(), last_start + 300) << "a sample with its covariance is over 300 bytes";
+  for (std::size_t cut = last_start; cut <= bytes.size(); ++cut) {
+    SCOPED_TRACE("cut at byte " + std::to_string(cut) + " of " + std::to_string(bytes.size()));
+    const LogReadResult r = parsePoseLog(std::string_view(bytes).substr(0, cut));
+    EXPECT_EQ(r.file_bytes, cut);
+    if (cut == last_start || cut == bytes.size()) {
+      EXPECT_EQ(r.status, LogStatus::kOk) << r.error;
+      EXPECT_EQ(r.dropped_bytes, 0U);
+      EXPECT_EQ(r.samples.size(), cut == last_start ? kSamples - 1U : kSamples * 1U);
+      continue;
+    }
+    EXPECT_EQ(r.status, LogStatus::kTruncated) << r.error;
+    EXPECT_EQ(r.dropped_bytes, cut - last_start);
+    EXPECT_NE(r.error.find("record " + std::to_string(kSamples) + " at byte " + std::to_string(last_start)),
+              std::string::npos)
+        << r.error;
+    ASSERT_EQ(r.samples.size(), kSamples - 1U);
+    for (int i = 0; i < kSamples - 1; ++i) EXPECT_EQ(r.samples[i], sample(i));
+  }
+}
+
+TEST_F(PoseLogTest, ReadingAFileAndParsingItsBytesAgree) {
+  writeLog(path("a.log"), 7);
+  const std::string bytes = readBytes(path("a.log"));
+  writeBytes(path("cut.log"), bytes.substr(0, bytes.size() - 10));
+  const LogReadResult from_file = readPoseLog(path("cut.log"));
+  const LogReadResult from_bytes = parsePoseLog(std::string_view(bytes).substr(0, bytes.size() - 10));
+  EXPECT_EQ(from_file.status, from_bytes.status);
+  EXPECT_EQ(from_file.error, from_bytes.error);
+  EXPECT_EQ(from_file.samples, from_bytes.samples);
+  EXPECT_EQ(from_file.dropped_bytes, from_bytes.dropped_bytes);
+  EXPECT_EQ(from_file.file_bytes, bytes.size() - 10);
+}
+
+TEST_F(PoseLogTest, AnImpossibleRecordSizeIsCorruptNotAWaitForMoreBytes) {
+  writeLog(path("a.log"), 3);
+  std::string bytes = readBytes(path("a.log"));
+  const std::size_t bad_at = bytes.size();
+  bytes += "\xff\xff\xff\xff\x0f";  // a size prefix of 4 GiB - 1
+  bytes += std::string(100, 'x');
+  const LogReadResult r = parsePoseLog(bytes);
+  EXPECT_EQ(r.status, LogStatus::kCorrupt);
+  EXPECT_NE(r.error.find("exceeds"), std::string::npos) << r.error;
+  EXPECT_EQ(r.dropped_bytes, bytes.size() - bad_at);
+  EXPECT_EQ(r.samples.size(), 3U);
+}
+
+TEST_F(PoseLogTest, ANotALogDropsTheWholeFile) {
+  const LogReadResult r = parsePoseLog("image: map.pgm\n");
+  EXPECT_EQ(r.status, LogStatus::kNotALog);
+  EXPECT_EQ(r.dropped_bytes, r.file_bytes);
+  writeLog(path("a.log"), 0);
+  const std::string header = readBytes(path("a.log"));
+  const LogReadResult torn = parsePoseLog(std::string_view(header).substr(0, header.size() - 1));
+  EXPECT_EQ(torn.status, LogStatus::kNotALog);
+  EXPECT_NE(torn.error.find("inside the header"), std::string::npos) << torn.error;
+}
+
+// Each record reaches the kernel as it is written, not when the writer goes: what a kill -9 cannot take away.
+TEST_F(PoseLogTest, EveryWrittenRecordIsInTheFileWhileTheWriterIsOpen) {
+  PoseLogWriter writer(path("open.log"), "unit test");
+  ASSERT_TRUE(writer.ok()) << writer.error();
+  for (int i = 0; i < 5; ++i) {
+    ASSERT_TRUE(writer.write(sample(i)));
+    const LogReadResult r = readPoseLog(path("open.log"));
+    ASSERT_EQ(r.status, LogStatus::kOk) << r.error;
+    EXPECT_EQ(r.samples.size(), i + 1U);
+  }
+}
+
+// Logs recorded before the writer framed records itself were written by protobuf's delimited writer.
+TEST_F(PoseLogTest, ALogFramedByProtobufsDelimitedWriterReads) {
+  {
+    std::ofstream out(path("old.log"), std::ios::binary);
+    log::PoseLogHeader header;
+    header.set_magic(kLogMagic);
+    header.set_version(kLogVersion);
+    header.set_source("old writer");
+    ASSERT_TRUE(google::protobuf::util::SerializeDelimitedToOstream(header, &out));
+    for (int i = 0; i < 3; ++i) {
+      log::PoseSample m;
+      m.set_receive_time_ns(i);
+      m.set_x(i);
+      m.set_frame_id("map");
+      ASSERT_TRUE(google::protobuf::util::SerializeDelimitedToOstream(m, &out));
+    }
+  }
+  const LogReadResult r = readPoseLog(path("old.log"));
+  ASSERT_EQ(r.status, LogStatus::kOk) << r.error;
+  EXPECT_EQ(r.source, "old writer");
+  ASSERT_EQ(r.samples.size(), 3U);
+  EXPECT_EQ(r.samples[2].x, 2.0);
 }
 
 TEST_F(PoseLogTest, GarbageInTheMiddleKeepsTheSamplesBeforeIt) {
@@ -106,6 +208,7 @@ TEST_F(PoseLogTest, GarbageInTheMiddleKeepsTheSamplesBeforeIt) {
   const LogReadResult r = readPoseLog(path("bad.log"));
   EXPECT_TRUE(r.status == LogStatus::kCorrupt || r.status == LogStatus::kTruncated) << toString(r.status);
   EXPECT_FALSE(r.error.empty());
+  EXPECT_GT(r.dropped_bytes, bytes.size() / 2);
   EXPECT_GE(r.samples.size(), 3U);
   EXPECT_LT(r.samples.size(), 10U);
   for (std::size_t i = 0; i < r.samples.size(); ++i) EXPECT_EQ(r.samples[i], sample(static_cast<int>(i)));
@@ -163,6 +266,7 @@ TEST_F(PoseLogTest, WriterReportsAnUncreatableFile) {
   PoseLogWriter writer(path("no/such/dir/x.log"), "unit test");
   EXPECT_FALSE(writer.ok());
   EXPECT_EQ(writer.status(), LogStatus::kCannotOpen);
+  EXPECT_NE(writer.error().find("No such file or directory"), std::string::npos) << writer.error();
   EXPECT_FALSE(writer.write(sample(0)));
 }
 

@@ -1,11 +1,8 @@
+// Reading localization logs (the writer is in pose_log_writer.cpp).
 #include "dtrrt/localization/pose_log.hpp"
 
-#include <google/protobuf/io/coded_stream.h>
-#include <google/protobuf/io/zero_copy_stream_impl_lite.h>
-#include <google/protobuf/util/delimited_message_util.h>
-
-#include <chrono>
 #include <cmath>
+#include <fstream>
 #include <iterator>
 #include <sstream>
 
@@ -39,20 +36,6 @@ namespace {
 
 constexpr std::size_t kMaxFrameIdLength = 256;
 
-pb::PoseSample toProto(const PoseSample& s) {
-  pb::PoseSample m;
-  m.set_stamp_ns(s.stamp_ns);
-  m.set_receive_time_ns(s.receive_time_ns);
-  m.set_x(s.x);
-  m.set_y(s.y);
-  m.set_theta(s.theta);
-  for (const double c : s.covariance) {
-    m.add_covariance(c);
-  }
-  m.set_frame_id(s.frame_id);
-  return m;
-}
-
 // Returns an empty string when the record is a valid sample, else what is wrong with it. Proto3 parsing is
 // lenient (garbage often parses as unknown fields), so the content is checked too.
 std::string checkRecord(const pb::PoseSample& m) {
@@ -82,40 +65,87 @@ PoseSample fromProto(const pb::PoseSample& m) {
   return s;
 }
 
-// After a failed parse at `offset`: does the file end inside this record (truncated) or not (corrupt)?
-LogStatus diagnose(const std::string& bytes, std::size_t offset) {
-  google::protobuf::io::CodedInputStream in(reinterpret_cast<const std::uint8_t*>(bytes.data()) + offset,
-                                            static_cast<int>(bytes.size() - offset));
-  std::uint32_t size = 0;
-  if (!in.ReadVarint32(&size)) {
-    return LogStatus::kTruncated;  // the size prefix itself is cut off
-  }
-  const auto body_start = offset + static_cast<std::size_t>(in.CurrentPosition());
-  return body_start + size > bytes.size() ? LogStatus::kTruncated : LogStatus::kCorrupt;
-}
-
 std::string recordError(std::size_t record, std::size_t offset, const std::string& what) {
   std::ostringstream os;
   os << "record " << record << " at byte " << offset << ": " << what;
   return os.str();
 }
 
-void readHeader(google::protobuf::io::ArrayInputStream& in, LogReadResult& result) {
+// One length-delimited record: a varint size, then that many bytes.
+struct Frame {
+  enum class Kind { kRecord, kEnd, kTruncated, kCorrupt } kind = Kind::kEnd;
+  std::string_view body;
+  std::size_t next = 0;  // offset of the record after this one
+  std::string what;      // for kTruncated and kCorrupt
+};
+
+Frame nextFrame(std::string_view bytes, std::size_t offset) {
+  Frame f;
+  if (offset == bytes.size()) return f;
+  std::uint64_t size = 0;
+  std::size_t pos = offset;
+  for (int shift = 0;; shift += 7) {
+    if (pos == bytes.size()) {
+      f.kind = Frame::Kind::kTruncated;
+      f.what = "file ends inside the record's size prefix";
+      return f;
+    }
+    const auto byte = static_cast<std::uint8_t>(bytes[pos++]);
+    size |= static_cast<std::uint64_t>(byte & 0x7F) << shift;
+    if ((byte & 0x80) == 0) break;
+    if (shift >= 28) {  // a uint32 varint has at most 5 bytes
+      f.kind = Frame::Kind::kCorrupt;
+      f.what = "malformed size prefix";
+      return f;
+    }
+  }
+  if (size > kMaxRecordBytes) {
+    f.kind = Frame::Kind::kCorrupt;
+    f.what = "declared size " + std::to_string(size) + " exceeds " + std::to_string(kMaxRecordBytes);
+    return f;
+  }
+  if (size > bytes.size() - pos) {
+    f.kind = Frame::Kind::kTruncated;
+    f.what = "file ends inside the record (" + std::to_string(bytes.size() - pos) + " of " +
+             std::to_string(size) + " bytes)";
+    return f;
+  }
+  f.kind = Frame::Kind::kRecord;
+  f.body = bytes.substr(pos, size);
+  f.next = pos + size;
+  return f;
+}
+
+// Reads the header at the start; returns the offset of the first sample, or 0 when the result says why not.
+std::size_t readHeader(std::string_view bytes, LogReadResult& result) {
+  const Frame f = nextFrame(bytes, 0);
   pb::PoseLogHeader header;
-  bool clean_eof = false;
-  if (!google::protobuf::util::ParseDelimitedFromZeroCopyStream(&header, &in, &clean_eof) ||
-      header.magic() != kLogMagic) {
+  if (f.kind != Frame::Kind::kRecord ||
+      !header.ParseFromArray(f.body.data(), static_cast<int>(f.body.size())) || header.magic() != kLogMagic) {
     result.status = LogStatus::kNotALog;
-    result.error = clean_eof ? "file is empty" : "first record is not a dtrrt-pose-log header";
-    return;
+    result.error = bytes.empty()                       ? "file is empty"
+                   : f.kind == Frame::Kind::kTruncated ? "file ends inside the header"
+                                                       : "first record is not a dtrrt-pose-log header";
+    return 0;
   }
   if (header.version() != kLogVersion) {
     result.status = LogStatus::kBadVersion;
     result.error =
         "log version " + std::to_string(header.version()) + ", expected " + std::to_string(kLogVersion);
-    return;
+    return 0;
   }
   result.source = header.source();
+  return f.next;
+}
+
+// Empty when the record is a good next sample, else what is wrong with it.
+std::string checkSample(const pb::PoseSample& m, const PoseSample& sample, const LogReadResult& result) {
+  std::string what = checkRecord(m);
+  if (what.empty() && !isFinite(sample)) what = "non-finite pose or covariance";
+  if (what.empty() && !result.samples.empty() &&
+      sample.receive_time_ns < result.samples.back().receive_time_ns)
+    what = "receive time goes backwards";
+  return what;
 }
 
 }  // namespace
@@ -132,43 +162,27 @@ bool isFinite(const PoseSample& s) {
   return true;
 }
 
-LogReadResult readPoseLog(const std::string& path) {
+LogReadResult parsePoseLog(std::string_view bytes) {
   LogReadResult result;
-  std::ifstream file(path, std::ios::binary);
-  if (!file) {
-    result.status = LogStatus::kCannotOpen;
-    result.error = "cannot open " + path;
-    return result;
-  }
-  // Logs are small (about 100 bytes a sample), and holding the bytes lets a failure be diagnosed exactly.
-  const std::string bytes((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
-  google::protobuf::io::ArrayInputStream in(bytes.data(), static_cast<int>(bytes.size()));
-  readHeader(in, result);
-  if (result.status != LogStatus::kOk) {
-    return result;
-  }
+  result.file_bytes = bytes.size();
+  result.dropped_bytes = bytes.size();
+  std::size_t offset = readHeader(bytes, result);
+  if (result.status != LogStatus::kOk) return result;
   for (std::size_t record = 1;; ++record) {
-    const auto offset = static_cast<std::size_t>(in.ByteCount());
-    pb::PoseSample m;
-    bool clean_eof = false;
-    if (!google::protobuf::util::ParseDelimitedFromZeroCopyStream(&m, &in, &clean_eof)) {
-      if (clean_eof) {
-        return result;
-      }
-      result.status = diagnose(bytes, offset);
-      result.error = recordError(
-          record, offset,
-          result.status == LogStatus::kTruncated ? "file ends inside the record" : "record does not parse");
+    result.dropped_bytes = bytes.size() - offset;
+    const Frame f = nextFrame(bytes, offset);
+    if (f.kind == Frame::Kind::kEnd) return result;
+    if (f.kind != Frame::Kind::kRecord) {
+      result.status = f.kind == Frame::Kind::kTruncated ? LogStatus::kTruncated : LogStatus::kCorrupt;
+      result.error = recordError(record, offset, f.what);
       return result;
     }
-    std::string what = checkRecord(m);
-    PoseSample sample = fromProto(m);
-    if (what.empty() && !isFinite(sample)) {
-      what = "non-finite pose or covariance";
-    }
-    if (what.empty() && !result.samples.empty() &&
-        sample.receive_time_ns < result.samples.back().receive_time_ns) {
-      what = "receive time goes backwards";
+    pb::PoseSample m;
+    PoseSample sample;
+    std::string what = "record does not parse";
+    if (m.ParseFromArray(f.body.data(), static_cast<int>(f.body.size()))) {
+      sample = fromProto(m);
+      what = checkSample(m, sample, result);
     }
     if (!what.empty()) {
       result.status = LogStatus::kCorrupt;
@@ -176,42 +190,21 @@ LogReadResult readPoseLog(const std::string& path) {
       return result;
     }
     result.samples.push_back(std::move(sample));
+    offset = f.next;
   }
 }
 
-PoseLogWriter::PoseLogWriter(const std::string& path, const std::string& source)
-    : out_(path, std::ios::binary | std::ios::trunc) {
-  if (!out_) {
-    status_ = LogStatus::kCannotOpen;
-    error_ = "cannot create " + path;
-    return;
+LogReadResult readPoseLog(const std::string& path) {
+  std::ifstream file(path, std::ios::binary);
+  if (!file) {
+    LogReadResult result;
+    result.status = LogStatus::kCannotOpen;
+    result.error = "cannot open " + path;
+    return result;
   }
-  pb::PoseLogHeader header;
-  header.set_magic(kLogMagic);
-  header.set_version(kLogVersion);
-  header.set_source(source);
-  header.set_created_unix_ns(std::chrono::duration_cast<std::chrono::nanoseconds>(
-                                 std::chrono::system_clock::now().time_since_epoch())
-                                 .count());
-  if (!google::protobuf::util::SerializeDelimitedToOstream(header, &out_) || !out_.flush()) {
-    status_ = LogStatus::kWriteFailed;
-    error_ = "cannot write the header to " + path;
-  }
-}
-
-PoseLogWriter::~PoseLogWriter() = default;
-
-bool PoseLogWriter::write(const PoseSample& sample) {
-  if (status_ != LogStatus::kOk) {
-    return false;
-  }
-  if (!google::protobuf::util::SerializeDelimitedToOstream(toProto(sample), &out_) || !out_.flush()) {
-    status_ = LogStatus::kWriteFailed;
-    error_ = "write of sample " + std::to_string(written_ + 1) + " failed";
-    return false;
-  }
-  ++written_;
-  return true;
+  // Logs are small (about 350 bytes a sample), and holding the bytes lets a failure be diagnosed exactly.
+  const std::string bytes((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+  return parsePoseLog(bytes);
 }
 
 }  // namespace dtrrt::localization

@@ -38,13 +38,16 @@ void waitForSubscribers(const LocalizationParams& params,
 
 int runReplay(const LocalizationParams& params, transport::Participant& participant) {
   LogReadResult log = readPoseLog(params.replay_file);
+  // A truncated log is what a killed recorder leaves: its complete records are the log, even when there are
+  // none. Anything else with nothing readable is not a log to replay.
+  if (log.status != LogStatus::kOk && log.status != LogStatus::kTruncated && log.samples.empty()) {
+    spdlog::error("cannot replay {}: {}: {}", params.replay_file, toString(log.status), log.error);
+    return 2;
+  }
   if (log.status != LogStatus::kOk) {
-    if (log.samples.empty()) {
-      spdlog::error("cannot replay {}: {}: {}", params.replay_file, toString(log.status), log.error);
-      return 2;
-    }
-    spdlog::warn("{}: {} ({}); replaying the {} samples before it", params.replay_file, toString(log.status),
-                 log.error, log.samples.size());
+    spdlog::warn("{}: dropped the last {} of {} bytes: {}: {}; replaying the {} complete samples before them",
+                 params.replay_file, log.dropped_bytes, log.file_bytes, toString(log.status), log.error,
+                 log.samples.size());
   }
   auto pub = participant.createPublisher<msgs::geometry_msgs::PoseWithCovarianceStamped>(
       params.pose_topic, transport::QosProfile::kSensor);
@@ -54,8 +57,10 @@ int runReplay(const LocalizationParams& params, transport::Participant& particip
   }
   const std::vector<std::int64_t> offsets = replayOffsets(log.samples, params.replay_rate);
   const double duration_s = offsets.empty() ? 0.0 : static_cast<double>(offsets.back()) * 1e-9;
-  spdlog::info("ready: replaying {} samples ({:.2f} s at rate {}) from {} ({}) on {}", log.samples.size(),
-               duration_s, params.replay_rate, params.replay_file, log.source, pub.value()->topic());
+  spdlog::info(
+      "ready: replaying {} samples ({:.2f} s at rate {}) from {} ({}; {} bytes dropped at the end) on {}",
+      log.samples.size(), duration_s, params.replay_rate, params.replay_file, log.source, log.dropped_bytes,
+      pub.value()->topic());
   waitForSubscribers(params, *pub.value());
 
   const auto start = Clock::now();
@@ -74,7 +79,8 @@ int runReplay(const LocalizationParams& params, transport::Participant& particip
     }
     ++sent;
   }
-  spdlog::info("replay done: {} of {} samples published", sent, log.samples.size());
+  spdlog::info("replay done: {} of {} samples published, {} bytes dropped at the end of the log", sent,
+               log.samples.size(), log.dropped_bytes);
   // Linger before the writer goes: a reader may process the writer's removal (metatraffic) before the last
   // samples (user traffic, another socket) and would then drop them.
   runtime::sleepUntil(Clock::now() + std::chrono::milliseconds(500));
