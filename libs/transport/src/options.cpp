@@ -12,6 +12,8 @@
 #include <thread>
 #include <vector>
 
+#include "security.hpp"
+
 namespace dtrrt::transport {
 
 std::string_view toString(Vendor vendor) {
@@ -158,7 +160,11 @@ Expected<void> validate(const TransportOptions& options) {
   for (const auto& p : options.peers) {
     if (p.empty()) return Error{"an empty peer address was given"};
   }
-  return success();
+  if (options.secure_dir.empty()) {
+    if (!options.secure_identity.empty()) return Error{"--secure-identity needs --secure DIR"};
+    return success();
+  }
+  return detail::checkSecurityFiles(options);
 }
 
 }  // namespace dtrrt::transport

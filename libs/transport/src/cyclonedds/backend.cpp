@@ -3,12 +3,14 @@
 #include <dds/dds.h>
 #include <spdlog/spdlog.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <mutex>
 
 #include "../backends.hpp"
 #include "../bounds.hpp"
+#include "../security.hpp"
 #include "convert.hpp"
 
 namespace dtrrt::transport::cyclone {
@@ -59,6 +61,32 @@ std::string domainConfig(const TransportOptions& o) {
   // Expert override for tuning or tracing, appended last so that it wins.
   if (const char* extra = std::getenv("DTRRT_CYCLONEDDS_XML")) x += extra;
   return x;
+}
+
+// The participant's DDS Security properties: the builtin plugins, which Debian installs in
+// /usr/lib/<arch>/libddsc0debian/ and libddsc finds there by name, and the files of --secure DIR. Set on the
+// participant rather than in the domain's XML, so that a second participant of the process on the same
+// domain may have another identity.
+dds_qos_t* securityQos(const TransportOptions& o) {
+  const auto f = detail::securityFiles(o);
+  dds_qos_t* qos = dds_create_qos();
+  auto set = [&](const char* name, const std::string& value) { dds_qset_prop(qos, name, value.c_str()); };
+  set("dds.sec.auth.library.path", "dds_security_auth");
+  set("dds.sec.auth.library.init", "init_authentication");
+  set("dds.sec.auth.library.finalize", "finalize_authentication");
+  set("dds.sec.crypto.library.path", "dds_security_crypto");
+  set("dds.sec.crypto.library.init", "init_crypto");
+  set("dds.sec.crypto.library.finalize", "finalize_crypto");
+  set("dds.sec.access.library.path", "dds_security_ac");
+  set("dds.sec.access.library.init", "init_access_control");
+  set("dds.sec.access.library.finalize", "finalize_access_control");
+  set("dds.sec.auth.identity_ca", "file:" + f.identity_ca);
+  set("dds.sec.auth.identity_certificate", "file:" + f.certificate);
+  set("dds.sec.auth.private_key", "file:" + f.private_key);
+  set("dds.sec.access.permissions_ca", "file:" + f.permissions_ca);
+  set("dds.sec.access.governance", "file:" + f.governance);
+  set("dds.sec.access.permissions", "file:" + f.permissions);
+  return qos;
 }
 
 dds_qos_t* makeQos(const QosSettings& q, bool writer) {
@@ -239,8 +267,14 @@ class CycloneBackend final : public detail::Backend {
     // A second participant in this process on the same domain shares the domain (and its config).
     if (domain_ == DDS_RETCODE_PRECONDITION_NOT_MET) domain_ = 0;
     if (domain_ < 0) return Error{err(("creating the domain (config " + config + ")").c_str(), domain_)};
-    participant_ = dds_create_participant(static_cast<dds_domainid_t>(o.domain), nullptr, nullptr);
-    if (participant_ < 0) return Error{err("creating the participant", participant_)};
+    dds_qos_t* qos = o.secure_dir.empty() ? nullptr : securityQos(o);
+    participant_ = dds_create_participant(static_cast<dds_domainid_t>(o.domain), qos, nullptr);
+    if (qos != nullptr) dds_delete_qos(qos);
+    if (participant_ < 0) {
+      return Error{err(o.secure_dir.empty() ? "creating the participant"
+                                            : "creating the secure participant (see Cyclone's log)",
+                       participant_)};
+    }
     return success();
   }
 
@@ -267,6 +301,18 @@ class CycloneBackend final : public detail::Backend {
 #undef DTRRT_CASE_
     }
     return Error{"unknown message type"};
+  }
+
+  std::string guid() const override {
+    dds_guid_t g{};
+    if (dds_get_guid(participant_, &g) != DDS_RETCODE_OK) return "";
+    std::string out;
+    char buf[3];
+    for (auto b : g.v) {
+      std::snprintf(buf, sizeof buf, "%02x", b);
+      out += buf;
+    }
+    return out;
   }
 
  private:

@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -247,6 +248,21 @@ class FastBackend final : public detail::Backend {
 #undef DTRRT_CASE_
     }
     return Error{"unknown message type"};
+  }
+
+  std::string guid() const override {
+    const auto g = participant_->guid();
+    std::string out;
+    char buf[3];
+    for (auto b : g.guidPrefix.value) {
+      std::snprintf(buf, sizeof buf, "%02x", b);
+      out += buf;
+    }
+    for (auto b : g.entityId.value) {
+      std::snprintf(buf, sizeof buf, "%02x", b);
+      out += buf;
+    }
+    return out;
   }
 
  private:

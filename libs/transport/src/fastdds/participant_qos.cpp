@@ -6,7 +6,11 @@
 #include <fastrtps/utils/IPLocator.h>
 #include <net/if.h>
 
+#include <cstdlib>
 #include <memory>
+#include <string>
+
+#include "../security.hpp"
 
 namespace dtrrt::transport::fast {
 namespace {
@@ -45,6 +49,41 @@ void addPeers(eprosima::fastdds::dds::DomainParticipantQos& pq, const TransportO
   }
 }
 
+// The builtin plugins (Debian's libfastrtps is built with them) and the files of --secure DIR. Fast DDS reads
+// "file://" + path, so an absolute path gives file:///...
+void addSecurity(eprosima::fastdds::dds::DomainParticipantQos& pq, const TransportOptions& o) {
+  const auto f = detail::securityFiles(o);
+  auto& props = pq.properties().properties();
+  auto set = [&](const std::string& name, const std::string& value) { props.emplace_back(name, value); };
+  set("dds.sec.auth.plugin", "builtin.PKI-DH");
+  set("dds.sec.auth.builtin.PKI-DH.identity_ca", "file://" + f.identity_ca);
+  set("dds.sec.auth.builtin.PKI-DH.identity_certificate", "file://" + f.certificate);
+  set("dds.sec.auth.builtin.PKI-DH.private_key", "file://" + f.private_key);
+  set("dds.sec.access.plugin", "builtin.Access-Permissions");
+  set("dds.sec.access.builtin.Access-Permissions.permissions_ca", "file://" + f.permissions_ca);
+  set("dds.sec.access.builtin.Access-Permissions.governance", "file://" + f.governance);
+  set("dds.sec.access.builtin.Access-Permissions.permissions", "file://" + f.permissions);
+  set("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+}
+
+// Test use only (tests/security/cross_vendor.py): a fixed GUID prefix, 24 hex digits, decides which side of a
+// secure cross-vendor pair starts the handshake (the smaller GUID). Two participants with one prefix collide.
+Expected<void> applyGuidPrefix(eprosima::fastdds::dds::DomainParticipantQos& pq) {
+  const char* hex = std::getenv("DTRRT_FASTDDS_GUID_PREFIX");
+  if (hex == nullptr) return success();
+  const std::string text(hex);
+  auto& prefix = pq.wire_protocol().prefix;
+  if (text.size() != 2 * sizeof prefix.value ||
+      text.find_first_not_of("0123456789abcdefABCDEF") != std::string::npos) {
+    return Error{"DTRRT_FASTDDS_GUID_PREFIX must be 24 hex digits, got '" + text + "'"};
+  }
+  for (std::size_t i = 0; i < sizeof prefix.value; ++i) {
+    prefix.value[i] =
+        static_cast<eprosima::fastrtps::rtps::octet>(std::stoul(text.substr(2 * i, 2), nullptr, 16));
+  }
+  return success();
+}
+
 }  // namespace
 
 Expected<eprosima::fastdds::dds::DomainParticipantQos> participantQos(const TransportOptions& o) {
@@ -72,6 +111,8 @@ Expected<eprosima::fastdds::dds::DomainParticipantQos> participantQos(const Tran
     if (!isIpv4(p)) return Error{"peer '" + p + "' is not an IPv4 address"};
   }
   if (!o.peers.empty()) addPeers(pq, o);
+  if (!o.secure_dir.empty()) addSecurity(pq, o);
+  if (auto p = applyGuidPrefix(pq); !p) return Error{p.error()};
   // Dead participants are noticed in seconds rather than the default 20 s.
   pq.wire_protocol().builtin.discovery_config.leaseDuration = toDuration(std::chrono::seconds(10));
   pq.wire_protocol().builtin.discovery_config.leaseDuration_announcementperiod =

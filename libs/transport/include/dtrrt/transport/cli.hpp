@@ -2,7 +2,7 @@
 //   --dds fastdds|cyclonedds (DTRRT_DDS), --domain N (DTRRT_DOMAIN), --namespace NS (DTRRT_NAMESPACE),
 //   --dds-interface NAME|IPv4 (DTRRT_DDS_INTERFACE, repeatable), --dds-peer IPv4|HOST (DTRRT_DDS_PEER,
 //   repeatable),
-//   --dds-shm (DTRRT_DDS_SHM).
+//   --dds-shm (DTRRT_DDS_SHM), --secure DIR (DTRRT_SECURE), --secure-identity NAME (DTRRT_SECURE_IDENTITY).
 // Flags win over the environment; the environment wins over the defaults already in `options`.
 #pragma once
 
@@ -39,6 +39,15 @@ inline void addTransportOptions(CLI::App& app, TransportOptions& options) {
       ->group("Transport");
   app.add_flag("--dds-shm", options.shared_memory, "Fast DDS: add shared memory between local processes")
       ->envname("DTRRT_DDS_SHM")
+      ->group("Transport");
+  app.add_option("--secure", options.secure_dir,
+                 "DDS Security: directory with identity_ca.pem, permissions_ca.pem, governance.p7s, "
+                 "permissions.p7s and <identity>.pem/.key (scripts/make_pki.sh; SECURITY.md)")
+      ->envname("DTRRT_SECURE")
+      ->group("Transport");
+  app.add_option("--secure-identity", options.secure_identity,
+                 "DDS Security: the certificate to present from --secure DIR (default: the node's name)")
+      ->envname("DTRRT_SECURE_IDENTITY")
       ->group("Transport");
 }
 

@@ -33,9 +33,17 @@ struct TransportOptions {
   double interface_wait_s = 15.0;
   bool shared_memory = false;  // Fast DDS only: add the shared-memory transport between local processes
   std::string participant_name = "dtrrt";
+  // DDS Security (both vendors' builtin plugins): empty means none. The directory holds identity_ca.pem,
+  // permissions_ca.pem, governance.p7s, permissions.p7s and <identity>.pem/<identity>.key, as
+  // scripts/make_pki.sh makes them (SECURITY.md).
+  std::string secure_dir;
+  // The certificate to use from secure_dir; empty means participant_name (the node's own name).
+  std::string secure_identity;
 };
 
-// Checks ranges and names; the message names the bad field.
+// Checks ranges and names; the message names the bad field. With secure_dir, also every security file: that
+// it is there, parses, and that the certificate, key and documents belong together (the message names the
+// file), so that a node refuses to start with a reason instead of the vendor's log line or a silent no-match.
 Expected<void> validate(const TransportOptions& options);
 // The IPv4 address of a local interface given by name or by one of its addresses. An interface that does not
 // exist here is an error naming it and the interfaces there are: Fast DDS 2.9.1 silently falls back to

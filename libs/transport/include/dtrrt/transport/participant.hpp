@@ -50,6 +50,7 @@ class Backend {
   virtual Expected<std::unique_ptr<WriterBase>> makeWriter(const EndpointSpec& spec, WriterEvents events) = 0;
   virtual Expected<std::unique_ptr<ReaderBase>> makeReader(const EndpointSpec& spec, SampleCallback on_sample,
                                                            ReaderEvents events, SampleFilter filter) = 0;
+  virtual std::string guid() const = 0;  // 32 hex digits
 };
 
 // Durability::kAny: a volatile reader (it matches every writer, and gives the match count and the events)
@@ -129,6 +130,9 @@ class Participant {
   static Expected<std::unique_ptr<Participant>> create(const TransportOptions& options);
 
   const TransportOptions& options() const { return options_; }
+  // The participant's GUID, 32 hex digits: which of two participants starts a DDS Security handshake (the
+  // smaller GUID) is read from it.
+  std::string guid() const { return backend_->guid(); }
   // rt/<namespace>/<name>
   Expected<std::string> topicName(std::string_view name) const {
     return transport::topicName(options_.ns, name);
