@@ -11,4 +11,4 @@ add_executable(mission
   src/mission_adapter.cpp)
 target_include_directories(mission PRIVATE src)
 target_link_libraries(mission PRIVATE dtrrt::runtime dtrrt::transport dtrrt::eval dtrrt::core
-  spdlog::spdlog CLI11::CLI11 dtrrt::warnings)
+  dtrrt::atomic_file spdlog::spdlog CLI11::CLI11 dtrrt::warnings)

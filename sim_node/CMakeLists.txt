@@ -23,4 +23,4 @@ add_executable(sim_node
   src/sim_params.cpp
   src/sim_adapter.cpp)
 target_link_libraries(sim_node PRIVATE dtrrt::eval dtrrt::sim_logic dtrrt::runtime dtrrt::transport yaml-cpp
-  spdlog::spdlog CLI11::CLI11 dtrrt::warnings)
+  dtrrt::atomic_file spdlog::spdlog CLI11::CLI11 dtrrt::warnings)

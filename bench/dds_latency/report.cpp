@@ -2,8 +2,9 @@
 
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <map>
+
+#include "dtrrt/atomic_file.hpp"
 
 namespace dtrrt::bench {
 namespace {
@@ -53,16 +54,15 @@ void printTable(const std::vector<Row>& rows, bool shm) {
 }
 
 std::string writeCsv(const std::string& path, const std::vector<Row>& rows) {
-  std::ofstream out(path);
-  if (!out) return "cannot write " + path;
-  out << "pair,size_bytes,p50_us,p90_us,p99_us,throughput_msgs_s\n";
+  std::string text = "pair,size_bytes,p50_us,p90_us,p99_us,throughput_msgs_s\n";
   for (const auto& r : rows) {
     char line[256];
     std::snprintf(line, sizeof line, "%s,%zu,%.2f,%.2f,%.2f,%.1f\n", r.pair.c_str(), r.size_bytes, r.p50_us,
                   r.p90_us, r.p99_us, r.throughput_msgs_s);
-    out << line;
+    text += line;
   }
-  return out ? "" : "error writing " + path;
+  auto written = writeFileAtomically(path, text);
+  return written ? "" : written.error();
 }
 
 }  // namespace dtrrt::bench

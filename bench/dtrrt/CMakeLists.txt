@@ -5,4 +5,4 @@ add_executable(dtrrt_bench
   bench_options.cpp
   bench_scenario.cpp
 )
-target_link_libraries(dtrrt_bench PRIVATE dtrrt::eval dtrrt::core CLI11::CLI11 dtrrt::warnings)
+target_link_libraries(dtrrt_bench PRIVATE dtrrt::eval dtrrt::core dtrrt::atomic_file CLI11::CLI11 dtrrt::warnings)

@@ -3,18 +3,26 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <optional>
 
 #include "bench_options.hpp"
 #include "bench_scenario.hpp"
+#include "dtrrt/atomic_file.hpp"
 #include "dtrrt/eval/report.hpp"
 #include "dtrrt/eval/svg.hpp"
 #include "progress.hpp"
 
 namespace dtrrt::bench {
 namespace {
+
+/// The CSV's rows so far, written whole over the file after every scenario: a reader never sees a torn row,
+/// and a long run that is stopped keeps the scenarios it finished.
+struct CsvFile {
+  std::string path;
+  std::string text;
+  Expected<void> save() const { return writeFileAtomically(path, text); }
+};
 
 std::string setupLine(const PreparedScenario& s, const BenchOptions& o) {
   const auto& l = s.problem.limits;
@@ -59,7 +67,7 @@ void writePicture(const PreparedScenario& s, const eval::RunRecord& run,
 }
 
 std::vector<eval::RunRecord> runPlanner(const PreparedScenario& s, core::PlannerKind kind,
-                                        const BenchOptions& o, std::ofstream* csv) {
+                                        const BenchOptions& o, CsvFile* csv) {
   std::vector<eval::RunRecord> runs;
   std::vector<std::vector<core::Point2>> paths;
   std::optional<eval::RunRecord> pictured;
@@ -76,7 +84,7 @@ std::vector<eval::RunRecord> runPlanner(const PreparedScenario& s, core::Planner
     run.trees.reset();
     run.trajectory = {};
     solved += run.solved ? 1 : 0;
-    if (csv != nullptr) *csv << eval::csvRow(s.loaded.scenario.name, run) << "\n" << std::flush;
+    if (csv != nullptr) csv->text += eval::csvRow(s.loaded.scenario.name, run) + "\n";
     runs.push_back(std::move(run));
     bar.update(seed + 1, solved);
   }
@@ -84,7 +92,7 @@ std::vector<eval::RunRecord> runPlanner(const PreparedScenario& s, core::Planner
   return runs;
 }
 
-bool benchScenario(const std::string& path, const BenchOptions& o, std::ofstream* csv) {
+bool benchScenario(const std::string& path, const BenchOptions& o, CsvFile* csv) {
   auto prepared = prepareScenario(path, o);
   if (!prepared) {
     std::cerr << "error: " << prepared.error() << " (scenario skipped)\n";
@@ -108,18 +116,24 @@ bool benchScenario(const std::string& path, const BenchOptions& o, std::ofstream
     report.planners.push_back(eval::summarizeRuns(runs, limit, o.cpuClock));
   }
   std::cout << eval::formatReport(report) << "\n" << std::flush;
+  if (csv != nullptr) {
+    if (auto saved = csv->save(); !saved) {
+      std::cerr << "error: " << saved.error() << "\n";
+      ok = false;
+    }
+  }
   return ok;
 }
 
 int run(const BenchOptions& o) {
-  std::ofstream csvFile;
+  std::optional<CsvFile> csvFile;
   if (!o.csvFile.empty()) {
-    csvFile.open(o.csvFile, std::ios::trunc);
-    if (!csvFile) {
-      std::cerr << "error: cannot write CSV file " << o.csvFile << "\n";
+    csvFile = CsvFile{o.csvFile, eval::csvHeader() + "\n"};
+    // The header now, so that an unwritable path stops the run before any planning.
+    if (auto saved = csvFile->save(); !saved) {
+      std::cerr << "error: " << saved.error() << "\n";
       return 2;
     }
-    csvFile << eval::csvHeader() << "\n" << std::flush;
   }
   if (!o.svgDir.empty()) {
     std::error_code ec;
@@ -132,7 +146,7 @@ int run(const BenchOptions& o) {
   int failed = 0;
   for (const std::string& path : o.scenarios) {
     try {
-      failed += benchScenario(path, o, csvFile.is_open() ? &csvFile : nullptr) ? 0 : 1;
+      failed += benchScenario(path, o, csvFile ? &*csvFile : nullptr) ? 0 : 1;
     } catch (const std::exception& e) {
       std::cerr << "error: " << path << ": " << e.what() << " (scenario skipped)\n";
       ++failed;

@@ -9,5 +9,5 @@ add_library(dtrrt_eval
 )
 add_library(dtrrt::eval ALIAS dtrrt_eval)
 target_include_directories(dtrrt_eval PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(dtrrt_eval PUBLIC dtrrt::core PRIVATE dtrrt::warnings)
+target_link_libraries(dtrrt_eval PUBLIC dtrrt::core PRIVATE dtrrt::atomic_file dtrrt::warnings)
 set_target_properties(dtrrt_eval PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -5,8 +5,8 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 
+#include "dtrrt/atomic_file.hpp"
 #include "dtrrt/core/params.hpp"
 #include "dtrrt/eval/lower_bound.hpp"
 #include "dtrrt/eval/svg.hpp"
@@ -232,9 +232,9 @@ int MissionNode::finish(double now, const std::string& outcome, int code) {
   if (!params_.summary_file.empty()) {
     std::error_code ec;
     std::filesystem::create_directories(std::filesystem::path(params_.summary_file).parent_path(), ec);
-    std::ofstream out(params_.summary_file);
-    out << json << "\n";
-    if (!out) spdlog::error("cannot write summary file {}", params_.summary_file);
+    // Whole or not at all: scripts and tests parse this file as soon as they see it.
+    if (auto written = writeFileAtomically(params_.summary_file, json + "\n"); !written)
+      spdlog::error("summary: {}", written.error());
   }
   return code;
 }

@@ -6,8 +6,8 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 
+#include "dtrrt/atomic_file.hpp"
 #include "dtrrt/core/map_loader.hpp"
 #include "dtrrt/core/params.hpp"
 #include "dtrrt/eval/statistics.hpp"
@@ -343,9 +343,9 @@ int SimNode::run() {
   if (!params_.summary_file.empty()) {
     std::error_code ec;
     std::filesystem::create_directories(std::filesystem::path(params_.summary_file).parent_path(), ec);
-    std::ofstream out(params_.summary_file);
-    out << summary << "\n";
-    if (!out) spdlog::error("cannot write summary file {}", params_.summary_file);
+    // Whole or not at all: scripts and tests parse this file as soon as they see it.
+    if (auto written = writeFileAtomically(params_.summary_file, summary + "\n"); !written)
+      spdlog::error("summary: {}", written.error());
   }
   return 0;
 }

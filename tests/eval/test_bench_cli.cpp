@@ -158,6 +158,31 @@ TEST(BenchCli, BadScenariosAreReportedAndTheOthersStillRun) {
   EXPECT_EQ(rows[1].rfind("tiny,dtrrt,0,", 0), 0U) << rows[1];
 }
 
+// The CSV and the pictures are written to a temporary file and renamed: none is left behind, an old CSV is
+// replaced whole, and a CSV that cannot be written stops the run before any planning, naming the path.
+TEST(BenchCli, OutputFilesAreReplacedWholeAndAnUnwritableCsvStopsTheRun) {
+  TempDir dir;
+  writeTinyScenario(dir, "tiny", "{x: 3.4, y: 1.0, radius: 0.3}");
+  const std::string csv = dir.write("runs.csv", "an old file\n");
+  const std::string scenario = (dir.path / "tiny.scenario.yaml").string();
+  ASSERT_EQ(runBench(dir, "--planner dtrrt --seeds 1 --first --csv " + csv + " --svg-dir " +
+                              (dir.path / "svg").string() + " " + scenario),
+            0)
+      << dir.read("err.txt");
+  EXPECT_EQ(lines(dir.read("runs.csv")).at(0), kHeader);
+  EXPECT_EQ(lines(dir.read("runs.csv")).size(), 2U);
+  for (const auto& entry : fs::recursive_directory_iterator(dir.path)) {
+    EXPECT_EQ(entry.path().filename().string().find(".tmp."), std::string::npos) << entry.path();
+  }
+
+  const std::string nowhere = (dir.path / "no" / "such" / "runs.csv").string();
+  EXPECT_EQ(runBench(dir, "--planner dtrrt --seeds 1 --first --csv " + nowhere + " " + scenario), 2);
+  const std::string err = dir.read("err.txt");
+  EXPECT_NE(err.find(nowhere), std::string::npos) << err;
+  EXPECT_NE(err.find("No such file or directory"), std::string::npos) << err;
+  EXPECT_EQ(dir.read("out.txt").find("=== tiny"), std::string::npos) << "planned despite the unwritable CSV";
+}
+
 TEST(BenchCli, BadCommandLinesExitWithUsageErrors) {
   TempDir dir;
   EXPECT_EQ(runBench(dir, "--first --budget-s 1 x.scenario.yaml"), 2);

@@ -3,8 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <map>
+
+#include "dtrrt/atomic_file.hpp"
 
 namespace dtrrt::eval {
 namespace {
@@ -262,12 +263,7 @@ std::string renderSvg(const SvgScene& s, const SvgOptions& o) {
 }
 
 Expected<void> writeSvg(const std::string& path, const SvgScene& scene, const SvgOptions& options) {
-  std::ofstream file(path, std::ios::binary | std::ios::trunc);
-  if (!file) return Error{"cannot write SVG file " + path};
-  file << renderSvg(scene, options);
-  file.close();
-  if (!file) return Error{"error while writing SVG file " + path};
-  return {};
+  return writeFileAtomically(path, renderSvg(scene, options));
 }
 
 }  // namespace dtrrt::eval

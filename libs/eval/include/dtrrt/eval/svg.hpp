@@ -38,7 +38,7 @@ struct SvgOptions {
 /// of everything drawn when there is no grid.
 std::string renderSvg(const SvgScene& scene, const SvgOptions& options = {});
 
-/// renderSvg into a file. Returns an error message naming the file, empty on success.
+/// renderSvg into a file, replaced whole (writeFileAtomically). The error names the file and the OS error.
 Expected<void> writeSvg(const std::string& path, const SvgScene& scene, const SvgOptions& options = {});
 
 }  // namespace dtrrt::eval
