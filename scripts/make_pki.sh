@@ -8,7 +8,8 @@
 # DIR then holds what every node's --secure DIR reads (libs/transport/README.md, "Security"):
 #   identity_ca.pem  permissions_ca.pem  governance.p7s  permissions.p7s  <identity>.pem  <identity>.key
 # with the identities planner sim_node mapping localization mission bridge (the nodes' participant names) and
-# the test identities tester (may publish anything) and rogue (may read, may publish only */rogue_*).
+# the test identities tester and tester2 (may publish anything) and rogue (may read, may publish only
+# */rogue_*).
 # Also, for the tests only:
 #   test-outsider/  a complete PKI of its own that the node set does not trust (identity "outsider")
 #   test-forged/    rogue's real certificate with a permissions document granting it everything, signed by a
@@ -27,7 +28,7 @@ while (($#)); do
   case "$1" in
     --days) days="$2"; shift 2 ;;
     --if-missing) if_missing=true; shift ;;
-    -h|--help) sed -n '2,22p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "$0"; exit 0 ;;
     -*) echo "make_pki.sh: unknown option $1" >&2; exit 2 ;;
     *) dir="$1"; shift ;;
   esac
@@ -43,7 +44,7 @@ if $if_missing && [[ -s "$dir/permissions.p7s" && -s "$dir/governance.p7s" ]]; t
 fi
 
 nodes=(planner sim_node mapping localization mission bridge)
-tests=(tester rogue)
+tests=(tester tester2 rogue)
 mkdir -p "$dir"/{private,src,test-outsider,test-forged,test-lax}
 dir="$(cd "$dir" && pwd)"
 chmod 700 "$dir/private"
@@ -133,7 +134,7 @@ publishes() {
     localization) echo "*/pose */tf */localization_*" ;;
     mission) echo "*/goal_pose */mission_*" ;;
     bridge) echo "*/goal_pose */bridge_*" ;;
-    tester|outsider) echo "*" ;;
+    tester|tester2|outsider) echo "*" ;;
     rogue) echo "*/rogue_*" ;;
     *) echo "make_pki.sh: no permissions for $1" >&2; exit 1 ;;
   esac

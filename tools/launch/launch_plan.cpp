@@ -94,9 +94,11 @@ std::string planNode(const NodeSpec& spec, const NodeSet& set, Variables vars, c
   if (spec.transport_args) {
     node.argv.insert(node.argv.end(),
                      {"--dds", node.dds, "--domain", std::to_string(set.domain), "--namespace", set.ns});
+    if (!set.secure.empty()) node.argv.insert(node.argv.end(), {"--secure", set.secure});
   }
   node.env = {
       {"DTRRT_DDS", node.dds}, {"DTRRT_DOMAIN", std::to_string(set.domain)}, {"DTRRT_NAMESPACE", set.ns}};
+  if (!set.secure.empty()) node.env["DTRRT_SECURE"] = set.secure;
   for (const auto& [key, raw] : spec.env) {
     auto value = substitute(raw, vars);
     if (!value.ok()) return ctx + "env." + key + ": " + value.error();
@@ -117,6 +119,35 @@ std::string planReadiness(const NodeSpec& spec, PlannedNode& node) {
   node.exit_with = spec.exit_with;
   node.stop_signal = spec.stop_signal;
   return "";
+}
+
+// The security directory after --secure and ${...}: a relative one in the file is the file's, one on the
+// command line the caller's (so the nodes, whatever their working directory, get an absolute path).
+Expected<std::string> securePath(const NodeSet& set, const Overrides& overrides, const Variables& vars) {
+  if (overrides.secure) return overrides.secure->empty() ? "" : fs::absolute(*overrides.secure).string();
+  if (set.secure.empty()) return std::string();
+  auto value = substitute(set.secure, vars);
+  if (!value.ok()) return Expected<std::string>::failure("secure: " + value.error());
+  const fs::path path(value.value());
+  return (path.is_absolute() ? path : set.yaml_dir / path).lexically_normal().string();
+}
+
+// Fast DDS 2.9.1 and Cyclone DDS 0.10.2 fail each other's DDS Security key agreement in one direction
+// (SECURITY.md), so a secure node set on two vendors would start and then, depending on GUIDs, leave pairs of
+// nodes unmatched: refused here with the nodes of each vendor named.
+std::string checkOneVendor(const NodeSet& set, const std::vector<PlannedNode>& nodes) {
+  std::map<std::string, std::string> byVendor;
+  for (std::size_t i = 0; i < nodes.size(); ++i) {
+    if (!set.nodes[i].transport_args) continue;  // not a DDS node of ours
+    auto& names = byVendor[nodes[i].dds];
+    names += (names.empty() ? "" : ", ") + nodes[i].name;
+  }
+  if (byVendor.size() < 2) return "";
+  std::string which;
+  for (const auto& [vendor, names] : byVendor) which += (which.empty() ? "" : "; ") + vendor + ": " + names;
+  return "a secure node set must use one DDS vendor (" + which +
+         "): Fast DDS 2.9.1 and Cyclone DDS 0.10.2 fail each other's DDS Security handshake depending on "
+         "which side starts it (SECURITY.md). Give every node the same 'dds'.";
 }
 
 }  // namespace
@@ -160,6 +191,9 @@ Expected<LaunchPlan> makePlan(const NodeSet& file_set, const Overrides& override
   plan.ns = set.value().ns;
   plan.grace_period_s = set.value().grace_period_s;
   plan.warnings = set.value().warnings;
+  auto secure = securePath(set.value(), overrides, vars.value());
+  if (!secure.ok()) return Expected<LaunchPlan>::failure(secure.error());
+  set.value().secure = plan.secure = secure.value();
   std::map<std::string, std::size_t> index;
   for (std::size_t i = 0; i < set.value().nodes.size(); ++i) index[set.value().nodes[i].name] = i;
   for (const auto& spec : set.value().nodes) {
@@ -169,6 +203,11 @@ Expected<LaunchPlan> makePlan(const NodeSet& file_set, const Overrides& override
     if (!error.empty()) return Expected<LaunchPlan>::failure(error);
     for (const auto& dep : spec.after) node.after.push_back(index.at(dep));
     plan.nodes.push_back(std::move(node));
+  }
+  if (!plan.secure.empty()) {
+    if (auto mixed = checkOneVendor(set.value(), plan.nodes); !mixed.empty()) {
+      return Expected<LaunchPlan>::failure(mixed);
+    }
   }
   return plan;
 }

@@ -18,7 +18,8 @@ struct Overrides {
   std::optional<std::string> ns;
   std::optional<std::string> dds;  // the default vendor; a node's own `dds` still wins
   std::optional<double> grace_period_s;
-  std::vector<std::string> sets;  // "key=value", each overriding or adding a `vars` entry
+  std::optional<std::string> secure;  // DDS Security directory for every DDS node
+  std::vector<std::string> sets;      // "key=value", each overriding or adding a `vars` entry
 };
 
 struct PlannedNode {
@@ -41,6 +42,7 @@ struct LaunchPlan {
   int domain = 0;
   std::string ns;
   double grace_period_s = 3.0;
+  std::string secure;  // absolute; empty: no DDS Security
   std::vector<std::string> warnings;
 };
 

@@ -26,6 +26,8 @@ void addOptions(CLI::App& app, Options& options) {
   app.add_option("--dds", options.overrides.dds, "default DDS vendor (a node's own 'dds' still wins)")
       ->check(CLI::IsMember({"fastdds", "cyclonedds"}));
   app.add_option("--namespace", options.overrides.ns, "topic namespace for every node (overrides the file)");
+  app.add_option("--secure", options.overrides.secure,
+                 "DDS Security directory (scripts/make_pki.sh) for every DDS node; overrides 'secure'");
   app.add_option("--set", options.overrides.sets, "override a 'vars' entry: key=value (repeatable)")
       ->allow_extra_args(false);  // one key=value per --set, so that a later positional is not taken
   app.add_option("--grace", options.overrides.grace_period_s,

@@ -137,13 +137,14 @@ NodeSet parseRoot(const YAML::Node& root, const std::filesystem::path& yaml_dir)
   if (root["dds"]) set.dds = checkVendor(root["dds"], "dds");
   if (root["grace_period_s"]) set.grace_period_s = nonNegative(root["grace_period_s"], "grace_period_s");
   if (root["vars"]) set.vars = asStringMap(root["vars"], "vars");
+  if (root["secure"]) set.secure = as<std::string>(root["secure"], "secure", "a string (a directory)");
   const YAML::Node nodes = root["nodes"];
   if (!nodes || !nodes.IsSequence() || nodes.size() == 0) {
     throw SpecError("the node set needs a non-empty 'nodes' list");
   }
   for (const auto& node : nodes) set.nodes.push_back(parseNode(node, set.warnings));
-  warnUnknownKeys(root, {"domain", "namespace", "dds", "grace_period_s", "vars", "nodes"}, "the node set",
-                  set.warnings);
+  warnUnknownKeys(root, {"domain", "namespace", "dds", "grace_period_s", "vars", "secure", "nodes"},
+                  "the node set", set.warnings);
   checkNames(set.nodes);
   return set;
 }

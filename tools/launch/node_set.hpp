@@ -31,6 +31,7 @@ struct NodeSet {
   std::string dds = "fastdds";
   double grace_period_s = 3.0;
   std::map<std::string, std::string> vars;
+  std::string secure;  // DDS Security directory for every DDS node (--secure DIR); empty: none
   std::vector<NodeSpec> nodes;
   std::filesystem::path yaml_dir;     // absolute
   std::vector<std::string> warnings;  // unknown keys and the like; loading still succeeded

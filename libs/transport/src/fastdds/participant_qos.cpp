@@ -6,7 +6,6 @@
 #include <fastrtps/utils/IPLocator.h>
 #include <net/if.h>
 
-#include <cstdlib>
 #include <memory>
 #include <string>
 
@@ -66,24 +65,6 @@ void addSecurity(eprosima::fastdds::dds::DomainParticipantQos& pq, const Transpo
   set("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
 }
 
-// Test use only (tests/security/cross_vendor.py): a fixed GUID prefix, 24 hex digits, decides which side of a
-// secure cross-vendor pair starts the handshake (the smaller GUID). Two participants with one prefix collide.
-Expected<void> applyGuidPrefix(eprosima::fastdds::dds::DomainParticipantQos& pq) {
-  const char* hex = std::getenv("DTRRT_FASTDDS_GUID_PREFIX");
-  if (hex == nullptr) return success();
-  const std::string text(hex);
-  auto& prefix = pq.wire_protocol().prefix;
-  if (text.size() != 2 * sizeof prefix.value ||
-      text.find_first_not_of("0123456789abcdefABCDEF") != std::string::npos) {
-    return Error{"DTRRT_FASTDDS_GUID_PREFIX must be 24 hex digits, got '" + text + "'"};
-  }
-  for (std::size_t i = 0; i < sizeof prefix.value; ++i) {
-    prefix.value[i] =
-        static_cast<eprosima::fastrtps::rtps::octet>(std::stoul(text.substr(2 * i, 2), nullptr, 16));
-  }
-  return success();
-}
-
 }  // namespace
 
 Expected<eprosima::fastdds::dds::DomainParticipantQos> participantQos(const TransportOptions& o) {
@@ -112,7 +93,6 @@ Expected<eprosima::fastdds::dds::DomainParticipantQos> participantQos(const Tran
   }
   if (!o.peers.empty()) addPeers(pq, o);
   if (!o.secure_dir.empty()) addSecurity(pq, o);
-  if (auto p = applyGuidPrefix(pq); !p) return Error{p.error()};
   // Dead participants are noticed in seconds rather than the default 20 s.
   pq.wire_protocol().builtin.discovery_config.leaseDuration = toDuration(std::chrono::seconds(10));
   pq.wire_protocol().builtin.discovery_config.leaseDuration_announcementperiod =
