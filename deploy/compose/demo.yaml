@@ -9,7 +9,7 @@ x-node: &node
   networks: [demo]
   restart: on-failure
   volumes: ["${DTRRT_OUT_DIR:-../../build/compose}:/out"]
-  environment:
+  environment: &env
     DTRRT_DDS: ${DTRRT_DDS:-fastdds}
     DTRRT_DOMAIN: ${DTRRT_DOMAIN:-7}
     DTRRT_NAMESPACE: ${DTRRT_NAMESPACE:-demo}
@@ -19,8 +19,14 @@ x-node: &node
     DTRRT_DDS_PEER: sim,mapping,localization,planner
 
 services:
+  # The robot's nodes (sim, localization) run Cyclone DDS: Debian's Fast DDS 2.9.1 lacks the 2024-25 fixes of
+  # remote crashes by one malformed packet, before any authentication (CVE-2025-64438 and others,
+  # SECURITY.md). DTRRT_ONBOARD_DDS picks another vendor for them.
   sim:
     <<: *node
+    environment:
+      <<: *env
+      DTRRT_DDS: ${DTRRT_ONBOARD_DDS:-cyclonedds}
     command: [sim_node, --world, /dtrrt/deploy/worlds/demo.world.yaml, --robot, /dtrrt/deploy/config/robot.yaml,
               --start-x, "1.5", --start-y, "2.0", --summary-file, /out/sim_summary.json]
   mapping:
@@ -28,6 +34,9 @@ services:
     command: [mapping, --map, /dtrrt/deploy/maps/demo.map.yaml]
   localization:
     <<: *node
+    environment:
+      <<: *env
+      DTRRT_DDS: ${DTRRT_ONBOARD_DDS:-cyclonedds}  # onboard: see sim
     command: [localization, --noise-sigma-xy, "0.01", --noise-sigma-theta, "0.005", --noise-latency-s, "0.02",
               --noise-rate-hz, "20"]
   planner:

@@ -10,7 +10,7 @@ x-node: &node
   networks: [link]
   restart: on-failure
   volumes: ["${DTRRT_OUT_DIR:-../../build/compose}:/out"]
-  environment:
+  environment: &env
     DTRRT_DDS: ${DTRRT_DDS:-fastdds}
     DTRRT_DOMAIN: ${DTRRT_DOMAIN:-8}
     DTRRT_NAMESPACE: ${DTRRT_NAMESPACE:-split}
@@ -37,10 +37,15 @@ services:
     command: [mission, --goal-x, "${DTRRT_GOAL_X:-14.5}", --goal-y, "${DTRRT_GOAL_Y:-8.5}",
               --robot, "${DTRRT_ROBOT:-/dtrrt/deploy/config/robot.yaml}", --timeout-s, "${DTRRT_TIMEOUT_S:-150}",
               --svg, /out/split.svg, --summary, /out/summary.json]
-  # The robot.
+  # The robot. Its nodes run Cyclone DDS: Debian's Fast DDS 2.9.1 lacks the 2024-25 fixes of remote crashes by
+  # one malformed packet, before any authentication (CVE-2025-64438 and others, SECURITY.md), and the robot is
+  # the side that must keep braking on its own. DTRRT_ONBOARD_DDS picks another vendor for it.
   sim:
     <<: *node
     labels: {dtrrt.group: onboard}
+    environment:
+      <<: *env
+      DTRRT_DDS: ${DTRRT_ONBOARD_DDS:-cyclonedds}
     command: [sim_node, --world, "${DTRRT_WORLD:-/dtrrt/deploy/worlds/demo.world.yaml}",
               --robot, "${DTRRT_ROBOT:-/dtrrt/deploy/config/robot.yaml}", --start-x, "${DTRRT_START_X:-1.5}",
               --start-y, "${DTRRT_START_Y:-2.0}", --start-theta, "${DTRRT_START_THETA:-0}",
@@ -48,6 +53,9 @@ services:
   localization:
     <<: *node
     labels: {dtrrt.group: onboard}
+    environment:
+      <<: *env
+      DTRRT_DDS: ${DTRRT_ONBOARD_DDS:-cyclonedds}  # onboard: see sim
     command: [localization, --noise-sigma-xy, "0.01", --noise-sigma-theta, "0.005", --noise-latency-s, "0.02",
               --noise-rate-hz, "20"]
 
