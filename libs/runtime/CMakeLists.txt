@@ -7,7 +7,8 @@ if(TARGET dtrrt::transport)
   add_library(dtrrt_runtime
     src/grid_msgs.cpp
     src/node_runtime.cpp
-    src/param_binder.cpp)
+    src/param_binder.cpp
+    src/refusal_counter.cpp)
   add_library(dtrrt::runtime ALIAS dtrrt_runtime)
   target_include_directories(dtrrt_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
   target_link_libraries(dtrrt_runtime PUBLIC dtrrt::core dtrrt::transport yaml-cpp spdlog::spdlog CLI11::CLI11

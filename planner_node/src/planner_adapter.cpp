@@ -153,6 +153,7 @@ msgs::dtrrt_msgs::PlannerStatus statusToMsg(const ExecutiveStatus& s, double sta
   msg.goal_stamp = extras.goalStamp;
   msg.refused_inputs = extras.refusedInputs;
   msg.last_refusal = extras.lastRefusal.substr(0, 255);
+  msg.refusals = extras.refusals;
   msg.refused_goal_stamp = extras.refusedGoalStamp;
   msg.refused_goal_reason = s.refusedReason.substr(0, 255);
   return msg;

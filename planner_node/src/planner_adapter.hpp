@@ -41,6 +41,7 @@ struct StatusExtras {
   msgs::builtin_interfaces::Time refusedGoalStamp;  // of the last goal refused
   std::uint64_t refusedInputs = 0;
   std::string lastRefusal;
+  std::vector<msgs::dtrrt_msgs::RefusalCount> refusals;
 };
 msgs::dtrrt_msgs::PlannerStatus statusToMsg(const ExecutiveStatus& status, double stamp,
                                             const StatusExtras& extras);

@@ -162,14 +162,7 @@ void PlannerNode::onPose(const msgs::geometry_msgs::PoseWithCovarianceStamped& m
 }
 
 void PlannerNode::noteRefusal(const std::string& input, const std::string& reason) {
-  ++refusedInputs_;
-  lastRefusal_ = input + ": " + reason;
-  // One line per kind of refusal and period, whatever the numbers in it.
-  std::string key = input + ":";
-  for (char c : reason) {
-    if ((c < '0' || c > '9') && c != '.' && c != '-') key += c;
-  }
-  badInput_.warn(key, "refused " + lastRefusal_);
+  refusals_.note(input, reason);
 }
 
 void PlannerNode::takeGoal(const msgs::geometry_msgs::PoseStamped& msg, double now) {
@@ -197,9 +190,9 @@ void PlannerNode::drainInbox(double now) {
   if (in.map) {
     auto grid = gridFromMsg(*in.map);
     if (!grid) {
-      spdlog::error("map refused: {}", grid.error());
+      noteRefusal("map", grid.error() + " (the map in force, if any, stays)");
     } else if (auto err = exec_.setMap(*grid); !err) {
-      spdlog::error("map refused: {}", err.error());
+      noteRefusal("map", err.error() + " (the map in force, if any, stays)");
     } else {
       spdlog::info("map: {}x{} cells at {} m", grid->width, grid->height, grid->resolution);
     }
@@ -233,7 +226,8 @@ void PlannerNode::publish(double now, const std::optional<core::Trajectory>& tra
     auto it = requestStamps_.find(request);
     return it == requestStamps_.end() ? msgs::builtin_interfaces::Time{} : it->second;
   };
-  StatusExtras extras{stampOf(status.planId), stampOf(status.refusedRequest), refusedInputs_, lastRefusal_};
+  StatusExtras extras{stampOf(status.planId), stampOf(status.refusedRequest), refusals_.total(), refusals_.last(),
+                      refusals_.counts()};
   if (traj) {
     const auto msg = trajectoryToMsg(*traj, ++trajectoryId_, status.planId, params_.frame_id, wallSeconds());
     if (auto st = trajPub_->publish(msg); !st) {

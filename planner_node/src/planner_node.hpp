@@ -10,6 +10,7 @@
 
 #include "dtrrt/expected.hpp"
 #include "dtrrt/runtime/motion_gate.hpp"
+#include "dtrrt/runtime/refusal_counter.hpp"
 #include "dtrrt/runtime/throttled_log.hpp"
 #include "dtrrt/transport/transport.hpp"
 #include "executive.hpp"
@@ -51,8 +52,7 @@ class PlannerNode {
   std::uint64_t requests_ = 0;  // goal messages received
   std::map<std::uint64_t, msgs::builtin_interfaces::Time> requestStamps_;
   std::uint64_t loggedRefusal_ = 0;
-  std::uint64_t refusedInputs_ = 0;
-  std::string lastRefusal_;
+  runtime::RefusalCounter refusals_;  // every input refused, per input and reason, for the status
   // Guarded by inboxMutex_: the DDS callbacks check every odometry and pose step against the robot's limits.
   runtime::MotionGate odomGate_;
   runtime::MotionGate poseGate_;

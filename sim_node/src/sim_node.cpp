@@ -126,8 +126,9 @@ Expected<void> SimNode::connect(const transport::TransportOptions& transport) {
       [this](const msgs::dtrrt_msgs::Trajectory& msg, const transport::SampleInfo& info) {
         std::lock_guard<std::mutex> lock(inboxMutex_);
         if (!binding_.admit(info.writer, clock())) {
-          ignoredWriterNotice_ = "ignoring trajectory " + std::to_string(msg.id) + " of writer " +
-                                 info.writer.str() + ": the robot follows another planner";
+          ignoredWriterNotice_ =
+              "ignoring trajectory " + std::to_string(msg.id) + ": the robot follows another planner";
+          ignoredWriter_ = info.writer.str();
           return;
         }
         inbox_ = fromMsg(msg);
@@ -144,16 +145,15 @@ void SimNode::takeInbox(double now) {
   std::optional<TimedTrajectory> received;
   std::string lost;
   std::string ignored;
+  std::string ignoredWriter;
   {
     std::lock_guard<std::mutex> lock(inboxMutex_);
     received.swap(inbox_);
     lost.swap(plannerLostReason_);
     ignored.swap(ignoredWriterNotice_);
+    ignoredWriter.swap(ignoredWriter_);
   }
-  if (!ignored.empty()) {
-    lastRefusal_ = ignored;
-    refusals_.warn("foreign writer", ignored);
-  }
+  if (!ignored.empty()) refusals_.note("trajectory", ignored, "ignored", "writer " + ignoredWriter);
   if (!lost.empty() && !received) {
     spdlog::warn("{}: braking to a stop", lost);
     controller_.plannerLost(lost);
@@ -162,8 +162,7 @@ void SimNode::takeInbox(double now) {
     const std::uint64_t id = received->id;
     if (auto err = controller_.accept(std::move(*received), state_, now); !err) {
       ++refusedTrajectories_;
-      lastRefusal_ = "refused trajectory " + std::to_string(id) + ": " + err.error();
-      refusals_.warn("refused", lastRefusal_);
+      refusals_.note("trajectory", "trajectory " + std::to_string(id) + ": " + err.error());
     }
   }
 }
@@ -277,7 +276,8 @@ void SimNode::publishStatus(double now) {
     s.ignored_trajectories = binding_.ignored();
   }
   s.refused_trajectories = refusedTrajectories_;
-  s.last_refusal = lastRefusal_.substr(0, 255);
+  s.last_refusal = refusals_.last().substr(0, 255);
+  s.refusals = refusals_.counts();
   s.clock_offset_s = controller_.clockOffset().value_or(0.0);
   s.clock_skewed = controller_.clockSkewed();
   s.protective_stop = controller_.protectiveStopActive();

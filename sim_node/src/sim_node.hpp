@@ -10,7 +10,7 @@
 #include "collision_monitor.hpp"
 #include "dtrrt/expected.hpp"
 #include "dtrrt/runtime/node_runtime.hpp"
-#include "dtrrt/runtime/throttled_log.hpp"
+#include "dtrrt/runtime/refusal_counter.hpp"
 #include "dtrrt/transport/transport.hpp"
 #include "onboard_controller.hpp"
 #include "sim_params.hpp"
@@ -57,6 +57,7 @@ class SimNode {
   std::string plannerLostReason_;
   WriterBinding<transport::WriterId> binding_;
   std::string ignoredWriterNotice_;  // set when a sample of another writer was ignored
+  std::string ignoredWriter_;        // whose: the GUID, for the log
   std::vector<double> latencyMs_;    // trajectory stamp to arrival
 
   std::unique_ptr<transport::Participant> participant_;
@@ -76,8 +77,7 @@ class SimNode {
   double distance_ = 0.0;
   std::vector<double> jitterUs_;
   std::uint64_t refusedTrajectories_ = 0;
-  std::string lastRefusal_;
-  runtime::ThrottledLog refusals_;
+  runtime::RefusalCounter refusals_;  // trajectories refused or ignored, per reason, for the status
 };
 
 }  // namespace dtrrt::sim

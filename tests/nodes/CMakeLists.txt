@@ -54,7 +54,7 @@ endif()
 
 # What the nodes refuse before it reaches the planner or the wheels: bad orientations, jumps, foreign writers.
 if(TARGET dtrrt::planner_adapter AND TARGET dtrrt::sim_logic)
-  add_executable(test_input_checks test_input_checks.cpp)
+  add_executable(test_input_checks test_input_checks.cpp test_refusal_counter.cpp)
   target_link_libraries(test_input_checks PRIVATE dtrrt::planner_adapter dtrrt::sim_logic dtrrt::warnings
     GTest::gtest_main)
   gtest_discover_tests(test_input_checks PROPERTIES LABELS nodes DISCOVERY_TIMEOUT 30)

@@ -50,6 +50,10 @@ Expected<void> LiveLocalization::start() {
   }
   truth_sub_ = std::move(sub.value());
   // map -> odom on tf, as a localizer publishes it (reliable, volatile: ROS 2's tf broadcaster QoS).
+  auto status = participant_->createPublisher<msgs::dtrrt_msgs::NodeStatus>("localization_status",
+                                                                          transport::QosProfile::kSensor);
+  if (!status) return Error{"cannot create localization_status publisher: " + status.error()};
+  status_pub_ = std::move(status.value());
   auto tf = participant_->createPublisher<msgs::tf2_msgs::TFMessage>("tf", transport::QosProfile::kCommand);
   auto odom = participant_->createSubscriber<msgs::nav_msgs::Odometry>(
       "odom", transport::QosProfile::kSensor, [this](const auto& msg) { onOdom(msg); });
@@ -69,7 +73,7 @@ void LiveLocalization::onTruth(const msgs::nav_msgs::Odometry& msg) {
     verdict = estimator_.addTruth(toTruth(msg), runtime::steadyNowNs());
   }
   if (verdict == PoseEstimator::Verdict::kNotFinite) {
-    warnings_.warn("truth", "ignoring ground truth that is not finite (or has a zero quaternion)");
+    refusals_.note("ground_truth", "the pose is not finite (or has a zero quaternion)", "ignored");
   } else if (verdict == PoseEstimator::Verdict::kQueued) {
     runtime::wakeSleepers();  // the main loop may be sleeping with nothing queued
   }
@@ -77,8 +81,15 @@ void LiveLocalization::onTruth(const msgs::nav_msgs::Odometry& msg) {
 
 void LiveLocalization::onOdom(const msgs::nav_msgs::Odometry& msg) {
   const TruthSample o = toTruth(msg);
-  if (!std::isfinite(o.x) || !std::isfinite(o.y) || !std::isfinite(o.theta)) return;
+  if (!std::isfinite(o.x) || !std::isfinite(o.y) || !std::isfinite(o.theta)) {
+    refusals_.note("odom", "the pose is not finite (or has a zero quaternion)", "ignored");
+    return;
+  }
   std::lock_guard<std::mutex> lock(odom_mutex_);
+  // A jump the robot cannot make would put map -> odom wherever the bad sample says.
+  const auto gate = odom_gate_.check(o.x, o.y, o.theta, 1e-9 * static_cast<double>(o.stamp_ns));
+  if (!gate.reason.empty()) refusals_.note("odom", gate.reason, gate.accepted() ? "taken" : "ignored");
+  if (!gate.accepted()) return;
   odom_.add(o.stamp_ns, {o.x, o.y, o.theta});
   odom_frame_ = msg.header.frame_id;
 }
@@ -118,9 +129,20 @@ void LiveLocalization::publish(const PoseSample& sample) {
   }
 }
 
+void LiveLocalization::publishStatus() {
+  msgs::dtrrt_msgs::NodeStatus s;
+  s.header.stamp = runtime::wallNow();
+  s.node = "localization";
+  s.refused_inputs = refusals_.total();
+  s.last_refusal = refusals_.last().substr(0, 255);
+  s.refusals = refusals_.counts();
+  if (auto st = status_pub_->publish(s); !st) warnings_.warn("status", "localization_status not sent: " + st.error());
+}
+
 void LiveLocalization::run() {
   constexpr std::int64_t kIdleNs = 200'000'000;  // re-check now and then even with nothing queued
   auto next_stats = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  auto next_status = std::chrono::steady_clock::now();
   for (;;) {
     std::optional<std::int64_t> due;
     {
@@ -137,6 +159,10 @@ void LiveLocalization::run() {
     }
     for (const auto& sample : ready) {
       publish(sample);
+    }
+    if (std::chrono::steady_clock::now() >= next_status) {
+      next_status = std::chrono::steady_clock::now() + std::chrono::seconds(1);
+      publishStatus();
     }
     if (std::chrono::steady_clock::now() >= next_stats) {
       next_stats += std::chrono::seconds(10);

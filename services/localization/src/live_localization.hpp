@@ -9,6 +9,8 @@
 #include "dtrrt/localization/map_to_odom.hpp"
 #include "dtrrt/localization/pose_estimator.hpp"
 #include "dtrrt/localization/pose_log.hpp"
+#include "dtrrt/runtime/motion_gate.hpp"
+#include "dtrrt/runtime/refusal_counter.hpp"
 #include "dtrrt/runtime/throttled_log.hpp"
 #include "dtrrt/transport/transport.hpp"
 #include "localization_params.hpp"
@@ -29,6 +31,7 @@ class LiveLocalization {
   void onOdom(const msgs::nav_msgs::Odometry& msg);
   void publish(const PoseSample& sample);
   void publishMapToOdom(const PoseSample& sample);
+  void publishStatus();
 
   LocalizationParams params_;
   std::unique_ptr<transport::Participant> participant_;
@@ -36,11 +39,14 @@ class LiveLocalization {
   std::mutex mutex_;  // guards estimator_: the DDS callback feeds it, the main loop drains it
   PoseEstimator estimator_;
   std::uint64_t published_ = 0;
-  runtime::ThrottledLog warnings_;
+  runtime::ThrottledLog warnings_;    // what this node failed to do
+  runtime::RefusalCounter refusals_;  // inputs it ignored, per input and reason, for localization_status
+  std::unique_ptr<transport::Publisher<msgs::dtrrt_msgs::NodeStatus>> status_pub_;
   std::unique_ptr<transport::Publisher<msgs::geometry_msgs::PoseWithCovarianceStamped>> pose_pub_;
   std::unique_ptr<transport::Subscriber<msgs::nav_msgs::Odometry>> truth_sub_;
   std::mutex odom_mutex_;  // guards odom_: the odometry callback fills it, the main loop reads it
   OdomHistory odom_;
+  runtime::MotionGate odom_gate_;
   std::string odom_frame_;
   std::unique_ptr<transport::Publisher<msgs::tf2_msgs::TFMessage>> tf_pub_;
   std::unique_ptr<transport::Subscriber<msgs::nav_msgs::Odometry>> odom_sub_;

@@ -2,6 +2,9 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "dtrrt/core/map_loader.hpp"
 #include "dtrrt/runtime/node_runtime.hpp"
 #include "mapping_adapter.hpp"
@@ -53,6 +56,10 @@ Expected<void> MappingNode::createEndpoints() {
     return Error{"cannot create map_updates publisher: " + updates_pub.error()};
   }
   updates_pub_ = std::move(updates_pub.value());
+  auto status_pub =
+      participant_->createPublisher<msgs::dtrrt_msgs::NodeStatus>("mapping_status", transport::QosProfile::kSensor);
+  if (!status_pub) return Error{"cannot create mapping_status publisher: " + status_pub.error()};
+  status_pub_ = std::move(status_pub.value());
 
   auto scan_sub = participant_->createSubscriber<msgs::sensor_msgs::LaserScan>(
       params_.scan_topic, transport::QosProfile::kSensor, [this](const auto& msg) { onScan(msg); });
@@ -95,13 +102,13 @@ Expected<void> MappingNode::start() {
 void MappingNode::onRobotPose(const msgs::geometry_msgs::Pose& pose, double stamp) {
   const auto p = poseOf(pose);
   if (!p) {
-    warnings_.warn("pose", "ignoring a robot pose that is not finite (or has a zero quaternion)");
+    refusals_.note(params_.pose_source, "the robot pose is not finite (or has a zero quaternion)", "ignored");
     return;
   }
   std::lock_guard<std::mutex> lock(mutex_);
   // A scan folded in at a pose the robot cannot have reached would paint obstacles in the wrong place.
   const auto gate = gate_.check(p->x, p->y, p->theta, stamp);
-  if (!gate.reason.empty()) warnings_.warn("jump", "robot pose: " + gate.reason);
+  if (!gate.reason.empty()) refusals_.note(params_.pose_source, gate.reason, "ignored");
   if (!gate.accepted()) return;
   robot_pose_ = p;
   robot_pose_time_ = Clock::now();
@@ -111,16 +118,25 @@ void MappingNode::onScan(const msgs::sensor_msgs::LaserScan& msg) {
   std::lock_guard<std::mutex> lock(mutex_);
   if (!robot_pose_ || Clock::now() - robot_pose_time_ > seconds(params_.max_pose_age_s)) {
     ++scans_rejected_;
-    warnings_.warn("no pose", "ignoring scan: no robot pose received in the last " +
-                                  std::to_string(params_.max_pose_age_s) + " s on " + params_.pose_source);
+    refusals_.note("scan",
+                   "no robot pose received in the last " + std::to_string(params_.max_pose_age_s) + " s on " +
+                       params_.pose_source,
+                   "ignored");
     return;
   }
   const core::Pose2 mount{params_.sensor_x, params_.sensor_y, params_.sensor_yaw};
   const ScanResult result = layer_.addScan(toScan(msg), sensorPose(*robot_pose_, mount));
   if (result.status != ScanStatus::kOk) {
     ++scans_rejected_;
-    warnings_.warn(toString(result.status), std::string("ignoring scan: ") + toString(result.status));
+    refusals_.note("scan", toString(result.status), "ignored");
     return;
+  }
+  // NaN is an invalid measurement (REP 117); +inf, no return, is not. The beam is skipped either way.
+  const auto nans = std::count_if(msg.ranges.begin(), msg.ranges.end(), [](float r) { return std::isnan(r); });
+  if (nans > 0) {
+    refusals_.note("scan", "ranges: " + std::to_string(nans) + " of " + std::to_string(msg.ranges.size()) +
+                               " readings are NaN (those beams are skipped)",
+                   "partly ignored");
   }
   ++scans_used_;
   if (result.cells_changed > 0) {
@@ -160,10 +176,22 @@ void MappingNode::publishChanges() {
   }
 }
 
+void MappingNode::publishStatus() {
+  msgs::dtrrt_msgs::NodeStatus s;
+  s.header.stamp = runtime::wallNow();
+  s.header.frame_id = params_.frame_id;
+  s.node = "mapping";
+  s.refused_inputs = refusals_.total();
+  s.last_refusal = refusals_.last().substr(0, 255);
+  s.refusals = refusals_.counts();
+  if (auto st = status_pub_->publish(s); !st) spdlog::warn("mapping_status not sent: {}", st.error());
+}
+
 int MappingNode::run() {
   auto next_update = Clock::now();
   auto next_map = Clock::now() + seconds(params_.map_republish_period_s);
   auto next_stats = Clock::now() + std::chrono::seconds(10);
+  auto next_status = Clock::now();
   while (runtime::sleepUntil(next_update += seconds(params_.update_period_s))) {
     publishChanges();
     const auto now = Clock::now();
@@ -177,6 +205,10 @@ int MappingNode::run() {
       if (dirty) {
         publishMap();
       }
+    }
+    if (now >= next_status) {
+      next_status = now + std::chrono::seconds(1);
+      publishStatus();
     }
     if (now >= next_stats) {
       next_stats = now + std::chrono::seconds(10);

@@ -12,7 +12,7 @@
 #include "dtrrt/expected.hpp"
 #include "dtrrt/mapping/obstacle_layer.hpp"
 #include "dtrrt/runtime/motion_gate.hpp"
-#include "dtrrt/runtime/throttled_log.hpp"
+#include "dtrrt/runtime/refusal_counter.hpp"
 #include "dtrrt/transport/transport.hpp"
 #include "mapping_params.hpp"
 
@@ -38,6 +38,7 @@ class MappingNode {
   void onScan(const msgs::sensor_msgs::LaserScan& msg);
   void publishChanges();
   void publishMap();
+  void publishStatus();
 
   MappingParams params_;
   std::unique_ptr<transport::Participant> participant_;
@@ -53,9 +54,10 @@ class MappingNode {
   std::uint64_t scans_rejected_ = 0;
   std::uint64_t updates_sent_ = 0;
 
-  runtime::ThrottledLog warnings_;
+  runtime::RefusalCounter refusals_;  // inputs ignored, per input and reason, for mapping_status
   std::unique_ptr<transport::Publisher<msgs::nav_msgs::OccupancyGrid>> map_pub_;
   std::unique_ptr<transport::Publisher<msgs::map_msgs::OccupancyGridUpdate>> updates_pub_;
+  std::unique_ptr<transport::Publisher<msgs::dtrrt_msgs::NodeStatus>> status_pub_;
   std::unique_ptr<transport::Subscriber<msgs::sensor_msgs::LaserScan>> scan_sub_;
   std::unique_ptr<transport::Subscriber<msgs::nav_msgs::Odometry>> odom_sub_;
   std::unique_ptr<transport::Subscriber<msgs::geometry_msgs::PoseWithCovarianceStamped>> pose_sub_;

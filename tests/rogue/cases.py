@@ -1,0 +1,152 @@
+"""A rogue publisher against a live node set, for one vendor: python3 cases.py fastdds|cyclonedds.
+
+Every malformed sample of issue 11's list goes to the node that reads it. Each such node must name what was
+wrong (a log line), count it in its status message (a counter per input and reason) and carry on; the robot
+must stay within its limits and never collide, and in the end still reach a goal sent the ordinary way.
+"""
+import json
+import os
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+INTEGRATION = os.path.join(HERE, "..", "integration")
+sys.path.insert(0, INTEGRATION)
+
+import harness  # noqa: E402
+from harness import NodeSet, read_scenario, write_world  # noqa: E402
+
+SCENARIOS = os.path.join(harness.SHARED_DIR, "scenarios")
+ROBOT = os.path.join(SCENARIOS, "robot.yaml")
+DOMAINS = {"fastdds": 150, "cyclonedds": 151}
+
+# (case, node whose status must count it, input that node names). Trajectory cases run before any planner
+# is up, so that the robot is bound to no planner and checks the sample itself.
+BEFORE_PLANNER = [
+    ("trajectory_non_increasing", "sim", "trajectory"),
+    ("trajectory_nan", "sim", "trajectory"),
+    ("trajectory_overspeed", "sim", "trajectory"),
+    ("trajectory_far", "sim", "trajectory"),
+    ("scan_nan", "mapping", "scan"),
+    ("scan_huge", "mapping", "scan"),
+    ("odom_nan", "localization", "odom"),
+    ("odom_jump", "mapping", "odom"),
+]
+WITH_PLANNER = [
+    ("map_nan_resolution", "planner", "map"),
+    ("map_zero_resolution", "planner", "map"),
+    ("map_size_mismatch", "planner", "map"),
+    ("map_huge_size", "planner", "map"),
+    ("update_out_of_bounds", "planner", "map_updates"),
+    ("update_negative", "planner", "map_updates"),
+    ("goal_nan", "planner", "goal_pose"),
+    ("goal_inf", "planner", "goal_pose"),
+    ("goal_outside", "planner", "goal_pose"),
+    ("odom_nan", "planner", "odom"),
+    ("odom_jump", "planner", "odom"),
+    ("pose_nan", "planner", "pose"),
+    ("pose_jump", "planner", "pose"),
+]
+# Sent while the robot follows the real planner to a goal.
+WHILE_MOVING = [("trajectory_second_planner", "sim", "trajectory")]
+
+
+def statuses(ns, name, need=()):
+    """The latest status of each node; listens again (up to three times) until the `need`ed nodes are heard,
+    since a new participant's discovery can take a few seconds on a loaded machine."""
+    out = {}
+    for attempt in range(3):
+        probe = ns.start(f"{name}-{attempt}", "rogue_publisher", ["status", "--seconds", "3"])
+        probe.popen.wait(timeout=30)
+        for line in probe.output().splitlines():
+            if line.startswith("STATUS "):
+                s = json.loads(line[len("STATUS "):])
+                out[s["node"]] = s
+        if all(n in out for n in need):
+            break
+    return out
+
+
+def count(status, node, topic):
+    """(total refusals of topic by node, {reason: count}, the node's status)."""
+    s = status.get(node)
+    assert s is not None, f"no status from {node} (heard: {sorted(status)})"
+    by_reason = {r["reason"]: r["count"] for r in s["refusals"] if r["input"] == topic}
+    return sum(by_reason.values()), by_reason, s
+
+
+def send(ns, case, at, tag):
+    rogue = ns.start(f"rogue-{case}-{tag}", "rogue_publisher",
+                     [case, "--seconds", "2", "--x", str(at["x"]), "--y", str(at["y"])])
+    code = rogue.popen.wait(timeout=60)
+    assert code == 0 and "SENT" in rogue.output(), f"{case}: the rogue could not send: {rogue.output()[-500:]}"
+
+
+def run_cases(ns, cases, at, tag, table):
+    for case, node, topic in cases:
+        before, reasons_before, _ = count(statuses(ns, f"status-before-{case}-{tag}", (node, "sim")), node, topic)
+        send(ns, case, at, tag)
+        status = statuses(ns, f"status-after-{case}-{tag}", (node, "sim"))
+        after, reasons_after, s = count(status, node, topic)
+        grown = [r for r, n in reasons_after.items() if n > reasons_before.get(r, 0)]
+        table.append((case, node, topic, after - before, "; ".join(grown)))
+        print(f"{case:28s} {node:12s} +{after - before:3d}  {grown}", flush=True)
+        assert after > before, f"{case}: {node} did not count a refusal of {topic} ({s})"
+        for name, proc in ns.procs.items():
+            if name in ("sim", "mapping", "localization", "planner"):
+                assert proc.alive(), f"{case}: {name} died:\n{proc.output()[-3000:]}"
+        sim = status.get("sim")
+        assert sim and sim["collisions"] == 0, f"{case}: the robot collided: {sim}"
+
+
+def check_named(proc, words):
+    """The node's log names what was wrong."""
+    text = proc.output()
+    for w in words:
+        assert w in text, f"{proc.name}'s log never names '{w}'"
+
+
+def main(vendor):
+    sc = read_scenario(os.path.join(SCENARIOS, "open.scenario.yaml"))
+    start = sc["start"]
+    table = []
+    with NodeSet(DOMAINS[vendor], dds=vendor, namespace="rg") as ns:
+        world = write_world(ns.log_dir, sc["map"])
+        sim = ns.start("sim", "sim_node", ["--world", world, "--robot", ROBOT, "--start-x", str(start["x"]),
+                                           "--start-y", str(start["y"]), "--start-theta",
+                                           str(start.get("theta", 0.0)), "--summary-file",
+                                           os.path.join(ns.log_dir, "sim.json")])
+        mapping = ns.start("mapping", "mapping", ["--map", sc["map"]])
+        localization = ns.start("localization", "localization", ["--noise-rate-hz", "20"])
+        for p in (sim, mapping, localization):
+            assert p.wait_for("ready", 30), f"{p.name} did not become ready"
+        run_cases(ns, BEFORE_PLANNER, start, "a", table)
+        s = statuses(ns, "status-robot-still", ("sim",))["sim"]
+        assert s["distance"] < 0.05, f"the robot moved on rogue trajectories alone: {s}"
+
+        planner = ns.start("planner", "planner_node", ["--robot", ROBOT])
+        assert planner.wait_for("planner ready", 30), "planner did not become ready"
+        assert planner.wait_for(r"map: \d+x\d+ cells", 30), "the planner never took the real map"
+        run_cases(ns, WITH_PLANNER, start, "b", table)
+
+        goal = sc["goal"]
+        mission = ns.start("mission", "mission", ["--goal-x", str(goal["x"]), "--goal-y", str(goal["y"]),
+                                                  "--goal-radius", str(goal.get("radius", 0.5)), "--robot",
+                                                  ROBOT, "--timeout-s", "120"])
+        assert mission.wait_for(r"speed 0\.[2-9]|speed 1\.", 60), "the robot never got going"
+        here = statuses(ns, "status-moving", ("sim",))["sim"]
+        run_cases(ns, WHILE_MOVING, {"x": here["x"], "y": here["y"]}, "c", table)
+        code = mission.popen.wait(timeout=200)
+        summary = harness.last_json_line(mission.output(), "arrived")
+        assert code == 0 and summary and summary["arrived"], f"the goal was not reached: {summary}"
+        assert summary["collisions"] == 0, f"collisions: {summary}"
+        check_named(planner, ["map refused", "map_updates refused", "goal_pose refused", "odom refused"])
+        check_named(sim, ["trajectory refused", "trajectory ignored"])
+        check_named(mapping, ["scan ignored"])
+    print("case | node | input | counted | reason (numbers as #)")
+    for row in table:
+        print(" | ".join(str(v) for v in row))
+    print(f"rogue {vendor}: passed ({len(table)} cases)")
+
+
+if __name__ == "__main__":
+    main(sys.argv[1])
