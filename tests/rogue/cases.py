@@ -7,6 +7,7 @@ must stay within its limits and never collide, and in the end still reach a goal
 import json
 import os
 import sys
+import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 INTEGRATION = os.path.join(HERE, "..", "integration")
@@ -50,47 +51,59 @@ WITH_PLANNER = [
 WHILE_MOVING = [("trajectory_second_planner", "sim", "trajectory")]
 
 
-def statuses(ns, name, need=()):
-    """The latest status of each node; listens again (up to three times) until the `need`ed nodes are heard,
-    since a new participant's discovery can take a few seconds on a loaded machine."""
-    out = {}
-    for attempt in range(3):
-        probe = ns.start(f"{name}-{attempt}", "rogue_publisher", ["status", "--seconds", "3"])
-        probe.popen.wait(timeout=30)
-        for line in probe.output().splitlines():
+class Statuses:
+    """One listener for the whole test: the latest status line of each node, twice a second."""
+
+    def __init__(self, ns):
+        self.proc = ns.start("statuses", "rogue_publisher", ["status", "--seconds", "3600"])
+
+    def latest(self):
+        out = {}
+        for line in self.proc.output().splitlines():
             if line.startswith("STATUS "):
-                s = json.loads(line[len("STATUS "):])
+                try:
+                    s = json.loads(line[len("STATUS "):])
+                except json.JSONDecodeError:  # a line being written
+                    continue
                 out[s["node"]] = s
-        if all(n in out for n in need):
-            break
-    return out
+        return out
+
+    def wait(self, ok, what, timeout_s=15.0):
+        deadline = time.monotonic() + timeout_s
+        while time.monotonic() < deadline:
+            status = self.latest()
+            if ok(status):
+                return status
+            time.sleep(0.25)
+        raise AssertionError(f"{what} within {timeout_s} s; latest statuses: {self.latest()}")
 
 
 def count(status, node, topic):
     """(total refusals of topic by node, {reason: count}, the node's status)."""
     s = status.get(node)
-    assert s is not None, f"no status from {node} (heard: {sorted(status)})"
+    if s is None:
+        return 0, {}, None
     by_reason = {r["reason"]: r["count"] for r in s["refusals"] if r["input"] == topic}
     return sum(by_reason.values()), by_reason, s
 
 
 def send(ns, case, at, tag):
     rogue = ns.start(f"rogue-{case}-{tag}", "rogue_publisher",
-                     [case, "--seconds", "2", "--x", str(at["x"]), "--y", str(at["y"])])
+                     [case, "--seconds", "1", "--x", str(at["x"]), "--y", str(at["y"])])
     code = rogue.popen.wait(timeout=60)
     assert code == 0 and "SENT" in rogue.output(), f"{case}: the rogue could not send: {rogue.output()[-500:]}"
 
 
-def run_cases(ns, cases, at, tag, table):
+def run_cases(ns, st, cases, at, tag, table):
     for case, node, topic in cases:
-        before, reasons_before, _ = count(statuses(ns, f"status-before-{case}-{tag}", (node, "sim")), node, topic)
+        status = st.wait(lambda s: node in s and "sim" in s, f"statuses of {node} and sim")
+        before, reasons_before, _ = count(status, node, topic)
         send(ns, case, at, tag)
-        status = statuses(ns, f"status-after-{case}-{tag}", (node, "sim"))
+        status = st.wait(lambda s: count(s, node, topic)[0] > before, f"{case}: {node} counting a refusal of {topic}")
         after, reasons_after, s = count(status, node, topic)
         grown = [r for r, n in reasons_after.items() if n > reasons_before.get(r, 0)]
         table.append((case, node, topic, after - before, "; ".join(grown)))
         print(f"{case:28s} {node:12s} +{after - before:3d}  {grown}", flush=True)
-        assert after > before, f"{case}: {node} did not count a refusal of {topic} ({s})"
         for name, proc in ns.procs.items():
             if name in ("sim", "mapping", "localization", "planner"):
                 assert proc.alive(), f"{case}: {name} died:\n{proc.output()[-3000:]}"
@@ -119,22 +132,23 @@ def main(vendor):
         localization = ns.start("localization", "localization", ["--noise-rate-hz", "20"])
         for p in (sim, mapping, localization):
             assert p.wait_for("ready", 30), f"{p.name} did not become ready"
-        run_cases(ns, BEFORE_PLANNER, start, "a", table)
-        s = statuses(ns, "status-robot-still", ("sim",))["sim"]
+        st = Statuses(ns)
+        run_cases(ns, st, BEFORE_PLANNER, start, "a", table)
+        s = st.latest()["sim"]
         assert s["distance"] < 0.05, f"the robot moved on rogue trajectories alone: {s}"
 
         planner = ns.start("planner", "planner_node", ["--robot", ROBOT])
         assert planner.wait_for("planner ready", 30), "planner did not become ready"
         assert planner.wait_for(r"map: \d+x\d+ cells", 30), "the planner never took the real map"
-        run_cases(ns, WITH_PLANNER, start, "b", table)
+        run_cases(ns, st, WITH_PLANNER, start, "b", table)
 
         goal = sc["goal"]
         mission = ns.start("mission", "mission", ["--goal-x", str(goal["x"]), "--goal-y", str(goal["y"]),
                                                   "--goal-radius", str(goal.get("radius", 0.5)), "--robot",
                                                   ROBOT, "--timeout-s", "120"])
         assert mission.wait_for(r"speed 0\.[2-9]|speed 1\.", 60), "the robot never got going"
-        here = statuses(ns, "status-moving", ("sim",))["sim"]
-        run_cases(ns, WHILE_MOVING, {"x": here["x"], "y": here["y"]}, "c", table)
+        here = st.latest()["sim"]
+        run_cases(ns, st, WHILE_MOVING, {"x": here["x"], "y": here["y"]}, "c", table)
         code = mission.popen.wait(timeout=200)
         summary = harness.last_json_line(mission.output(), "arrived")
         assert code == 0 and summary and summary["arrived"], f"the goal was not reached: {summary}"

@@ -196,10 +196,14 @@ int listenToStatuses(tr::Participant& p, double seconds) {
       "localization_status", tr::QosProfile::kSensor,
       std::function<void(const msgs::dtrrt_msgs::NodeStatus&)>(node));
   if (!planner || !sim || !mapping || !localization) return std::printf("FAIL cannot subscribe\n"), 2;
-  std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
-  std::lock_guard lock(m);
-  for (const auto& [name, line] : lines) std::printf("STATUS %s\n", line.c_str());
-  std::fflush(stdout);
+  // Every half second, the latest of each, until the time is up or a stop is requested.
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (std::chrono::steady_clock::now() < end && !dtrrt::runtime::stopRequested()) {
+    dtrrt::runtime::sleepUntil(std::chrono::steady_clock::now() + 500ms);
+    std::lock_guard lock(m);
+    for (const auto& [node, line] : lines) std::printf("STATUS %s\n", line.c_str());
+    std::fflush(stdout);
+  }
   return 0;
 }
 
