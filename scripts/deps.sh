@@ -9,6 +9,8 @@ packages=(
   libyaml-cpp-dev libcli11-dev libspdlog-dev libfmt-dev libnanoflann-dev
   libwebsocketpp-dev libasio-dev nlohmann-json3-dev libpng-dev
   iproute2 procps python3
+  # DDS Security: scripts/make_pki.sh makes the test PKI with the openssl command (tests/security)
+  openssl
   # containers (deploy/run.sh, tests/deploy/containers): podman as root, netavark for DNS on internal networks
   podman podman-compose runc netavark aardvark-dns iptables nftables
   # the bridge's tests: Foxglove's own client (npm packages, tests/bridge) and the viewer in headless Chromium
