@@ -4,9 +4,9 @@
 //   secure_rogue trajectory --x X --y Y [--theta T] [--for-s S]
 //                 a trajectory the robot at (X, Y, T) could follow: straight ahead, 0.3 m/s after 1 s at
 //                 0.3 m/s^2, sent every 100 ms and stamped when sent, with the planner's QoS
-//   secure_rogue ping [--for-s S]                         a PoseStamped on sec_ping every 100 ms, until it
-//                 hears another participant's (tests/security/cross_vendor.py measures the vendor pairs with
-//                 it)
+//   secure_rogue ping [--for-s S]
+//                 a PoseStamped on sec_ping every 100 ms until it hears another participant's, for the
+//                 same-vendor pair tests and tests/security/cross_vendor.py
 // Lines: "GUID <hex>" first; then "REFUSED <why>" (exit 4) when its own participant refuses the writer, or
 // "SENT <n> matched <k>" (exit 0); ping prints "HEARD <ms> ms" (exit 0) or "NOT HEARD" (exit 1). Add the
 // transport flags (--dds, --domain, --namespace, --secure, --secure-identity) after the subcommand.
