@@ -281,7 +281,7 @@ def refused_goal_keeps(dds):
             probe(ns, f"bad-goal-{x}", ["goal", "--x", x, "--y", y, "--repeat", "20"], dds)
         s = check_arrival(mission)
         out = ns.procs["planner"].output()
-        lines = [l for l in out.splitlines() if "refused goal_pose" in l]
+        lines = [l for l in out.splitlines() if "goal_pose refused" in l]
         print("\n".join(lines))
         assert any("NaN or infinite" in l for l in lines), "no line for the NaN goal"
         assert any("outside the map" in l for l in lines), "no line for the goal outside the map"

@@ -230,7 +230,7 @@ TEST_F(MappingNodeTest, LateSubscriberGetsMapAndNewObstacleArrivesAsUpdateWithou
   EXPECT_TRUE(late_covered);
 
   EXPECT_EQ(node->stop(), 0) << node->output();
-  EXPECT_NE(node->output().find("ignoring scan"), std::string::npos) << "bad input went unreported";
+  EXPECT_NE(node->output().find("scan ignored"), std::string::npos) << "bad input went unreported";
 }
 
 TEST_F(MappingNodeTest, MissingOrBrokenMapExitsWithAClearMessage) {

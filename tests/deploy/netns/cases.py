@@ -192,7 +192,7 @@ def case_clock_skew(offset):
             assert said, "the planner did not say why it ignores the odometry"
             print("planner:", said.group(1))
             return
-        refusal = re.search(r"refused trajectory \d+: (clock skew[^\n]*)", sim.output())
+        refusal = re.search(r"trajectory refused: trajectory \d+: (clock skew[^\n]*)", sim.output())
         assert refusal, "the robot did not say why it refused the trajectories"
         print("robot:", refusal.group(1))
         assert s["clock_skewed"] is True
