@@ -188,7 +188,7 @@ def case_clock_skew(offset):
         assert s["distance_m"] < 0.05, f"the robot moved {s['distance_m']:.2f} m on mistimed trajectories"
         assert s["collisions"] == 0
         if offset < -0.5:
-            said = re.search(r"odom: (stamped [^\n]*synchronised\?)", planner.output())
+            said = re.search(r"odom refused: (stamped [^\n]*synchronised\?)", planner.output())
             assert said, "the planner did not say why it ignores the odometry"
             print("planner:", said.group(1))
             return
