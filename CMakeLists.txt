@@ -29,6 +29,16 @@ if(DTRRT_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# libFuzzer targets (fuzz/, run by scripts/fuzz.sh in its own build directory): clang only. Every library
+# is instrumented too, for coverage feedback and for ASan/UBSan to see into it; UB aborts so the fuzzer
+# counts it as a crash.
+option(DTRRT_FUZZ "Build the libFuzzer targets in fuzz/ (clang; see scripts/fuzz.sh)" OFF)
+if(DTRRT_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+    -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 # Where the shared scenarios are, for tests and benchmarks that read them in place.
 set(DTRRT_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH "The read-only shared folder (scenarios)")
 
@@ -51,5 +61,8 @@ if(DTRRT_BUILD_BENCHMARKS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeList
 endif()
 if(DTRRT_BUILD_TESTS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tests/CMakeLists.txt)
   add_subdirectory(tests)
+endif()
+if(DTRRT_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 include(deploy/image.cmake)

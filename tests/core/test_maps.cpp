@@ -195,3 +195,14 @@ TEST(DistanceField, ClearanceIsConservativeAndPatchUpdates) {
   EXPECT_FALSE(f.applyPatch(9, 4, 2, 1, {kFree, kFree}).ok());  // outside
   EXPECT_FALSE(f.applyPatch(0, 0, 2, 2, {kFree}).ok());         // wrong size
 }
+
+// Found by fuzz/dds_cyclonedds (a map_msgs/OccupancyGridUpdate): an empty patch far out passed the size
+// check, and x + width overflowed an int (undefined; here it wrapped negative and the patch was "inside").
+TEST(OccupancyGrid, APatchWhoseEndOverflowsIsRefused) {
+  OccupancyGrid g = gridFromAscii({"....", "...."}, 0.1);
+  auto r = g.applyPatch(1828716544, 0, 1526726656, 0, {});
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().find("outside"), std::string::npos) << r.error();
+  EXPECT_FALSE(g.applyPatch(0, 2147483647, 0, 1, {}).ok());
+  EXPECT_FALSE(DistanceField(g).applyPatch(1828716544, 0, 1526726656, 0, {}).ok());
+}

@@ -146,6 +146,23 @@ TEST(ObstacleLayer, BeyondRangeMaxIsNoReturn) {
   EXPECT_FALSE(layer.hasChanges());
 }
 
+// Found by fuzz/dds_cyclonedds (a sensor_msgs/LaserScan): a finite but huge range_max is a valid limit, and
+// beams out to it took cell coordinates past INT_MAX (undefined behaviour). Beams are cut at the map's edge.
+TEST(ObstacleLayer, HugeRangesAreCutAtTheMapsEdge) {
+  ObstacleLayer layer = room();
+  for (int i = 0; i < 3; ++i) layer.addScan(beamAlongX(6.0F), kRobot);
+  ASSERT_EQ(layer.value(7, 3), kOccupied);
+  Scan far = beamAlongX(1e19F);  // a return far beyond the map: the beam passes (7, 3)
+  far.range_max = 1e20F;
+  Scan none = far;
+  none.ranges = {kInf};  // no return: clears out to range_max
+  for (int i = 0; i < LayerParams{}.max_evidence; ++i) {
+    EXPECT_EQ(layer.addScan(i % 2 == 0 ? far : none, kRobot).status, ScanStatus::kOk);
+  }
+  EXPECT_EQ(layer.value(7, 3), kFree);
+  EXPECT_EQ(layer.value(12, 3), kOccupied);  // the static wall stays
+}
+
 struct BadScanCase {
   const char* name;
   Scan scan;

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <iterator>
 #include <limits>
+#include <sstream>
 #include <string>
 
 #include "dtrrt/localization/pose_log.hpp"
@@ -227,6 +228,25 @@ TEST_F(PoseLogTest, NonFiniteSampleIsReportedAsCorrupt) {
   EXPECT_EQ(r.status, LogStatus::kCorrupt);
   EXPECT_NE(r.error.find("record 2"), std::string::npos) << r.error;
   EXPECT_EQ(r.samples.size(), 1U);
+}
+
+// Found by fuzz/pose_log: a sample with more than 36 covariance entries was copied into the 36-entry array
+// before the count was checked, writing past it into the frame id (a SEGV, or a corrupt sample).
+TEST_F(PoseLogTest, TooManyCovarianceEntriesAreCorruptNotAnOverflow) {
+  std::ostringstream out;
+  log::PoseLogHeader header;
+  header.set_magic(kLogMagic);
+  header.set_version(kLogVersion);
+  ASSERT_TRUE(google::protobuf::util::SerializeDelimitedToOstream(header, &out));
+  log::PoseSample m;
+  m.set_x(1.0);
+  m.set_frame_id("map");
+  for (int i = 0; i < 1000; ++i) m.add_covariance(1e-3);
+  ASSERT_TRUE(google::protobuf::util::SerializeDelimitedToOstream(m, &out));
+  const LogReadResult r = parsePoseLog(out.str());
+  EXPECT_EQ(r.status, LogStatus::kCorrupt);
+  EXPECT_NE(r.error.find("covariance does not have 36 entries"), std::string::npos) << r.error;
+  EXPECT_TRUE(r.samples.empty());
 }
 
 TEST_F(PoseLogTest, ReceiveTimeGoingBackwardsIsCorrupt) {

@@ -1,6 +1,7 @@
 #include "dtrrt/core/occupancy_grid.hpp"
 
 #include <cmath>
+#include <cstdint>
 
 namespace dtrrt::core {
 
@@ -25,7 +26,8 @@ Expected<void> OccupancyGrid::applyPatch(int x0, int y0, int w, int h, const std
     return Error{"map patch data has " + std::to_string(data.size()) + " cells, expected " +
                  std::to_string(w) + "x" + std::to_string(h)};
   }
-  if (x0 < 0 || y0 < 0 || x0 + w > width || y0 + h > height) {
+  // In 64 bits: x0 + w overflows an int for a patch near INT_MAX (an empty one passes the size check).
+  if (x0 < 0 || y0 < 0 || std::int64_t{x0} + w > width || std::int64_t{y0} + h > height) {
     return Error{"map patch [" + std::to_string(x0) + "," + std::to_string(y0) + " " + std::to_string(w) +
                  "x" + std::to_string(h) + "] lies outside the " + std::to_string(width) + "x" +
                  std::to_string(height) + " map"};

@@ -58,7 +58,8 @@ PoseSample fromProto(const pb::PoseSample& m) {
   s.x = m.x();
   s.y = m.y();
   s.theta = m.theta();
-  for (int i = 0; i < m.covariance_size(); ++i) {
+  // Bounded by the array, not by the record: a record is converted before checkRecord refuses a wrong count.
+  for (int i = 0; i < m.covariance_size() && static_cast<std::size_t>(i) < s.covariance.size(); ++i) {
     s.covariance[static_cast<std::size_t>(i)] = m.covariance(i);
   }
   s.frame_id = m.frame_id();

@@ -119,8 +119,11 @@ ScanResult ObstacleLayer::addScan(const Scan& scan, const core::Pose2& sensor_po
 
 void ObstacleLayer::collectBeam(const CellPoint& origin, double angle, double range, const Scan& scan,
                                 double clear_limit) {
+  // Nothing farther from the sensor (which is on the map) than the map's diagonal lands on the map: longer
+  // beams are cut there, so that a huge range_max or reading cannot overflow the cells' int arithmetic.
+  const double reach = std::hypot(grid_.width, grid_.height) * grid_.resolution;
   // +inf, or beyond range_max, is "no return": free space up to the limit, no hit.
-  const bool hit = std::isfinite(range) && range <= scan.range_max;
+  const bool hit = std::isfinite(range) && range <= scan.range_max && range <= reach;
   const double c = std::cos(angle - grid_.origin.theta) / grid_.resolution;
   const double s = std::sin(angle - grid_.origin.theta) / grid_.resolution;
   int hit_index = -1;
@@ -140,7 +143,7 @@ void ObstacleLayer::collectBeam(const CellPoint& origin, double angle, double ra
       }
     }
   }
-  const double clear_to = hit ? std::min(range, clear_limit) : clear_limit;
+  const double clear_to = std::min(hit ? std::min(range, clear_limit) : clear_limit, reach);
   const CellPoint clear_end{origin.u + c * clear_to, origin.v + s * clear_to};
   traceRay(grid_, origin, clear_end, [&](int cx, int cy) {
     const int index = indexOf(cx, cy);

@@ -1,0 +1,42 @@
+// libFuzzer target: raw CDR bytes through Fast DDS's generated deserializer (fastddsgen's PubSubType, as the
+// DataReader calls it on take), the transport's conversion to the app type (libs/transport's moveF), and
+// every node's checks (dds_consumers.cpp). The input's first byte picks the message type.
+#include <fastcdr/exceptions/Exception.h>
+
+#include <cstring>
+
+#include "dds_consumers.hpp"
+#include "fastdds/convert.hpp"  // libs/transport/src: the conversion the Fast DDS backend applies
+
+namespace {
+
+struct FastDds {
+  template <class A>
+  static bool decode(const std::uint8_t* bytes, std::size_t size, A& out) {
+    using Traits = dtrrt::transport::fast::FType<A>;
+    eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<std::uint32_t>(size));
+    if (size != 0) std::memcpy(payload.data, bytes, size);
+    payload.length = static_cast<std::uint32_t>(size);
+    static typename Traits::pubsub type;  // one per type, as a reader's type support
+    typename Traits::type sample;
+    // fastddsgen's deserialize catches only NotEnoughMemoryException: a bad encapsulation header throws
+    // BadParamException through DataReader::take_next_sample, and a reader that takes it dies
+    // (std::terminate; reproduced with a raw writer against Fast DDS 2.9.1). Caught here, as the transport's
+    // type support must catch it, so that the fuzzer goes on to what follows; drop this once the transport
+    // does it itself.
+    try {
+      if (!type.deserialize(&payload, &sample)) return false;
+    } catch (const eprosima::fastcdr::exception::Exception&) {
+      return false;
+    }
+    dtrrt::transport::fast::moveF(sample, out);
+    return true;
+  }
+};
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  dtrrt::fuzz::dispatch<FastDds>(data, size);
+  return 0;
+}
