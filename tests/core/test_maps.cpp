@@ -112,6 +112,27 @@ TEST(MapLoader, BadFilesGiveClearErrors) {
   EXPECT_FALSE(neg.ok());
 }
 
+// Found by reading the code the map fuzzer runs (fuzz/map_loader) and confirmed with these inputs: a 68-byte
+// PNG declaring 100000 x 100000 RGB had the loader allocate 30 GB (std::bad_alloc out of a loader that never
+// throws), and a P5 header alone allocated 400 MB before it was found truncated.
+TEST(MapLoader, AHugeDeclaredImageIsRefusedBeforeItIsAllocated) {
+  TempDir dir;
+  const std::string hugePng(
+      "\x89PNG\r\n\x1a\n\0\0\0\x0dIHDR\0\x01\x86\xa0\0\x01\x86\xa0\x08\x02\0\0\0\x27\x30\x9c\x9f"
+      "\0\0\0\x0bIDAT\x78\x9c\x63\x60\x40\x05\0\0\x10\0\x01\x39\xbd\x8f\x65"
+      "\0\0\0\0IEND\xae\x42\x60\x82",
+      68);
+  dir.write("m.pgm", hugePng);
+  auto png = loadMap(dir.write("p.yaml", kYaml));
+  ASSERT_FALSE(png.ok());
+  EXPECT_NE(png.error().find("bad PNG size 100000x100000"), std::string::npos) << png.error();
+
+  dir.write("m.pgm", "P5 20000 20000 255\n");
+  auto pgm = loadMap(dir.write("t.yaml", kYaml));
+  ASSERT_FALSE(pgm.ok());
+  EXPECT_NE(pgm.error().find("truncated"), std::string::npos) << pgm.error();
+}
+
 TEST(MapLoader, PublicScenariosLoad) {
   for (const char* name : {"open", "obstacles", "narrow"}) {
     auto s = loadScenarioWithMap(std::string(DTRRT_SCENARIO_DIR) + "/" + name + ".scenario.yaml");

@@ -113,18 +113,21 @@ Expected<GreyImage> loadPgm(const std::string& path) {
   img.width = static_cast<int>(w);
   img.height = static_cast<int>(h);
   const std::size_t n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
-  img.pixels.resize(n);
-  auto scale = [maxval](long value) {
-    return static_cast<std::uint8_t>(std::lround(value * 255.0 / maxval));
-  };
+  const std::size_t bytes = maxval > 255 ? 2 : 1;
   if (magic == "P5") {
     ++pos;  // exactly one whitespace byte after maxval
-    const std::size_t bytes = maxval > 255 ? 2 : 1;
+    // Checked before the pixels are allocated: a 20-byte header must not cost 400 MB.
     if (d.size() < pos + n * bytes) {
       return R::failure("image " + path + ": truncated PGM data (" +
                         std::to_string(d.size() - std::min(pos, d.size())) + " bytes, expected " +
                         std::to_string(n * bytes) + ")");
     }
+  }
+  img.pixels.resize(n);
+  auto scale = [maxval](long value) {
+    return static_cast<std::uint8_t>(std::lround(value * 255.0 / maxval));
+  };
+  if (magic == "P5") {
     for (std::size_t k = 0; k < n; ++k) {
       const auto* p = reinterpret_cast<const unsigned char*>(d.data() + pos + k * bytes);
       const long value = bytes == 2 ? (p[0] << 8) | p[1] : p[0];

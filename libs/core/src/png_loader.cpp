@@ -2,6 +2,7 @@
 #include <png.h>
 
 #include <csetjmp>
+#include <cstdint>
 #include <cstdio>
 #include <memory>
 
@@ -51,7 +52,11 @@ Expected<GreyImage> loadPng(const std::string& path) {
   png_read_info(r.png, r.info);
   const png_uint_32 w = png_get_image_width(r.png, r.info);
   const png_uint_32 h = png_get_image_height(r.png, r.info);
-  if (w == 0 || h == 0 || w > 100000 || h > 100000) return R::failure("image " + path + ": bad PNG size");
+  // The PGM loader's bound on pixels too: without it a 68-byte PNG declaring 100000 x 100000 RGB had the
+  // buffer below allocate 30 GB (std::bad_alloc, or the OOM killer) before libpng found no data.
+  if (w == 0 || h == 0 || w > 100000 || h > 100000 || std::uint64_t{w} * h > 400000000ULL) {
+    return R::failure("image " + path + ": bad PNG size " + std::to_string(w) + "x" + std::to_string(h));
+  }
   png_set_strip_16(r.png);
   png_set_packing(r.png);
   png_set_expand(r.png);  // palette -> RGB, low-bit grey -> 8 bit, tRNS -> alpha
