@@ -35,6 +35,11 @@ struct CycloneDds {
     if (dds_stream_normalize_data(buf.get(), &used, body - pad, bswap, xcdr, desc->m_ops) == nullptr) {
       return false;
     }
+    // Cyclone 0.10.2 checks room for 4 bytes, not 8, per 64-bit value in XCDR2 (fixed upstream in
+    // eclipse-cyclonedds PR 1559): it accepts a sample short of up to half its doubles, says it used more
+    // bytes than it was given, and dds_stream_read then reads past the received data. Refused here as a
+    // fixed Cyclone would, so that the fuzzer goes on; the nodes on Debian's Cyclone are exposed.
+    if (used > body - pad) return false;
     dds_istream_t is;
     dds_istream_init(&is, used, buf.get(), xcdr);
     void* sample = std::calloc(1, desc->m_size);

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
 
 #include "dds_consumers.hpp"
 #include "fastdds/convert.hpp"
@@ -145,5 +146,20 @@ int main(int argc, char** argv) {
   mount.transform.translation = {0.1, 0.0, 0.2};
   tf.transforms.push_back(mount);
   write(dir, "tf_static", Topic::tf2_msgs_TFMessage, tf);
+
+  // What the fuzzers found, kept as seeds so that every pass replays it (see the tests named in each).
+  // OccupancyGrid.APatchWhoseEndOverflowsIsRefused: x + width overflowed an int.
+  m::map_msgs::OccupancyGridUpdate farUpdate = update;
+  farUpdate.x = 1828716544;
+  farUpdate.width = 1526726656;
+  farUpdate.height = 0;
+  farUpdate.data.clear();
+  write(dir, "regression_update_overflow", Topic::map_msgs_OccupancyGridUpdate, farUpdate);
+  // ObstacleLayer.HugeRangesAreCutAtTheMapsEdge: cells past INT_MAX.
+  m::sensor_msgs::LaserScan farScan = scan;
+  farScan.range_max = 1e20F;
+  farScan.angle_max = farScan.angle_min + farScan.angle_increment;
+  farScan.ranges = {1e19F, std::numeric_limits<float>::infinity()};
+  write(dir, "regression_scan_huge_range", Topic::sensor_msgs_LaserScan, farScan);
   return 0;
 }

@@ -15,8 +15,8 @@ packages=(
   podman podman-compose runc netavark aardvark-dns iptables nftables
   # the bridge's tests: Foxglove's own client (npm packages, tests/bridge) and the viewer in headless Chromium
   nodejs chromium
-  # the fuzzers (scripts/fuzz.sh, ctest label fuzz): clang with libFuzzer and the sanitizer runtimes
-  clang-14 libclang-rt-14-dev
+  # the fuzzers (scripts/fuzz.sh, ctest label fuzz): clang with libFuzzer and the sanitizer runtimes; ninja
+  clang-14 libclang-rt-14-dev ninja-build
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -1,13 +1,14 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets (fuzz/) with clang in their own build directory and runs each for SECONDS
-# (default 60), one after the other, from its seed corpus (fuzz/corpus/) plus what earlier runs found
-# (build-fuzz/corpus/). Prints executions and coverage (libFuzzer's cov and ft) per target; exits 1 when a
-# target crashed, leaked, timed out or ran out of memory, naming the input that reproduces it
-# (build-fuzz/bin/fuzz_TARGET FILE runs it again).
+# (default 60) from its seed corpus (fuzz/corpus/) plus what earlier runs found (build-fuzz/corpus/). Prints
+# executions and coverage (libFuzzer's cov and ft) per target; exits 1 when a target crashed, leaked, timed
+# out or ran out of memory, naming the input that reproduces it (build-fuzz/bin/fuzz_TARGET FILE runs it
+# again).
 #   bash scripts/fuzz.sh [SECONDS] [TARGET...]      targets: map_loader pose_log dds_fastdds dds_cyclonedds
 #                                                   node_set bridge_client (default: all)
 # DTRRT_FUZZ_BUILD sets the build directory (default build-fuzz), DTRRT_FUZZ_JOBS how many targets run at once
-# (default 1).
+# (default 1), DTRRT_FUZZ_OPT the optimisation level (default 1; CI's short pass builds at 0, in three
+# quarters of the time, and runs half as fast).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -20,17 +21,24 @@ fi
 targets=("$@")
 ((${#targets[@]})) || targets=("${all_targets[@]}")
 for t in "${targets[@]}"; do
-  [[ " ${all_targets[*]} " == *" $t "* ]] || { echo "fuzz.sh: unknown target '$t' (${all_targets[*]})" >&2; exit 2; }
+  if [[ " ${all_targets[*]} " != *" $t "* ]]; then
+    echo "fuzz.sh: unknown target '$t' (${all_targets[*]})" >&2
+    exit 2
+  fi
 done
 command -v clang++-14 >/dev/null || { echo "fuzz.sh: clang++-14 missing (bash scripts/deps.sh)" >&2; exit 2; }
 
 build=${DTRRT_FUZZ_BUILD:-build-fuzz}
 start=$SECONDS
-# -O1 with line tables: quick to build, and sanitizer reports name the line.
 mkdir -p "$build"
-CC=clang-14 CXX=clang++-14 cmake -S . -B "$build" -DDTRRT_FUZZ=ON -DDTRRT_BUILD_TESTS=OFF \
-  -DDTRRT_BUILD_BENCHMARKS=OFF -DCMAKE_BUILD_TYPE=Fuzz -DCMAKE_C_FLAGS_FUZZ="-O1 -gline-tables-only" \
-  -DCMAKE_CXX_FLAGS_FUZZ="-O1 -gline-tables-only" >"$build/configure.log" 2>&1 ||
+# Ninja, when the directory is new: it starts each file as soon as its headers exist, where make waits for
+# whole libraries (a third longer here). Line tables only: quick to build, and reports name the line.
+generator=()
+[[ ! -f $build/CMakeCache.txt ]] && command -v ninja >/dev/null && generator=(-G Ninja)
+flags="-O${DTRRT_FUZZ_OPT:-1} -gline-tables-only"
+CC=clang-14 CXX=clang++-14 cmake "${generator[@]}" -S . -B "$build" -DDTRRT_FUZZ=ON -DDTRRT_BUILD_TESTS=OFF \
+  -DDTRRT_BUILD_BENCHMARKS=OFF -DCMAKE_BUILD_TYPE=Fuzz -DCMAKE_C_FLAGS_FUZZ="$flags" \
+  -DCMAKE_CXX_FLAGS_FUZZ="$flags" >"$build/configure.log" 2>&1 ||
   { cat "$build/configure.log" >&2; exit 1; }
 cmake --build "$build" -j "$(nproc)" --target "${targets[@]/#/fuzz_}" >"$build/build.log" 2>&1 ||
   { tail -n 50 "$build/build.log" >&2; exit 1; }
@@ -41,7 +49,8 @@ seed_dir() { case $1 in dds_*) echo fuzz/corpus/dds ;; *) echo "fuzz/corpus/$1" 
 
 # One target: its log, exit code and wall time land in $build/logs/.
 run() {
-  local t=$1 corpus="$build/corpus/$1" artifacts="$build/artifacts/$1" log="$build/logs/$1.log" rc=0 began=$SECONDS
+  local t=$1 rc=0 began=$SECONDS
+  local corpus="$build/corpus/$t" artifacts="$build/artifacts/$t" log="$build/logs/$t.log"
   mkdir -p "$corpus" "$artifacts"
   # New inputs go to the first directory (the build's), never into the seeds in the repository.
   "$build/bin/fuzz_$t" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
