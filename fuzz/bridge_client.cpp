@@ -9,7 +9,13 @@
 #include <string_view>
 
 #include "foxglove_adapter.hpp"
+#include "quiet_protobuf.hpp"
 #include "ws_protocol.hpp"
+
+extern "C" int LLVMFuzzerInitialize(int*, char***) {
+  dtrrt::fuzz::quietProtobuf();
+  return 0;
+}
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   dtrrt::bridge::ClientSession session(1 << 16);

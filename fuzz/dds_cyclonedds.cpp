@@ -10,6 +10,7 @@
 
 #include "cyclonedds/convert.hpp"  // libs/transport/src: the conversion the Cyclone backend applies
 #include "dds_consumers.hpp"
+#include "quiet_protobuf.hpp"
 
 namespace {
 
@@ -51,6 +52,11 @@ struct CycloneDds {
 };
 
 }  // namespace
+
+extern "C" int LLVMFuzzerInitialize(int*, char***) {
+  dtrrt::fuzz::quietProtobuf();  // the bridge's Foxglove encoders
+  return 0;
+}
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   dtrrt::fuzz::dispatch<CycloneDds>(data, size);

@@ -7,6 +7,7 @@
 
 #include "dds_consumers.hpp"
 #include "fastdds/convert.hpp"  // libs/transport/src: the conversion the Fast DDS backend applies
+#include "quiet_protobuf.hpp"
 
 namespace {
 
@@ -35,6 +36,11 @@ struct FastDds {
 };
 
 }  // namespace
+
+extern "C" int LLVMFuzzerInitialize(int*, char***) {
+  dtrrt::fuzz::quietProtobuf();  // the bridge's Foxglove encoders
+  return 0;
+}
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   dtrrt::fuzz::dispatch<FastDds>(data, size);

@@ -6,6 +6,13 @@
 #include <cstdint>
 #include <string_view>
 
+#include "quiet_protobuf.hpp"
+
+extern "C" int LLVMFuzzerInitialize(int*, char***) {
+  dtrrt::fuzz::quietProtobuf();
+  return 0;
+}
+
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using dtrrt::localization::LogStatus;
   const auto log =
