@@ -247,12 +247,25 @@ int MissionNode::run() {
   spdlog::info("mission ready: goal ({:.2f}, {:.2f}) radius {:.2f}; waiting for odometry", goal_.x, goal_.y,
                goal_.radius);
   auto goalMsg = goalToMsg(params_.goal_x, params_.goal_y, params_.goal_theta, params_.frame_id);
+  // Planners read goal_pose volatile (so that rviz2's volatile writer matches), so a planner that the writer
+  // has not matched yet would miss the goal: wait for as many as asked for.
+  const int wanted = params_.send_goal ? params_.goal_subscribers : 0;
+  bool waitedForMatch = false;
   for (auto waitUntil = Clock::now() + std::chrono::seconds(15); !runtime::stopRequested();) {
     absorb(wallSeconds());
-    if (latest_.odom || Clock::now() > waitUntil) break;
+    const bool matched = goalPub_->matchedCount() >= wanted;
+    if ((latest_.odom && matched) || Clock::now() > waitUntil) break;
+    waitedForMatch = waitedForMatch || !matched;
     runtime::sleepUntil(Clock::now() + std::chrono::milliseconds(20));
   }
   if (!latest_.odom) spdlog::warn("no odometry after 15 s: sending the goal anyway");
+  if (goalPub_->matchedCount() < wanted) {
+    spdlog::warn("{} of {} goal_pose readers matched after 15 s: sending the goal anyway", goalPub_->matchedCount(),
+                 wanted);
+  } else if (waitedForMatch) {
+    // The match is seen on this side first; give the reader's side a moment to match the writer back.
+    runtime::sleepUntil(Clock::now() + std::chrono::milliseconds(300));
+  }
   goalMsg.header.stamp = runtime::wallNow();
   startTime_ = wallSeconds();
   if (!params_.send_goal) {

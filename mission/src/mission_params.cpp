@@ -14,6 +14,8 @@ void bindParams(runtime::ParamBinder& b, MissionParams& p) {
   b.add("send_goal", p.send_goal, "Send the goal (false: it comes from elsewhere, e.g. rviz2; only watch)");
   b.add("progress_period_s", p.progress_period_s, "Progress line period (s)");
   b.add("goal_repeat_s", p.goal_repeat_s, "Send the goal again this often (s, 0 = once)");
+  b.add("goal_subscribers", p.goal_subscribers,
+        "Send the goal once this many goal_pose readers (planners) are matched, or after 15 s");
   b.add("svg_file", p.svg_file, "Write the executed path over the final trees here", "--svg");
   b.add("summary_file", p.summary_file, "Write the JSON summary here", "--summary");
   b.add("frame_id", p.frame_id, "Map frame id");
@@ -30,6 +32,7 @@ Expected<void> validate(const MissionParams& p) {
        "for that robot");
   need(p.goal_radius > 0.0, "goal_radius must be > 0");
   need(p.timeout_s > 0.0, "timeout_s must be > 0");
+  need(p.goal_subscribers >= 0, "goal_subscribers must be >= 0");
   need(p.progress_period_s > 0.0, "progress_period_s must be > 0");
   return failIfAny(out);
 }

@@ -19,6 +19,7 @@ struct MissionParams {
   double progress_period_s = 1.0;
   double goal_repeat_s =
       0.0;                   // > 0: send the goal again this often (transient-local already covers restarts)
+  int goal_subscribers = 1;  // wait (up to 15 s) until this many goal_pose readers are matched: they are volatile
   std::string svg_file;      // executed path over the final trees
   std::string summary_file;  // JSON summary
   std::string frame_id = "map";

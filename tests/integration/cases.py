@@ -294,7 +294,9 @@ def two_planners(dds):
     """Two planners in one namespace, started by mistake: the robot follows one, says so, and arrives."""
     with NodeSet(94 + VENDOR_DOMAIN[dds], dds=dds) as ns:
         sc, sim = open_node_set(ns, dds, planners=2)
-        check_arrival(run_mission(ns, sc["goal"], dds=dds))
+        check_arrival(run_mission(ns, sc["goal"], dds=dds, extra=["--goal-subscribers", "2"]))
+        assert "goal request 1" in ns.procs["planner2"].output(), "the second planner never heard the goal"
+
         assert "the robot follows another planner" in sim.output(), "the simulator did not report the second writer"
         s = sim_summary(ns)
         print("sim summary:", json.dumps(s))
