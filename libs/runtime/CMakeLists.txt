@@ -6,6 +6,7 @@ if(TARGET dtrrt::transport)
   find_package(CLI11 REQUIRED)
   add_library(dtrrt_runtime
     src/grid_msgs.cpp
+    src/node_main.cpp
     src/node_runtime.cpp
     src/param_binder.cpp
     src/refusal_counter.cpp)

@@ -201,7 +201,7 @@ int listenToStatuses(tr::Participant& p, double seconds) {
   while (std::chrono::steady_clock::now() < end && !dtrrt::runtime::stopRequested()) {
     dtrrt::runtime::sleepUntil(std::chrono::steady_clock::now() + 500ms);
     std::lock_guard lock(m);
-    for (const auto& [node, line] : lines) std::printf("STATUS %s\n", line.c_str());
+    for (const auto& [name, line] : lines) std::printf("STATUS %s\n", line.c_str());
     std::fflush(stdout);
   }
   return 0;

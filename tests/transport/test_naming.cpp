@@ -3,6 +3,8 @@
 
 #include <cstdlib>
 
+#include <CLI/CLI.hpp>
+
 #include "dtrrt/transport/cli.hpp"
 #include "dtrrt/transport/message_fields.hpp"
 #include "dtrrt/transport/options.hpp"

@@ -1,6 +1,12 @@
 #include "dtrrt/runtime/param_binder.hpp"
 
+#include <yaml-cpp/yaml.h>
+
+#include <CLI/CLI.hpp>
 #include <algorithm>
+#include <cstdint>
+#include <memory>
+#include <sstream>
 
 namespace dtrrt::runtime {
 
@@ -26,6 +32,54 @@ YAML::Node lookup(const YAML::Node& root, const std::string& key) {
 }
 
 }  // namespace
+
+namespace {
+
+template <typename T>
+std::string show(const T& value) {
+  std::ostringstream os;
+  os << std::boolalpha << value;
+  const std::string s = os.str();
+  return s.empty() ? "\"\"" : s;
+}
+
+}  // namespace
+
+template <typename T>
+void ParamBinder::add(const std::string& key, T& field, const std::string& help, const std::string& flag) {
+  auto staged = std::make_shared<T>(field);
+  CLI::Option* opt = app_.add_option(flag.empty() ? derivedFlag(key) : flag, *staged,
+                                     help + " [" + key + ", default " + show(field) + "]");
+  keys_.insert(key);
+  bindings_.push_back({key,
+                       [&field, key](const YAML::Node& node, std::string& error) {
+                         try {
+                           field = node.as<T>();
+                         } catch (const YAML::Exception&) {
+                           error = "config key '" + key + "' has a value of the wrong type";
+                         }
+                       },
+                       [&field, staged, opt] {
+                         if (opt->count() > 0) {
+                           field = *staged;
+                         }
+                       },
+                       [&field] { return show(field); }});
+}
+
+#define DTRRT_PARAM_BINDER_ADD(T) \
+  template void ParamBinder::add<T>(const std::string&, T&, const std::string&, const std::string&);
+DTRRT_PARAM_BINDER_ADD(bool)
+DTRRT_PARAM_BINDER_ADD(int)
+DTRRT_PARAM_BINDER_ADD(unsigned)
+DTRRT_PARAM_BINDER_ADD(long)
+DTRRT_PARAM_BINDER_ADD(unsigned long)
+DTRRT_PARAM_BINDER_ADD(long long)
+DTRRT_PARAM_BINDER_ADD(unsigned long long)
+DTRRT_PARAM_BINDER_ADD(double)
+DTRRT_PARAM_BINDER_ADD(float)
+DTRRT_PARAM_BINDER_ADD(std::string)
+#undef DTRRT_PARAM_BINDER_ADD
 
 std::string ParamBinder::derivedFlag(const std::string& key) {
   std::string flag = "--" + key;

@@ -9,13 +9,13 @@
 
 #include <spdlog/spdlog.h>
 
-#include <CLI/CLI.hpp>
 #include <exception>
+#include <functional>
 #include <string>
 
 #include "dtrrt/runtime/node_runtime.hpp"
 #include "dtrrt/runtime/param_binder.hpp"
-#include "dtrrt/transport/cli.hpp"
+#include "dtrrt/transport/options.hpp"
 
 namespace dtrrt::runtime {
 
@@ -23,28 +23,28 @@ inline constexpr int kExitDone = 0;
 inline constexpr int kExitFailed = 1;
 inline constexpr int kExitBadInput = 2;
 
+// The flags, then --config, into whatever `bind` registers and into `transport`; `described` gets the values
+// in force. Returns -1 to go on, else the exit code: 0 after --help, CLI11's code for a bad flag, kExitBadInput
+// for a bad config (logged). Compiled once (node_main.cpp), so that no node's main compiles CLI11.
+int parseNodeCommandLine(int argc, char** argv, const std::string& title,
+                         const std::function<void(ParamBinder&)>& bind, transport::TransportOptions& transport,
+                         std::string& described);
+
 template <typename Node, typename Params, typename Bind, typename Validate>
 int runNodeMain(int argc, char** argv, const std::string& name, const std::string& description, Bind bind,
                 Validate validate) {
   installStopSignals();
   try {
-    CLI::App app{name + ": " + description};
-    std::string config;
-    app.add_option("--config", config, "YAML config (keys as in the flags, with underscores)");
     Params params;
-    ParamBinder binder(app);
-    bind(binder, params);
     transport::TransportOptions transport;
     transport.participant_name = name;
-    transport::addTransportOptions(app, transport);
-    CLI11_PARSE(app, argc, argv);
-    if (auto err = binder.applyYaml(config); !err) {
-      spdlog::error("{}", err.error());
-      return kExitBadInput;
-    }
-    binder.applyFlags();
+    std::string described;
+    const int code = parseNodeCommandLine(
+        argc, argv, name + ": " + description, [&](ParamBinder& binder) { bind(binder, params); }, transport,
+        described);
+    if (code >= 0) return code;
     if (!setupLogging(name, params.log_level)) spdlog::warn("unknown log_level '{}': info", params.log_level);
-    spdlog::info("parameters in force: {}", binder.describe());
+    spdlog::info("parameters in force: {}", described);
     if (auto err = validate(params); !err) {
       spdlog::error("bad parameters: {}", err.error());
       return kExitBadInput;

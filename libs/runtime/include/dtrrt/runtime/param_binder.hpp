@@ -5,17 +5,21 @@
 // type are errors that name the key, so a typo in a config never silently falls back to a default.
 #pragma once
 
-#include <yaml-cpp/yaml.h>
-
-#include <CLI/CLI.hpp>
 #include <functional>
-#include <memory>
 #include <set>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include "dtrrt/expected.hpp"
+
+// CLI11 and yaml-cpp stay in param_binder.cpp: CLI11 is header-only, and every file that included it spent
+// about 20 s compiling it again.
+namespace CLI {
+class App;
+}
+namespace YAML {
+class Node;
+}
 
 namespace dtrrt::runtime {
 
@@ -24,27 +28,10 @@ class ParamBinder {
   explicit ParamBinder(CLI::App& app) : app_(app) {}
 
   // key: YAML path with dots ("layer.hits_to_mark"); flag: "--x" or empty to derive "--layer-hits-to-mark".
+  // T is one of bool, int, unsigned, long, unsigned long, long long, unsigned long long, double, float or
+  // std::string (instantiated in param_binder.cpp).
   template <typename T>
-  void add(const std::string& key, T& field, const std::string& help, const std::string& flag = {}) {
-    auto staged = std::make_shared<T>(field);
-    CLI::Option* opt = app_.add_option(flag.empty() ? derivedFlag(key) : flag, *staged,
-                                       help + " [" + key + ", default " + show(field) + "]");
-    keys_.insert(key);
-    bindings_.push_back({key,
-                         [&field, key](const YAML::Node& node, std::string& error) {
-                           try {
-                             field = node.as<T>();
-                           } catch (const YAML::Exception&) {
-                             error = "config key '" + key + "' has a value of the wrong type";
-                           }
-                         },
-                         [&field, staged, opt] {
-                           if (opt->count() > 0) {
-                             field = *staged;
-                           }
-                         },
-                         [&field] { return show(field); }});
-  }
+  void add(const std::string& key, T& field, const std::string& help, const std::string& flag = {});
 
   // A flag naming a YAML file of one section's keys (e.g. --planner-params for the "planner." keys). The
   // file holds the keys at its top level, or under a top-level `section:` (then its other keys are ignored,
@@ -74,13 +61,6 @@ class ParamBinder {
   Expected<void> applyTree(const YAML::Node& root, const std::string& prefix, const std::string& path);
 
   static std::string derivedFlag(const std::string& key);
-  template <typename T>
-  static std::string show(const T& value) {
-    std::ostringstream os;
-    os << std::boolalpha << value;
-    const std::string s = os.str();
-    return s.empty() ? "\"\"" : s;
-  }
   void collectLeaves(const YAML::Node& node, const std::string& prefix, std::vector<std::string>& out) const;
 
   CLI::App& app_;
