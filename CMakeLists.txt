@@ -17,15 +17,20 @@ set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 
 option(DTRRT_BUILD_TESTS "Build the test suite" ON)
 option(DTRRT_BUILD_BENCHMARKS "Build the benchmarks" ON)
-option(DTRRT_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
+set(DTRRT_SANITIZE OFF CACHE STRING
+  "Sanitizers (scripts/sanitize.sh): OFF, address (ASan + UBSan; ON means the same) or thread (TSan)")
 
 # Warnings live on an interface target so that generated code is not held to them.
 add_library(dtrrt_warnings INTERFACE)
 add_library(dtrrt::warnings ALIAS dtrrt_warnings)
 target_compile_options(dtrrt_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
 
-if(DTRRT_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+if(DTRRT_SANITIZE STREQUAL "thread")
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
+elseif(DTRRT_SANITIZE)
+  # Undefined behaviour aborts, so that the test which caused it fails.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Builds everything, then runs the whole test suite (unit, DDS and integration tests).
+# Builds everything, then runs the whole test suite (unit, DDS and integration tests), then the unit, node and
+# closed-loop tests once more under ASan and UBSan.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/build.sh
@@ -12,4 +13,6 @@ fastdds shm clean >/dev/null 2>&1 || true
 status=0
 ctest --test-dir build --output-on-failure --timeout 600 -j 2 || status=$?
 fastdds shm clean >/dev/null 2>&1 || true
+# Then the unit, node and closed-loop tests again, built with ASan and UBSan (build/asan).
+bash scripts/sanitize.sh address || status=$?
 exit $status
