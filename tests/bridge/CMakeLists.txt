@@ -26,6 +26,6 @@ foreach(case client_fastdds client_cyclonedds viewer bad_input slow_clients)
     LABELS "bridge;integration"
     TIMEOUT 400
     ENVIRONMENT "DTRRT_BIN_DIR=${CMAKE_BINARY_DIR}/bin;DTRRT_SHARED_DIR=${DTRRT_SHARED_DIR};PYTHONDONTWRITEBYTECODE=1"
-    # Alone, like the integration cases: a node set and a browser on two cores are load enough.
-    RUN_SERIAL TRUE)
+    # A node set and a browser: load enough for one of the two cores, beside one other node set at most.
+    PROCESSORS 1 RESOURCE_LOCK bridge_browser)
 endforeach()

@@ -11,7 +11,9 @@ foreach(case ${netns_cases})
     TIMEOUT 300
     SKIP_RETURN_CODE 77
     ENVIRONMENT "DTRRT_BIN_DIR=${CMAKE_BINARY_DIR}/bin;DTRRT_SHARED_DIR=${DTRRT_SHARED_DIR};PYTHONDONTWRITEBYTECODE=1"
-    RUN_SERIAL TRUE)
+    # One deployment case at a time (namespaces, nft and containers change the host's network state), beside
+    # at most one other node set.
+    PROCESSORS 1 RESOURCE_LOCK deploy)
 endforeach()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/containers/CMakeLists.txt)
   add_subdirectory(containers)

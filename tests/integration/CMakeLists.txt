@@ -15,7 +15,7 @@ foreach(case ${cases})
     LABELS integration
     TIMEOUT 300
     ENVIRONMENT "DTRRT_BIN_DIR=${CMAKE_BINARY_DIR}/bin;DTRRT_SHARED_DIR=${DTRRT_SHARED_DIR};PYTHONDONTWRITEBYTECODE=1"
-    # Alone: a node set and another test at once on two cores would starve the 100 Hz loop.
-    RUN_SERIAL TRUE)
+    # Two node sets at once at most (ctest -j 2): a third on two cores would starve the 100 Hz loops.
+    PROCESSORS 1)
 endforeach()
 

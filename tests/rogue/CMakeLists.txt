@@ -10,5 +10,5 @@ foreach(vendor fastdds cyclonedds)
     LABELS "rogue;integration"
     TIMEOUT 600
     ENVIRONMENT "DTRRT_BIN_DIR=${CMAKE_BINARY_DIR}/bin;DTRRT_SHARED_DIR=${DTRRT_SHARED_DIR};PYTHONDONTWRITEBYTECODE=1"
-    RUN_SERIAL TRUE)
+    PROCESSORS 1)
 endforeach()

@@ -13,6 +13,6 @@ foreach(case ${cases})
     LABELS security
     TIMEOUT 300
     ENVIRONMENT "DTRRT_BIN_DIR=${CMAKE_BINARY_DIR}/bin;DTRRT_SHARED_DIR=${DTRRT_SHARED_DIR};PYTHONDONTWRITEBYTECODE=1"
-    # Alone, as the integration cases: a node set and another test at once on two cores starve the 100 Hz loop.
-    RUN_SERIAL TRUE)
+    # As the integration cases: one of the two node sets that may run at once.
+    PROCESSORS 1)
 endforeach()

@@ -12,6 +12,7 @@ foreach(case ${cases})
     TIMEOUT 300
     SKIP_RETURN_CODE 77
     ENVIRONMENT "DTRRT_BIN_DIR=${CMAKE_BINARY_DIR}/bin;DTRRT_SHARED_DIR=${DTRRT_SHARED_DIR};DTRRT_SOURCE_DIR=${CMAKE_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1"
-    # Alone: five nodes at 10-100 Hz on two cores; and the host's packet counters must see only this run.
-    RUN_SERIAL TRUE)
+    # One deployment case at a time (see ../CMakeLists.txt), beside at most one other node set: that one is on
+    # loopback, so the external interface's packet counters still see only this run.
+    PROCESSORS 1 RESOURCE_LOCK deploy)
 endforeach()
