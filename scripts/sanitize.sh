@@ -2,15 +2,21 @@
 # Builds the unit, node and closed-loop tests with clang and a sanitizer in their own build directory, then
 # runs them (ctest labels core, eval, launch, transport, nodes and closed_loop; the node tests start the
 # sanitized node executables). Any report fails the test that caused it.
-#   bash scripts/sanitize.sh [address|thread] [CTEST_ARGS...]
+#   bash scripts/sanitize.sh [address|thread] [--build-only] [CTEST_ARGS...]
 #     address  ASan + UBSan (the default; .ci/run runs it), into build/asan
 #     thread   ThreadSanitizer, into build/tsan; by default only the node tests (-L nodes)
+#     --build-only  build, run nothing (scripts/test.sh builds beside the main suite, then runs)
 # DTRRT_SANITIZE_BUILD sets the build directory.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 kind=${1:-address}
 (($#)) && shift
+build_only=0
+if [[ ${1:-} == --build-only ]]; then
+  build_only=1
+  shift
+fi
 case $kind in
   address) labels='^(core|eval|launch|transport|nodes|closed_loop)$' ;;
   thread) labels='^nodes$' ;;
@@ -38,6 +44,7 @@ targets=(dtrrt_core_tests test_atomic_file dtrrt_eval_tests launch_unit_test lau
 cmake --build "$build" -j "$(nproc)" --target "${targets[@]}" >"$build/build.log" 2>&1 ||
   { tail -n 50 "$build/build.log" >&2; exit 1; }
 echo "sanitize ($kind): built in $((SECONDS - start)) s"
+((build_only)) && exit 0
 
 # Third-party libraries are not instrumented: what they leak at exit (DDS singletons) is theirs, not ours.
 supp=$PWD/scripts/sanitizers
