@@ -67,14 +67,9 @@ endif()
 if(DTRRT_BUILD_TESTS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tests/CMakeLists.txt)
   add_subdirectory(tests)
 endif()
+# The fuzzers' short pass is not a ctest test: scripts/test.sh builds them beside the suite (build/fuzz) and
+# runs each for 10 s after it.
 if(DTRRT_FUZZ)
   add_subdirectory(fuzz)
-elseif(DTRRT_BUILD_TESTS)
-  # The fuzzers' short pass (label fuzz): scripts/fuzz.sh builds them with clang at -O0 in fuzz/ of this build
-  # directory (about 1.5 min on two cores) and runs each for 10 s, two at a time. Alone: the build takes every
-  # core.
-  add_test(NAME fuzz.short COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/fuzz.sh 10)
-  set_tests_properties(fuzz.short PROPERTIES LABELS fuzz RUN_SERIAL TRUE TIMEOUT 1200
-    ENVIRONMENT "DTRRT_FUZZ_JOBS=2;DTRRT_FUZZ_OPT=0;DTRRT_FUZZ_BUILD=${CMAKE_BINARY_DIR}/fuzz")
 endif()
 include(deploy/image.cmake)

@@ -4,16 +4,22 @@
 # executions and coverage (libFuzzer's cov and ft) per target; exits 1 when a target crashed, leaked, timed
 # out or ran out of memory, naming the input that reproduces it (build-fuzz/bin/fuzz_TARGET FILE runs it
 # again).
-#   bash scripts/fuzz.sh [SECONDS] [TARGET...]      targets: map_loader pose_log dds_fastdds dds_cyclonedds
-#                                                   node_set bridge_client (default: all)
+#   bash scripts/fuzz.sh [--build-only] [SECONDS] [TARGET...]
+#       targets: map_loader pose_log dds_fastdds dds_cyclonedds node_set bridge_client (default: all)
 # DTRRT_FUZZ_BUILD sets the build directory (default build-fuzz), DTRRT_FUZZ_JOBS how many targets run at once
 # (default 1), DTRRT_FUZZ_OPT the optimisation level (default 1; CI's short pass builds at 0, in three
-# quarters of the time, and runs half as fast).
+# quarters of the time, and runs half as fast). scripts/test.sh builds at idle priority beside the main
+# suite (--build-only) and runs each target for 10 s after it.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 all_targets=(map_loader pose_log dds_fastdds dds_cyclonedds node_set bridge_client)
 seconds=60
+build_only=0
+if [[ ${1:-} == --build-only ]]; then
+  build_only=1
+  shift
+fi
 if (($#)) && [[ $1 =~ ^[0-9]+$ ]]; then
   seconds=$1
   shift
@@ -43,6 +49,7 @@ CC=clang-14 CXX=clang++-14 cmake "${generator[@]}" -S . -B "$build" -DDTRRT_FUZZ
 cmake --build "$build" -j "$(nproc)" --target "${targets[@]/#/fuzz_}" >"$build/build.log" 2>&1 ||
   { tail -n 50 "$build/build.log" >&2; exit 1; }
 echo "fuzz: built ${#targets[@]} target(s) in $((SECONDS - start)) s"
+((build_only)) && exit 0
 
 # Both vendors' DDS targets read the same CDR seeds.
 seed_dir() { case $1 in dds_*) echo fuzz/corpus/dds ;; *) echo "fuzz/corpus/$1" ;; esac; }

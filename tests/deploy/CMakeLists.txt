@@ -13,7 +13,8 @@ foreach(case ${netns_cases})
     ENVIRONMENT "DTRRT_BIN_DIR=${CMAKE_BINARY_DIR}/bin;DTRRT_SHARED_DIR=${DTRRT_SHARED_DIR};PYTHONDONTWRITEBYTECODE=1"
     # One deployment case at a time (namespaces, nft and containers change the host's network state), beside
     # at most one other node set.
-    PROCESSORS 1 RESOURCE_LOCK deploy)
+    # COST: they run one after another, so they start first; a clean tree has no timings to order by.
+    PROCESSORS 1 RESOURCE_LOCK deploy COST 1000)
 endforeach()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/containers/CMakeLists.txt)
   add_subdirectory(containers)

@@ -310,7 +310,8 @@ def odom_jump(dds):
         sc, _ = open_node_set(ns, dds)
         mission = run_mission(ns, sc["goal"], dds=dds)
         wait_for_speed(mission)
-        probe(ns, "jumper", ["odom-jump", "--dx", "100"], dds)
+        # Four nodes read odom here: planner, mapping, localization and the mission.
+        probe(ns, "jumper", ["odom-jump", "--dx", "100", "--readers", "4"], dds)
         check_arrival(mission)
         for name in ("planner", "mapping", "mission"):
             assert "jump of 100" in ns.procs[name].output(), f"{name} took the 100 m jump silently"

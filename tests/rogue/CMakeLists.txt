@@ -10,5 +10,6 @@ foreach(vendor fastdds cyclonedds)
     LABELS "rogue;integration"
     TIMEOUT 600
     ENVIRONMENT "DTRRT_BIN_DIR=${CMAKE_BINARY_DIR}/bin;DTRRT_SHARED_DIR=${DTRRT_SHARED_DIR};PYTHONDONTWRITEBYTECODE=1"
-    PROCESSORS 1)
+    # The longest cases (about 100 s): started early, so that they do not end the run alone.
+    PROCESSORS 1 COST 500)
 endforeach()

@@ -1,7 +1,7 @@
 // An outsider on the domain, for the integration tests: it publishes what rviz2, a robot driver or a
 // careless user would, with ROS 2's QoS, and nothing of the node set's own code but the transport.
 //   ros2_probe goal --x X --y Y [--qx --qy --qz --qw] [--frame map]    rviz2's 2D Goal Pose (default QoS)
-//   ros2_probe odom-jump --dx 100                                        one odometry sample 100 m away
+//   ros2_probe odom-jump --dx 100 [--readers N]                          odometry 100 m away (3 samples)
 //   ros2_probe tf --timeout 10     listens to tf and tf_static as rviz2's tf2 listener does, prints each
 //                                  parent -> child once with its translation, exits 0 after the timeout
 // It waits until a reader has matched (and a little more: matched on the writer is not matched on the
@@ -57,7 +57,7 @@ int sendGoal(tr::Participant& p, double x, double y, double qx, double qy, doubl
   return 0;
 }
 
-int odomJump(tr::Participant& p, double dx) {
+int odomJump(tr::Participant& p, double dx, int readers) {
   std::mutex m;
   std::optional<msgs::nav_msgs::Odometry> last;
   auto sub = p.createSubscriber<msgs::nav_msgs::Odometry>("odom", tr::ros2::sensorDataProfile(),
@@ -67,6 +67,10 @@ int odomJump(tr::Participant& p, double dx) {
                                                           });
   auto pub = p.createPublisher<msgs::nav_msgs::Odometry>("odom", tr::ros2::sensorDataProfile());
   if (!sub || !pub) return std::printf("FAIL cannot create the odometry endpoints\n"), 1;
+  // Our own reader matches our writer too: wait for the nodes' readers beside it.
+  if (!pub.value()->waitForMatch(15s, 1 + readers)) {
+    return std::printf("FAIL %d of %d odometry readers matched\n", pub.value()->matchedCount() - 1, readers), 1;
+  }
   if (!matched(*pub.value())) return 1;
   for (int k = 0; k < 100; ++k) {
     {
@@ -84,8 +88,12 @@ int odomJump(tr::Participant& p, double dx) {
   if (!from) return std::printf("FAIL heard no odometry to jump from\n"), 1;
   msgs::nav_msgs::Odometry jump = *from;
   jump.pose.pose.position.x += dx;
-  jump.header.stamp = dtrrt::runtime::wallNow();
-  if (auto st = pub.value()->publish(jump); !st) return std::printf("FAIL %s\n", st.error().c_str()), 1;
+  // Three samples, 50 ms apart: the topic is best effort. Each is refused alike, against the robot's own.
+  for (int k = 0; k < 3; ++k) {
+    jump.header.stamp = dtrrt::runtime::wallNow();
+    if (auto st = pub.value()->publish(jump); !st) return std::printf("FAIL %s\n", st.error().c_str()), 1;
+    std::this_thread::sleep_for(50ms);
+  }
   std::printf("SENT odometry %g m away\n", dx);
   std::fflush(stdout);
   std::this_thread::sleep_for(500ms);
@@ -145,6 +153,8 @@ int main(int argc, char** argv) {
   tf->add_option("--timeout", tfTimeout);
   tf->fallthrough();
   jump->add_option("--dx", dx);
+  int readers = 1;
+  jump->add_option("--readers", readers, "wait until this many odometry readers (nodes) have matched");
   goal->fallthrough();  // the transport flags may follow the subcommand's own
   jump->fallthrough();
   CLI11_PARSE(app, argc, argv);
@@ -152,5 +162,5 @@ int main(int argc, char** argv) {
   if (!participant) return std::printf("FAIL %s\n", participant.error().c_str()), 1;
   if (*goal) return sendGoal(*participant.value(), x, y, qx, qy, qz, qw, frame, repeat);
   if (*tf) return listenTf(*participant.value(), tfTimeout);
-  return odomJump(*participant.value(), dx);
+  return odomJump(*participant.value(), dx, readers);
 }

@@ -14,5 +14,5 @@ foreach(case ${cases})
     ENVIRONMENT "DTRRT_BIN_DIR=${CMAKE_BINARY_DIR}/bin;DTRRT_SHARED_DIR=${DTRRT_SHARED_DIR};DTRRT_SOURCE_DIR=${CMAKE_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1"
     # One deployment case at a time (see ../CMakeLists.txt), beside at most one other node set: that one is on
     # loopback, so the external interface's packet counters still see only this run.
-    PROCESSORS 1 RESOURCE_LOCK deploy)
+    PROCESSORS 1 RESOURCE_LOCK deploy COST 1000)
 endforeach()
