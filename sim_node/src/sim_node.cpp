@@ -17,6 +17,8 @@
 namespace dtrrt::sim {
 namespace {
 
+constexpr const char* kDeadlineMissed = "trajectory deadline missed";
+
 // A summary figure that stays a JSON number for an empty sample.
 double quantile(const std::vector<double>& v, double p) {
   return v.empty() ? 0.0 : eval::percentile(v, p);
@@ -119,7 +121,7 @@ Expected<void> SimNode::connect(const transport::TransportOptions& transport) {
   };
   events.on_deadline_missed = [this](const transport::DeadlineMissedStatus&) {
     std::lock_guard<std::mutex> lock(inboxMutex_);
-    plannerLostReason_ = "trajectory deadline missed";
+    plannerLostReason_ = kDeadlineMissed;
   };
   auto sub = participant_->createSubscriber<msgs::dtrrt_msgs::Trajectory>(
       "trajectory", qos,
@@ -155,7 +157,15 @@ void SimNode::takeInbox(double now) {
   }
   if (!ignored.empty()) refusals_.note("trajectory", ignored, "ignored", "writer " + ignoredWriter);
   if (!lost.empty() && !received) {
-    spdlog::warn("{}: braking to a stop", lost);
+    // At rest and following no trajectory (the last one ended), the robot hears nothing from a planner with
+    // nothing to do: a missed deadline then is no news (a lost liveliness still is).
+    const bool atRestFollowingNothing =
+        controller_.mode() == ControlMode::Stopped && controller_.trajectoryId() == 0;
+    if (atRestFollowingNothing && lost == kDeadlineMissed) {
+      spdlog::debug("{} while at rest, following no trajectory", lost);
+    } else {
+      spdlog::warn("{}: braking to a stop", lost);
+    }
     controller_.plannerLost(lost);
   }
   if (received) {
