@@ -233,7 +233,10 @@ void PlannerNode::publish(double now, const std::optional<core::Trajectory>& tra
     if (auto st = trajPub_->publish(msg); !st) {
       spdlog::error("trajectory not sent: {}", st.error());
     } else if (pendingPoseArrival_ >= 0.0) {
-      poseToTrajectoryMs_.push_back(1e3 * (steadySeconds() - pendingPoseArrival_));
+      // Capped as the simulator's figures are (29 h at 10 Hz): a node that runs for weeks must not grow.
+      if (poseToTrajectoryMs_.size() < (1u << 20)) {
+        poseToTrajectoryMs_.push_back(1e3 * (steadySeconds() - pendingPoseArrival_));
+      }
       pendingPoseArrival_ = -1.0;
     }
     if (auto st = pathPub_->publish(pathToMsg(*traj, params_.frame_id)); !st) {
