@@ -18,9 +18,18 @@ namespace {
 
 std::atomic<bool> g_stop{false};
 std::atomic<std::uint64_t> g_user_signals{0};
-std::mutex g_mutex;
-std::uint64_t g_wake_generation = 0;  // guarded by g_mutex; bumped by wakeSleepers()
-std::condition_variable g_wake;
+struct Wake {
+  std::mutex mutex;
+  std::uint64_t generation = 0;  // guarded by mutex; bumped by wakeSleepers()
+  std::condition_variable cv;
+};
+
+// Never destroyed: the signal thread may still be notifying while main returns and the statics go (TSan
+// saw the condition variable destroyed under its notify_all).
+Wake& wake() {
+  static Wake* const w = new Wake;
+  return *w;
+}
 
 sigset_t stopSignals() {
   sigset_t set;
@@ -61,27 +70,29 @@ bool stopRequested() {
 }
 
 void requestStop() {
+  Wake& w = wake();
   {
-    std::lock_guard<std::mutex> lock(g_mutex);
+    std::lock_guard<std::mutex> lock(w.mutex);
     g_stop = true;
   }
-  g_wake.notify_all();
+  w.cv.notify_all();
 }
 
 bool sleepUntil(std::chrono::steady_clock::time_point deadline) {
-  std::unique_lock<std::mutex> lock(g_mutex);
-  const std::uint64_t generation = g_wake_generation;
-  g_wake.wait_until(lock, deadline,
-                    [generation] { return g_stop.load() || g_wake_generation != generation; });
+  Wake& w = wake();
+  std::unique_lock<std::mutex> lock(w.mutex);
+  const std::uint64_t generation = w.generation;
+  w.cv.wait_until(lock, deadline, [&w, generation] { return g_stop.load() || w.generation != generation; });
   return !g_stop.load();
 }
 
 void wakeSleepers() {
+  Wake& w = wake();
   {
-    std::lock_guard<std::mutex> lock(g_mutex);
-    ++g_wake_generation;
+    std::lock_guard<std::mutex> lock(w.mutex);
+    ++w.generation;
   }
-  g_wake.notify_all();
+  w.cv.notify_all();
 }
 
 bool setupLogging(const std::string& node_name, const std::string& level) {
