@@ -44,6 +44,12 @@ if(DTRRT_FUZZ)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# Files that only parse flags with CLI11, at start-up. CLI11 is header-only, and optimising its inline code at
+# -O3 cost 12-19 s per file; -O1 halves that, and flags are parsed once.
+function(dtrrt_flag_parsing_sources)
+  set_source_files_properties(${ARGN} PROPERTIES COMPILE_OPTIONS -O1)
+endfunction()
+
 # Where the shared scenarios are, for tests and benchmarks that read them in place.
 set(DTRRT_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH "The read-only shared folder (scenarios)")
 

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Builds the unit, node and closed-loop tests with clang and a sanitizer in their own build directory, then
-# runs them (ctest labels core, eval, launch, transport, nodes and closed_loop; the node tests start the
-# sanitized node executables). Any report fails the test that caused it.
+# runs them (ctest labels core, eval, launch, nodes and closed_loop; the node tests start the sanitized node
+# executables). Any report fails the test that caused it. The transport label's DDS round trips are left to
+# the release build (CI time); the DDS fuzzers run the same conversions under ASan.
 #   bash scripts/sanitize.sh [address|thread] [--build-only] [CTEST_ARGS...]
 #     address  ASan + UBSan (the default; .ci/run runs it), into build/asan
 #     thread   ThreadSanitizer, into build/tsan; by default only the node tests (-L nodes)
@@ -18,7 +19,7 @@ if [[ ${1:-} == --build-only ]]; then
   shift
 fi
 case $kind in
-  address) labels='^(core|eval|launch|transport|nodes|closed_loop)$' ;;
+  address) labels='^(core|eval|launch|nodes|closed_loop)$' ;;
   thread) labels='^nodes$' ;;
   *) echo "sanitize.sh: unknown sanitizer '$kind' (address or thread)" >&2; exit 2 ;;
 esac
@@ -37,7 +38,7 @@ CC=clang-14 CXX=clang++-14 cmake "${generator[@]}" -S . -B "$build" -DDTRRT_SANI
   -DCMAKE_CXX_FLAGS_SANITIZE="$flags" >"$build/configure.log" 2>&1 ||
   { cat "$build/configure.log" >&2; exit 1; }
 # The test executables of those labels, and the nodes that the node tests start.
-targets=(dtrrt_core_tests test_atomic_file dtrrt_eval_tests launch_unit_test launch_process_test transport_tests
+targets=(dtrrt_core_tests test_atomic_file dtrrt_eval_tests launch_unit_test launch_process_test
   test_mapping_logic test_localization_logic test_localization_replay test_localization_kill test_mapping_node
   test_service_params test_input_checks test_node_startup closed_loop_tests onboard_tests
   mapping localization planner_node sim_node mission)

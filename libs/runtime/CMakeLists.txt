@@ -11,6 +11,7 @@ if(TARGET dtrrt::transport)
     src/param_binder.cpp
     src/refusal_counter.cpp)
   add_library(dtrrt::runtime ALIAS dtrrt_runtime)
+  dtrrt_flag_parsing_sources(src/node_main.cpp src/param_binder.cpp)
   target_include_directories(dtrrt_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
   target_link_libraries(dtrrt_runtime PUBLIC dtrrt::core dtrrt::transport yaml-cpp spdlog::spdlog CLI11::CLI11
     PRIVATE dtrrt::warnings)

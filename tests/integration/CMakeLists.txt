@@ -1,6 +1,7 @@
 # End-to-end cases: the real node processes over real DDS on loopback, each case on its own domain.
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_executable(ros2_probe ${CMAKE_CURRENT_SOURCE_DIR}/../tools/ros2_probe.cpp)
+dtrrt_flag_parsing_sources(${CMAKE_CURRENT_SOURCE_DIR}/../tools/ros2_probe.cpp)
 target_link_libraries(ros2_probe PRIVATE dtrrt::transport dtrrt::runtime dtrrt::warnings)
 set(cases open obstacles narrow unknown_obstacle kill_planner mixed_fast_planner mixed_cyclone_planner bad_goals)
 # The defects seen from outside (issue 7), each on both vendors.

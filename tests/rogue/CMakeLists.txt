@@ -3,6 +3,7 @@
 # robot stays within its limits and collision-free.
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_executable(rogue_publisher ${CMAKE_CURRENT_SOURCE_DIR}/../tools/rogue_publisher.cpp)
+dtrrt_flag_parsing_sources(${CMAKE_CURRENT_SOURCE_DIR}/../tools/rogue_publisher.cpp)
 target_link_libraries(rogue_publisher PRIVATE dtrrt::transport dtrrt::runtime dtrrt::warnings)
 foreach(vendor fastdds cyclonedds)
   add_test(NAME rogue.${vendor} COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cases.py ${vendor})

@@ -3,6 +3,7 @@
 # DDS has its own domain (140-149) and makes its own PKI in a temporary directory.
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_executable(secure_rogue secure_rogue.cpp)
+dtrrt_flag_parsing_sources(secure_rogue.cpp)
 target_link_libraries(secure_rogue PRIVATE dtrrt::transport dtrrt::runtime dtrrt::warnings)
 set(cases pki bad_files mixed_refused pair_fastdds pair_cyclonedds trajectory_fastdds trajectory_cyclonedds
   goal_fastdds goal_cyclonedds demo_secure)

@@ -15,4 +15,5 @@ target_include_directories(dtrrt_launch_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(dtrrt_launch_lib PUBLIC dtrrt::base yaml-cpp spdlog::spdlog PRIVATE dtrrt::warnings)
 
 add_executable(dtrrt_launch main.cpp)
+dtrrt_flag_parsing_sources(main.cpp)
 target_link_libraries(dtrrt_launch PRIVATE dtrrt::launch CLI11::CLI11 dtrrt::warnings)
