@@ -1,8 +1,6 @@
 // libFuzzer target: raw CDR bytes through Fast DDS's generated deserializer (fastddsgen's PubSubType, as the
 // DataReader calls it on take), the transport's conversion to the app type (libs/transport's moveF), and
 // every node's checks (dds_consumers.cpp). The input's first byte picks the message type.
-#include <fastcdr/exceptions/Exception.h>
-
 #include <cstring>
 
 #include "dds_consumers.hpp"
@@ -20,16 +18,9 @@ struct FastDds {
     payload.length = static_cast<std::uint32_t>(size);
     static typename Traits::pubsub type;  // one per type, as a reader's type support
     typename Traits::type sample;
-    // fastddsgen's deserialize catches only NotEnoughMemoryException: a bad encapsulation header throws
-    // BadParamException through DataReader::take_next_sample, and a reader that takes it dies
-    // (std::terminate; reproduced with a raw writer against Fast DDS 2.9.1). Caught here, as the transport's
-    // type support must catch it, so that the fuzzer goes on to what follows; drop this once the transport
-    // does it itself.
-    try {
-      if (!type.deserialize(&payload, &sample)) return false;
-    } catch (const eprosima::fastcdr::exception::Exception&) {
-      return false;
-    }
+    // The transport's type support (GuardedPubSub) turns the fastcdr exceptions of a malformed sample into a
+    // refusal, as the nodes' readers get it.
+    if (!type.deserialize(&payload, &sample)) return false;
     dtrrt::transport::fast::moveF(sample, out);
     return true;
   }

@@ -3,8 +3,11 @@ add_executable(transport_peer peer_main.cpp peer_scenarios.cpp ros2_scenarios.cp
 dtrrt_flag_parsing_sources(peer_main.cpp)
 target_link_libraries(transport_peer PRIVATE dtrrt::transport dtrrt::warnings)
 
-add_executable(transport_tests test_naming.cpp test_bounds.cpp test_processes.cpp)
-target_link_libraries(transport_tests PRIVATE dtrrt::transport dtrrt::proc GTest::gtest GTest::gtest_main dtrrt::warnings)
+add_executable(transport_tests test_naming.cpp test_bounds.cpp test_processes.cpp test_fastdds_type_support.cpp)
+target_link_libraries(transport_tests PRIVATE dtrrt::transport dtrrt::idl_fastdds dtrrt::proc GTest::gtest
+  GTest::gtest_main dtrrt::warnings)
+# test_fastdds_type_support.cpp tests the backend's private type support (libs/transport/src).
+target_include_directories(transport_tests PRIVATE ${PROJECT_SOURCE_DIR}/libs/transport/src)
 target_compile_definitions(transport_tests PRIVATE DTRRT_TRANSPORT_PEER="$<TARGET_FILE:transport_peer>")
 add_dependencies(transport_tests transport_peer)
 

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <array>
+#include <fastcdr/exceptions/Exception.h>
 #include <fastrtps/utils/fixed_size_string.hpp>
 #include <string>
 #include <type_traits>
@@ -121,14 +122,30 @@ DTRRT_MESSAGE_TYPES(DTRRT_MOVE_F_DEF_)
 #undef DTRRT_MOVE_F_DEF_
 #undef DTRRT_MOVE_F_FIELD_
 
+// fastddsgen's deserialize catches only NotEnoughMemoryException. A sample with a bad encapsulation header
+// throws BadParamException out of DataReader::take, and the node dies (std::terminate): found by
+// fuzz/dds_fastdds, reproduced with a raw writer against Fast DDS 2.9.1. Such a sample is now dropped, as one
+// that fails to deserialize.
+template <class Generated>
+class GuardedPubSub : public Generated {
+ public:
+  bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) override {
+    try {
+      return Generated::deserialize(payload, data);
+    } catch (const eprosima::fastcdr::exception::Exception&) {
+      return false;
+    }
+  }
+};
+
 // The generated type and its type support for each app type.
 template <class A>
 struct FType;
-#define DTRRT_FTYPE_(pkg, T)                         \
-  template <>                                        \
-  struct FType<msgs::pkg::T> {                       \
-    using type = DTRRT_F_TYPE(pkg, T);               \
-    using pubsub = ::pkg::msg::dds_::T##_PubSubType; \
+#define DTRRT_FTYPE_(pkg, T)                                        \
+  template <>                                                       \
+  struct FType<msgs::pkg::T> {                                      \
+    using type = DTRRT_F_TYPE(pkg, T);                              \
+    using pubsub = GuardedPubSub<::pkg::msg::dds_::T##_PubSubType>; \
   };
 DTRRT_MESSAGE_TYPES(DTRRT_FTYPE_)
 #undef DTRRT_FTYPE_
