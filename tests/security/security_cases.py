@@ -4,6 +4,7 @@ Run one case: python3 security_cases.py CASE_NAME. ctest runs each as its own te
 makes its own PKI with scripts/make_pki.sh in a temporary directory; none is ever committed.
 """
 import json
+import math
 import os
 import shutil
 import subprocess
@@ -123,17 +124,21 @@ def case_trajectory(dds, domain):
 
 
 def case_goal(dds, domain):
-    """Rogues send goals to the secure planner: it takes none and the robot stays; then the secure mission's goal
-    is reached, so the node set works with security on."""
+    """The secure mission's goal is reached, so the node set works with security on; then rogues send goals to
+    the secure planner: it takes none and the robot stays at the goal. The rogues join only after the node set
+    has matched: Fast DDS 2.9.1 can lose a pair's endpoint match for good when five participants authenticate
+    during its start-up (SECURITY.md), which would test that vendor bug rather than the refusal."""
     with SecureNodeSet(domain, dds) as ns:
         sc, _ = it.open_node_set(ns, dds)
+        it.check_arrival(it.run_mission(ns, sc["goal"], dds=dds))
         run_rogues(ns, dds, ["goal", "--x", "8.0", "--y", "5.0"])
         planner = ns.procs["planner"].output()
-        assert "goal request" not in planner, "the planner took a rogue's goal"
+        assert planner.count("goal request") == 1, "the planner took a rogue's goal"
         assert "refused goal_pose" not in planner, "a rogue's goal reached the planner"
-        it.check_arrival(it.run_mission(ns, sc["goal"], dds=dds))
-        assert ns.procs["planner"].output().count("goal request") == 1, "the planner took more than the mission's goal"
-        assert sim_summary(ns)["collisions"] == 0
+        s = sim_summary(ns)
+        assert s["collisions"] == 0
+        g = sc["goal"]
+        assert math.hypot(s["x"] - g["x"], s["y"] - g["y"]) < g["radius"] + 0.3, f"the robot left the goal: {s}"
 
 
 def case_pair(dds, domain):
