@@ -68,8 +68,8 @@ Expected<PreparedScenario> prepareScenario(const std::string& path, const BenchO
     return Result::failure(sc.mapPath + ": rotated map origins are not supported");
   p.field = std::make_shared<const core::DistanceField>(s.loaded.grid);
   if (auto err = checkProblem(s); !err) return Result::failure(err.error());
-  s.lowerBound = eval::lowerBound(*p.field, {sc.start.x, sc.start.y}, sc.goal, p.limits.radius, p.limits.maxV,
-                                  p.limits.maxAccel);
+  // Heading-aware, and valid for the planner's cycle-by-cycle trajectories (see lower_bound.hpp).
+  s.lowerBound = eval::lowerBound(*p.field, sc.start, sc.goal, p.limits, p.params.controlCycle);
   if (s.lowerBound.status != eval::LowerBoundStatus::Ok) {
     return Result::failure(path + ": " + eval::toString(s.lowerBound.status) + ": " + s.lowerBound.message);
   }

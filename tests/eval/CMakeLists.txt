@@ -7,6 +7,8 @@ add_executable(dtrrt_eval_tests
   test_run.cpp
 )
 target_link_libraries(dtrrt_eval_tests PRIVATE dtrrt::eval dtrrt::core dtrrt::warnings GTest::gtest GTest::gtest_main)
+# test_lower_bound.cpp plans the public scenarios.
+target_compile_definitions(dtrrt_eval_tests PRIVATE DTRRT_SCENARIOS_DIR="${DTRRT_SHARED_DIR}/scenarios")
 include(GoogleTest)
 gtest_discover_tests(dtrrt_eval_tests PROPERTIES LABELS eval TIMEOUT 60 DISCOVERY_TIMEOUT 60)
 

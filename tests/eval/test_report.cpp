@@ -87,3 +87,25 @@ TEST(Report, TablesShowTheLowerBoundRatiosAndBothPlanners) {
   EXPECT_NE(text.find("travel@100ms (s)"), std::string::npos);
   EXPECT_NE(text.find("plan CPU time (s)"), std::string::npos);
 }
+
+TEST(Report, HeadingAwareBoundPrintsBothBoundsAndBothRatios) {
+  std::vector<RunRecord> dt;
+  for (std::uint64_t k = 0; k < 3; ++k) dt.push_back(solvedRun("dtrrt", k, 0.01, 15.0 + k));
+  ScenarioReport report;
+  report.scenario = "behind";
+  report.lowerBound.status = LowerBoundStatus::Ok;
+  report.lowerBound.length = 10.0;
+  report.lowerBound.pathTime = 8.0;
+  report.lowerBound.headingTime = 12.0;
+  report.lowerBound.time = 12.0;
+  report.planners = {summarizeRuns(dt, 10.0)};
+  const std::string text = formatReport(report);
+  EXPECT_NE(text.find("lower bound: path 10.000 m -> 8.000 s"), std::string::npos) << text;
+  EXPECT_NE(text.find("; heading-aware -> 12.000 s; used: max -> 12.000 s"), std::string::npos) << text;
+  const auto tight = text.find("median travel / lower bound = max(path, heading-aware) (all runs");
+  const auto loose = text.find("median travel / path-only lower bound");
+  ASSERT_NE(tight, std::string::npos) << text;
+  ASSERT_NE(loose, std::string::npos) << text;
+  EXPECT_NE(text.find("dtrrt: travel  1.33", tight), std::string::npos) << text;  // 16 / 12
+  EXPECT_NE(text.find("dtrrt: travel  2.00", loose), std::string::npos) << text;  // 16 / 8
+}

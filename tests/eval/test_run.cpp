@@ -29,9 +29,10 @@ eval::BenchProblem smallRoom() {
 
 TEST(Run, FirstSolutionIsSolvedAndNeverBeatsTheLowerBound) {
   const eval::BenchProblem p = smallRoom();
-  const auto lb = eval::lowerBound(*p.field, {0.6, 0.6}, p.request.goal, p.limits.radius, p.limits.maxV,
-                                   p.limits.maxAccel);
+  const auto lb =
+      eval::lowerBound(*p.field, {0.6, 0.6, 0.0}, p.request.goal, p.limits, p.params.controlCycle);
   ASSERT_EQ(lb.status, eval::LowerBoundStatus::Ok);
+  EXPECT_GE(lb.time, lb.pathTime);
   EXPECT_GT(lb.length, 2.8);  // detours over the wall
   for (auto kind : {core::PlannerKind::DtRrt, core::PlannerKind::Rrt}) {
     for (std::uint64_t seed = 0; seed < 3; ++seed) {

@@ -229,6 +229,157 @@ std::string checkInputs(const core::DistanceField& field, Point2 start, const co
   return {};
 }
 
+/// sin(x) / x, accurate near 0.
+double sinc(double x) {
+  const double x2 = x * x;
+  return std::abs(x) < 1e-3 ? 1.0 - x2 / 6.0 + x2 * x2 / 120.0 : std::sin(x) / x;
+}
+
+/// (sin(x) - x cos(x)) / x^3, accurate near 0 (where the difference cancels).
+double sinMinusXCosOverX3(double x) {
+  const double x2 = x * x;
+  return std::abs(x) < 1e-2 ? 1.0 / 3.0 - x2 / 30.0 + x2 * x2 / 840.0
+                            : (std::sin(x) - x * std::cos(x)) / (x2 * x);
+}
+
+/// The speed and heading bounds V(t) = min(v_max, a t) and Phi(t) of headingTravelTime, cut into pieces on
+/// which the progress bound V(t) cos(beta - Phi(t)) has an elementary integral.
+class HeadingProfile {
+ public:
+  explicit HeadingProfile(const core::RobotLimits& l)
+      : vMax_(l.maxV), a_(l.maxAccel), wMax_(l.maxOmega), alpha_(l.maxAlpha) {
+    const double tv = vMax_ / a_, tw = wMax_ / alpha_, t1 = std::min(tv, tw), t2 = std::max(tv, tw);
+    pieces_.push_back({0.0, t1, 0.0, a_, true, 0.0, 0.0});
+    if (tv < tw) {
+      // Full speed while Phi is still the parabola: its chords lie above it (Phi is convex), which only
+      // raises the rate bound, and make the pieces elementary. 256 chords: Phi is over-estimated by at most
+      // alpha ((tw - tv) / 256)^2 / 8.
+      constexpr int kChords = 256;
+      for (int k = 0; k < kChords; ++k) {
+        const double s0 = tv + (tw - tv) * k / kChords,
+                     s1 = k + 1 == kChords ? tw : tv + (tw - tv) * (k + 1) / kChords;
+        pieces_.push_back({s0, s1, vMax_, 0.0, false, phi(s0), 0.5 * alpha_ * (s0 + s1)});
+      }
+    } else if (tw < tv) {
+      pieces_.push_back({tw, tv, a_ * tw, a_, false, phi(tw), wMax_});
+    }
+    pieces_.push_back({t2, kInf, vMax_, 0.0, false, phi(t2), wMax_});
+  }
+
+  double speed(double t) const { return std::min(vMax_, a_ * t); }
+  double phi(double t) const {
+    const double tw = wMax_ / alpha_;
+    return t <= tw ? 0.5 * alpha_ * t * t : 0.5 * wMax_ * tw + wMax_ * (t - tw);
+  }
+
+  /// The least T with integral_0^T V(t) c(beta - Phi(t)) dt >= distance, c(x) = cos(x) on [0, pi/2], 1 below
+  /// 0 and 0 above pi/2 (the rate bound of headingTravelTime), never above the exact value but for rounding.
+  double continuousTime(double beta, double distance) const {
+    if (!(distance > 0.0)) return 0.0;
+    double done = 0.0;
+    for (const Piece& p : pieces_) {
+      // Phi grows with t, so on each piece the rate is 0, then V cos(beta - Phi), then V.
+      const double tz = std::clamp(p.phiInverse(beta - 0.5 * core::kPi, alpha_), p.t0, p.t1);
+      const double tf = std::clamp(p.phiInverse(beta, alpha_), tz, p.t1);
+      if (tf > tz) {
+        const auto turning = [&](double t) { return p.turningIntegral(beta, tz, t, alpha_); };
+        const double whole = turning(tf);
+        if (whole >= distance - done) return firstReaching(turning, distance - done, tz, tf);
+        done += whole;
+      }
+      if (p.t1 > tf) {
+        if (std::isinf(p.t1)) return tf + (distance - done) / p.v0;  // the last piece runs at v_max
+        const auto straight = [&](double t) { return p.straightIntegral(tf, t); };
+        const double whole = straight(p.t1);
+        if (whole >= distance - done) return firstReaching(straight, distance - done, tf, p.t1);
+        done += whole;
+      }
+    }
+    return kInf;  // not reached: the last piece is infinite
+  }
+
+  /// The first cycle point k dt with sum_{j<k} dt (V_j + V_j+1) / 2 c(beta - (Phi_j + Phi_j+1) / 2) >=
+  /// distance, if it comes before `before`; otherwise inf.
+  double cycleTime(double beta, double distance, double dt, double before) const {
+    if (!(distance > 0.0)) return 0.0;
+    double done = 0.0;
+    for (long k = 0;; ++k) {
+      const double t0 = static_cast<double>(k) * dt, t1 = static_cast<double>(k + 1) * dt;
+      if (!(t1 < before)) return kInf;
+      const double psi = beta - 0.5 * (phi(t0) + phi(t1));
+      const double c = psi <= 0.0 ? 1.0 : psi >= 0.5 * core::kPi ? 0.0 : std::cos(psi);
+      done += dt * 0.5 * (speed(t0) + speed(t1)) * c;
+      if (done >= distance) return t1;
+    }
+  }
+
+ private:
+  /// V(t) = v0 + dv (t - t0) on [t0, t1]; Phi is alpha t^2 / 2 (`parabola`, then t0 = 0 and V = a t) or
+  /// phi0 + w (t - t0).
+  struct Piece {
+    double t0, t1, v0, dv;
+    bool parabola;
+    double phi0, w;
+
+    /// When Phi reaches x (t0 if it is there already).
+    double phiInverse(double x, double alpha) const {
+      if (parabola) return x <= 0.0 ? t0 : std::sqrt(2.0 * x / alpha);
+      return x <= phi0 ? t0 : t0 + (x - phi0) / w;
+    }
+    /// integral_a^b V(t) dt (V affine: the midpoint rule is exact).
+    double straightIntegral(double a, double b) const { return (v0 + dv * (0.5 * (a + b) - t0)) * (b - a); }
+    /// integral_a^b V(t) cos(beta - Phi(t)) dt, exactly.
+    double turningIntegral(double beta, double a, double b, double alpha) const {
+      if (parabola) {
+        // With u = t^2: (a_max / 2) integral cos(beta - alpha u / 2) du over [a^2, b^2].
+        const double du = b * b - a * a;
+        return 0.5 * dv * du * sinc(0.25 * alpha * du) * std::cos(beta - 0.25 * alpha * (a * a + b * b));
+      }
+      // Around the midpoint m (s = t - m, h = (b - a) / 2, x = w h): the speed's constant part meets the
+      // even part of cos(psi_m - w s), its slope the odd part: integral_-h^h s sin(w s) ds = 2 w h^3 f(x).
+      const double h = 0.5 * (b - a), m = a + h, x = w * h;
+      const double psiM = beta - (phi0 + w * (m - t0));
+      const double vM = v0 + dv * (m - t0);
+      return 2.0 * h * vM * sinc(x) * std::cos(psiM) +
+             2.0 * dv * std::sin(psiM) * w * h * h * h * sinMinusXCosOverX3(x);
+    }
+  };
+
+  /// Bisection for the least t in [lo, hi] with integral(t) >= target (integral non-decreasing,
+  /// integral(hi) >= target); returns the lower end, so rounding can only make the bound smaller.
+  template <typename Integral>
+  static double firstReaching(const Integral& integral, double target, double lo, double hi) {
+    for (int k = 0; k < 200; ++k) {
+      const double mid = 0.5 * (lo + hi);
+      if (!(mid > lo && mid < hi)) break;
+      (integral(mid) >= target ? hi : lo) = mid;
+    }
+    return lo;
+  }
+
+  double vMax_, a_, wMax_, alpha_;
+  std::vector<Piece> pieces_;
+};
+
+std::string checkHeadingInputs(const core::Pose2& start, const core::Goal& goal, const core::RobotLimits& l,
+                               double controlCycle) {
+  for (double v : {start.x, start.y, start.theta, goal.x, goal.y, goal.radius, l.radius, l.maxV, l.maxOmega,
+                   l.maxAccel, l.maxAlpha, controlCycle}) {
+    if (!std::isfinite(v)) return "non-finite input";
+  }
+  if (l.radius < 0.0 || goal.radius < 0.0) return "negative radius";
+  if (l.maxV <= 0.0 || l.maxAccel <= 0.0 || l.maxOmega <= 0.0 || l.maxAlpha <= 0.0)
+    return "velocity, turn rate and acceleration limits must be > 0";
+  if (controlCycle < 0.0) return "negative control cycle";
+  return {};
+}
+
+/// T_u of headingTravelTime for one direction (the smaller of the continuous and cycle bounds).
+double directionTime(const HeadingProfile& profile, double beta, double distance, double controlCycle) {
+  const double t = profile.continuousTime(beta, distance);
+  return controlCycle > 0.0 ? std::min(t, profile.cycleTime(beta, distance, controlCycle, t)) : t;
+}
+
 }  // namespace
 
 const char* toString(LowerBoundStatus status) {
@@ -294,8 +445,65 @@ LowerBound lowerBound(const core::DistanceField& field, Point2 start, const core
   }
   lb.status = LowerBoundStatus::Ok;
   lb.length = length * cells.resolution();
-  lb.time = minTravelTime(lb.length, maxV, maxAccel);
+  lb.pathTime = lb.time = minTravelTime(lb.length, maxV, maxAccel);
   for (const Point2& p : path) lb.path.push_back(cells.toWorld(p));
+  return lb;
+}
+
+double headingProgressTime(double beta, double distance, const core::RobotLimits& limits,
+                           double controlCycle) {
+  if (!std::isfinite(beta) || std::isnan(distance) ||
+      !checkHeadingInputs({}, {}, limits, controlCycle).empty())
+    return std::numeric_limits<double>::quiet_NaN();
+  return directionTime(HeadingProfile(limits), std::clamp(beta, 0.0, core::kPi), distance, controlCycle);
+}
+
+double headingTravelTime(const core::Pose2& start, const core::Goal& goal, const core::RobotLimits& limits,
+                         double controlCycle) {
+  if (!checkHeadingInputs(start, goal, limits, controlCycle).empty())
+    return std::numeric_limits<double>::quiet_NaN();
+  const double dx = goal.x - start.x, dy = goal.y - start.y;
+  if (std::hypot(dx, dy) <= goal.radius) return 0.0;
+  const HeadingProfile profile(limits);
+  const auto timeAlong = [&](double angle) {
+    const double beta = std::abs(core::wrapAngle(angle - start.theta));
+    return directionTime(profile, beta, dx * std::cos(angle) + dy * std::sin(angle) - goal.radius,
+                         controlCycle);
+  };
+  // Every direction gives a valid bound, so the largest found is one; more directions only tighten it.
+  constexpr int kDirections = 180;
+  double bestAngle = std::atan2(dy, dx), best = timeAlong(bestAngle);
+  for (int k = 0; k < kDirections; ++k) {
+    const double angle = 2.0 * core::kPi * k / kDirections;
+    if (const double t = timeAlong(angle); t > best) best = t, bestAngle = angle;
+  }
+  // Local refinement: step to the better neighbour, halving the step when neither is better (capped: the
+  // bound only needs to be a bound, the last digits are a matter of taste).
+  double step = core::kPi / kDirections;
+  for (int k = 0; k < 200 && step > 1e-7; ++k) {
+    const double left = timeAlong(bestAngle - step), right = timeAlong(bestAngle + step);
+    if (left > best && left >= right) {
+      best = left, bestAngle -= step;
+    } else if (right > best) {
+      best = right, bestAngle += step;
+    } else {
+      step *= 0.5;
+    }
+  }
+  return best;
+}
+
+LowerBound lowerBound(const core::DistanceField& field, const core::Pose2& start, const core::Goal& goal,
+                      const core::RobotLimits& limits, double controlCycle) {
+  if (std::string err = checkHeadingInputs(start, goal, limits, controlCycle); !err.empty()) {
+    LowerBound lb;
+    lb.message = err;
+    return lb;
+  }
+  LowerBound lb = lowerBound(field, {start.x, start.y}, goal, limits.radius, limits.maxV, limits.maxAccel);
+  if (lb.status == LowerBoundStatus::InvalidInput) return lb;
+  lb.headingTime = headingTravelTime(start, goal, limits, controlCycle);
+  if (lb.status == LowerBoundStatus::Ok) lb.time = std::max(lb.pathTime, lb.headingTime);
   return lb;
 }
 

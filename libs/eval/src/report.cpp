@@ -60,20 +60,48 @@ std::string plannerBlock(const PlannerSummary& p) {
   return out;
 }
 
-std::string lowerBoundLine(const LowerBound& lb) {
-  if (lb.status != LowerBoundStatus::Ok) return std::string("lower bound: ") + toString(lb.status) + "\n";
-  return "lower bound: path " + fmt("%.3f", lb.length) + " m -> " + fmt("%.3f", lb.time) + " s (" +
-         std::to_string(lb.path.size()) + " vertices, " + std::to_string(lb.expanded) + " expansions)\n";
+bool headingAware(const LowerBound& lb) {
+  return !std::isnan(lb.headingTime);
 }
 
-std::string ratioLines(const ScenarioReport& r) {
-  const double lb = r.lowerBound.status == LowerBoundStatus::Ok ? r.lowerBound.time : Summary::kNaN;
-  std::string out = "median travel / lower bound (all runs, unsolved = inf):\n";
-  for (const PlannerSummary& p : r.planners) {
+/// "lower bound: path L m -> T s (...)", then with the heading-aware bound "; heading-aware -> H s; used:
+/// max s".
+std::string lowerBoundLine(const LowerBound& lb) {
+  if (lb.status != LowerBoundStatus::Ok) return std::string("lower bound: ") + toString(lb.status) + "\n";
+  const bool heading = headingAware(lb);
+  std::string out = "lower bound: path " + fmt("%.3f", lb.length) + " m -> " +
+                    fmt("%.3f", heading ? lb.pathTime : lb.time) + " s (" + std::to_string(lb.path.size()) +
+                    " vertices, " + std::to_string(lb.expanded) + " expansions)";
+  if (heading) {
+    out += "; heading-aware -> " + fmt("%.3f", lb.headingTime) + " s; used: max -> " + fmt("%.3f", lb.time) +
+           " s";
+  }
+  return out + "\n";
+}
+
+std::string ratioBlock(const std::vector<PlannerSummary>& planners, const std::string& title, double lb) {
+  std::string out = title + " (all runs, unsolved = inf):\n";
+  for (const PlannerSummary& p : planners) {
     out += "  " + p.planner + ": travel " + ratio(p.medianTravelAll, lb);
     if (p.travelAt100ms) out += "   @100ms " + ratio(p.medianAt100msAll, lb);
     if (p.travelAt1s) out += "   @1s " + ratio(p.medianAt1sAll, lb);
     out += "\n";
+  }
+  return out;
+}
+
+std::string ratioLines(const ScenarioReport& r) {
+  const bool ok = r.lowerBound.status == LowerBoundStatus::Ok;
+  const bool heading = headingAware(r.lowerBound);
+  // The targets are judged on the tighter bound (time); the path-only row keeps the earlier figures
+  // comparable.
+  std::string out = ratioBlock(
+      r.planners,
+      heading ? "median travel / lower bound = max(path, heading-aware)" : "median travel / lower bound",
+      ok ? r.lowerBound.time : Summary::kNaN);
+  if (heading) {
+    out += ratioBlock(r.planners, "median travel / path-only lower bound",
+                      ok ? r.lowerBound.pathTime : Summary::kNaN);
   }
   const PlannerSummary* dt = nullptr;
   const PlannerSummary* rrt = nullptr;
