@@ -19,6 +19,7 @@ add_library(dtrrt_core
   src/dtrrt_sampling.cpp
   src/dtrrt_tree.cpp
   src/dtrrt_replan.cpp
+  src/dtrrt_refine.cpp
   src/rrt.cpp
 )
 add_library(dtrrt::core ALIAS dtrrt_core)

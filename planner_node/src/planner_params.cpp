@@ -20,11 +20,14 @@ void bindPlannerParams(runtime::ParamBinder& b, core::PlannerParams& p, std::str
   b.add("planner.segment_length", p.segmentLength, "BranchingTree segment length (m)");
   b.add("planner.max_edge_duration", p.maxEdgeDuration, "Edges are simulated at most this long (s)");
   b.add("planner.max_parent_candidates", p.maxParentCandidates, "FindParentState: ancestors tried at most");
+  b.add("planner.explore_parent_candidates", p.exploreParentCandidates,
+        "The same, before the first solution");
   b.add("planner.stop_fallback", p.stopFallback, "Retry a failed move extension as a stop node");
   b.add("planner.reconnect_cascade", p.reconnectCascade, "Improved neighbours that reconnect their own");
   b.add("planner.bridge_bias", p.bridgeBias, "Probability of a bridge-test sample");
   b.add("planner.bridge_sigma", p.bridgeSigma, "Spread of the bridge test's second point (m)");
   b.add("planner.max_reconnect_neighbours", p.maxReconnectNeighbours, "ReConnectTrees tries at most");
+  b.add("planner.refine_window", p.refineWindow, "Best-branch shortcuts: later nodes tried (0 = off)");
   b.add("planner.snap_workspace_to_state", p.snapWorkspaceToState, "Put Q_new where its state edge ended");
   b.add("planner.path_bias", p.pathBias,
         "After a solution: probability of sampling near the best trajectory");

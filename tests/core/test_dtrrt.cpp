@@ -1,6 +1,7 @@
 // DT-RRT on tiny ASCII maps: valid trees, determinism, reconnection, deletion after a map change, branching.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <map>
 #include <set>
 #include <tuple>
@@ -140,6 +141,37 @@ TEST(DtRrt, CostOfTheBestTrajectoryNeverRises) {
     }
   }
   EXPECT_LT(last, 1e9);
+}
+
+// Refinement re-solves the best trajectory's route with shortcut edges. Its nodes are ordinary nodes (the
+// independent tree check replays, collision-checks and stop-checks every edge), and with the same iterations
+// soon after the first solution (one pass is a few dozen iterations) it ends sooner than the planner without
+// it, on most seeds and at the median.
+TEST(DtRrt, RefinementAddsValidNodesAndShortensTheTrajectory) {
+  Fixture f;
+  f.request.start.theta = 1.5;  // a first solution with a turn to refine
+  std::vector<double> with, without;
+  std::uint64_t passes = 0;
+  for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+    for (const int window : {12, 0}) {
+      f.params.refineWindow = window;
+      auto p = f.make(seed);
+      ASSERT_EQ(p->solve(nullptr, {20000, true}).status, PlanStatus::Solved);
+      const PlanResult r = p->solve(nullptr, {40, false});
+      ASSERT_EQ(r.status, PlanStatus::Solved);
+      EXPECT_EQ(f.check(*p), "") << "seed " << seed << " window " << window;
+      EXPECT_EQ(dtrrt::test::checkTrajectory(r.trajectory, f.grid, f.limits, f.params.controlCycle), "");
+      (window > 0 ? with : without).push_back(r.travelTime);
+      if (window > 0) passes += p->refinements();
+    }
+  }
+  EXPECT_GE(passes, 6U);
+  std::size_t better = 0;
+  for (std::size_t k = 0; k < with.size(); ++k) better += with[k] < without[k] - 1e-9 ? 1 : 0;
+  EXPECT_GE(better, 7U);
+  std::sort(with.begin(), with.end());
+  std::sort(without.begin(), without.end());
+  EXPECT_LT(with[with.size() / 2], without[without.size() / 2]);
 }
 
 // Reconnection replaces a workspace node's state by a cheaper one; the old state's children keep their end

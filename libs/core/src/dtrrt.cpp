@@ -85,7 +85,8 @@ PlanStatus DtRrtPlanner::setProblem(const PlanRequest& request) {
   wnodes_[w].state = root_;
   bestGoalNode_ = -1;
   updateArrival(root_);
-  totalIterations_ = reconnections_ = edgesSimulated_ = 0;
+  totalIterations_ = reconnections_ = edgesSimulated_ = refinements_ = 0;
+  ++treeEpoch_;
   hasProblem_ = true;
   mapDirty_ = false;
   return PlanStatus::Accepted;
@@ -108,6 +109,7 @@ PlanResult DtRrtPlanner::solve(const StopPredicate& stop, const SolveLimits& lim
 
 void DtRrtPlanner::iterate() {
   ++totalIterations_;
+  refineStep();
   const Point2 qRand = randomSample();
   int qNear = -1;
   Point2 qNew;
@@ -134,7 +136,10 @@ int DtRrtPlanner::findParentState(int qNear, Point2 qNew, NodeType type, double&
   const Point2 qn = wnodes_[qNear].q;
   const double heading = std::atan2(qNew.y - qn.y, qNew.x - qn.x);  // along the workspace edge
   // Bottom-up from Q_near through its workspace ancestors to the root; each offers its state node.
-  for (int n = qNear; n >= 0 && tried < params_.maxParentCandidates; n = wnodes_[n].parent, ++tried) {
+  // Before the first solution the tree must reach the goal, and a deep tree made every extension simulate
+  // dozens of long edges from far ancestors (mostly into walls): exploration tries the nearest few only.
+  const int cap = bestGoalNode_ >= 0 ? params_.maxParentCandidates : params_.exploreParentCandidates;
+  for (int n = qNear; n >= 0 && tried < cap; n = wnodes_[n].parent, ++tried) {
     const int x = wnodes_[n].state;
     const XNode& xn = xnodes_[x];
     const double lowerBound = xn.cost + minTravelTime(xn.x, dist(pos(xn.x), qNew));

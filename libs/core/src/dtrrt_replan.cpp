@@ -19,6 +19,7 @@ PlanStatus DtRrtPlanner::setGoal(const Goal& goal) {
   if (status != PlanStatus::Accepted && status != PlanStatus::StartInCollision) return status;
   goal_ = goal;
   findGoalTarget(goal_, *field_, limits_, goalTarget_);
+  ++treeEpoch_;
   bestGoalNode_ = -1;
   for (std::size_t k = 0; k < xnodes_.size(); ++k) {
     if (xnodes_[k].alive) updateArrival(static_cast<int>(k));
@@ -96,28 +97,39 @@ void DtRrtPlanner::segmentRootEdges() {
         }
       }
       if (split >= e.size()) break;
-      std::vector<State> head(e.begin(), e.begin() + static_cast<std::ptrdiff_t>(split) + 1);
-      std::vector<State> tail(e.begin() + static_cast<std::ptrdiff_t>(split) + 1, e.end());
-      const State mid = head.back();
-      const int w = newWorkspaceNode({mid.x, mid.y}, xnodes_[parent].wnode,
-                                     isStopped(mid) ? NodeType::Stop : NodeType::Move);
-      const double cost = xnodes_[parent].cost + static_cast<double>(head.size()) * dt;
-      const int m = newStateNode(parent, std::move(head), cost, w);
-      wnodes_[w].state = m;
-      detachChild(parent, child);
-      XNode& cn = xnodes_[child];
-      cn.edge = std::move(tail);
-      cn.parent = m;
-      xnodes_[m].children.push_back(child);
-      updateArrival(m);
-      updateArrival(child);
+      const int m = splitStateNode(child, split);
       parent = m;
     }
   }
 }
 
+// Splits `child`'s edge after state `split`: a new node ends there (it must be able to stop safely) and
+// `child` keeps the rest of the edge, so no trajectory changes.
+int DtRrtPlanner::splitStateNode(int child, std::size_t split) {
+  const double dt = params_.controlCycle;
+  const int parent = xnodes_[child].parent;
+  std::vector<State>& e = xnodes_[child].edge;
+  std::vector<State> head(e.begin(), e.begin() + static_cast<std::ptrdiff_t>(split) + 1);
+  std::vector<State> tail(e.begin() + static_cast<std::ptrdiff_t>(split) + 1, e.end());
+  const State mid = head.back();
+  const int w = newWorkspaceNode({mid.x, mid.y}, xnodes_[parent].wnode,
+                                 isStopped(mid) ? NodeType::Stop : NodeType::Move);
+  const double cost = xnodes_[parent].cost + static_cast<double>(head.size()) * dt;
+  const int m = newStateNode(parent, std::move(head), cost, w);
+  wnodes_[w].state = m;
+  detachChild(parent, child);
+  XNode& cn = xnodes_[child];
+  cn.edge = std::move(tail);
+  cn.parent = m;
+  xnodes_[m].children.push_back(child);
+  updateArrival(m);
+  updateArrival(child);
+  return m;
+}
+
 // The child of the root on the way to the target becomes the new root; what does not stem from it is pruned.
 int DtRrtPlanner::branchingTree(int target, Trajectory& committed) {
+  ++treeEpoch_;
   segmentRootEdges();
   int newRoot = target;
   while (xnodes_[newRoot].parent != root_) newRoot = xnodes_[newRoot].parent;

@@ -108,6 +108,7 @@ std::size_t DtRrtPlanner::deleteMarked(std::vector<char>& dead) {
     }
   }
   if (count == 0) return 0;
+  ++treeEpoch_;
   std::vector<int> orphans;
   for (std::size_t k = 0; k < wnodes_.size(); ++k) {
     const WNode& w = wnodes_[k];
@@ -146,6 +147,7 @@ void DtRrtPlanner::compactIfSparse() {
 }
 
 void DtRrtPlanner::compact() {
+  ++treeEpoch_;
   std::vector<int> xMap(xnodes_.size(), -1), wMap(wnodes_.size(), -1);
   int nx = 0, nw = 0;
   for (std::size_t k = 0; k < xnodes_.size(); ++k) {

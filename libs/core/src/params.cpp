@@ -70,6 +70,8 @@ Expected<void> PlannerParams::validate() const {
   if (!positive(segmentLength)) return Error{"segment_length must be > 0"};
   if (!positive(maxEdgeDuration)) return Error{"max_edge_duration must be > 0"};
   if (maxParentCandidates < 1) return Error{"max_parent_candidates must be >= 1"};
+  if (exploreParentCandidates < 1) return Error{"explore_parent_candidates must be >= 1"};
+  if (refineWindow < 0 || refineWindow > 64) return Error{"refine_window must be in [0, 64]"};
   const ControllerGains& g = gains;
   if (!positive(g.k1) || !positive(g.k2) || !positive(g.k3))
     return Error{"Aicardi gains k1, k2, k3 must be > 0"};
@@ -122,6 +124,7 @@ Expected<PlannerParams> loadPlannerParams(const std::string& yamlPath) {
                                  read("segment_length", p.segmentLength),
                                  read("max_edge_duration", p.maxEdgeDuration),
                                  read("max_parent_candidates", p.maxParentCandidates),
+                                 read("explore_parent_candidates", p.exploreParentCandidates),
                                  read("stop_fallback", p.stopFallback),
                                  read("reconnect_cascade", p.reconnectCascade),
                                  read("turn_in_place_above", p.turnInPlaceAbove),
@@ -133,6 +136,7 @@ Expected<PlannerParams> loadPlannerParams(const std::string& yamlPath) {
                                  read("path_sigma", p.pathSigma),
                                  read("snap_workspace_to_state", p.snapWorkspaceToState),
                                  read("max_reconnect_neighbours", p.maxReconnectNeighbours),
+                                 read("refine_window", p.refineWindow),
                                  read("k1", g.k1),
                                  read("k2", g.k2),
                                  read("k3", g.k3),

@@ -62,6 +62,8 @@ class DtRrtPlanner final : public Planner {
   /// Counters of the work done (for tests/benchmark): reconnections done, edges simulated.
   std::uint64_t reconnections() const { return reconnections_; }
   std::uint64_t edgesSimulated() const { return edgesSimulated_; }
+  /// Refinement passes that found a faster trajectory and added it to the tree.
+  std::uint64_t refinements() const { return refinements_; }
 
   struct WNode {
     Point2 q;
@@ -104,6 +106,15 @@ class DtRrtPlanner final : public Planner {
   void updateArrival(int x);
   double minTravelTime(const State& s, double d) const;
   void recomputeBest();
+  // Best-trajectory refinement (dtrrt_refine.cpp)
+  struct RefinePoint;
+  void refineStep();
+  void beginRefinePass();
+  void refineRow(std::size_t i);
+  void refineFrom(std::size_t i, const State& from, double t0, bool fromOld);
+  void insertRefinedChain();
+  int refineBaseNode(const RefinePoint& p);
+  int splitStateNode(int child, std::size_t split);
   // Algorithm II
   int findTrajectory();
   int branchingTree(int target, Trajectory& committed);
@@ -144,6 +155,7 @@ class DtRrtPlanner final : public Planner {
   std::uint64_t totalIterations_ = 0;
   std::uint64_t reconnections_ = 0;
   std::uint64_t edgesSimulated_ = 0;
+  std::uint64_t refinements_ = 0;
   // scratch buffers reused across iterations (no allocation in the hot loop)
   std::vector<State> scratch_;
   std::vector<State> best_;
@@ -151,6 +163,30 @@ class DtRrtPlanner final : public Planner {
   std::vector<int> cascade_;
   std::vector<std::uint32_t> wStamp_;
   std::uint32_t stamp_ = 0;
+  // Refinement pass over waypoints of the best trajectory, valid while treeEpoch_ is unchanged.
+  struct RefinePoint {
+    Point2 q;
+    double heading = 0.0;  ///< the best trajectory's heading there: new edges converge onto it
+    NodeType type = NodeType::Move;
+    int node = -1;  ///< state node whose edge holds the point (-1: the root; the goal target: its index)
+    std::size_t index = 0;
+    double oldTime = 0.0;  ///< when the best trajectory passes it
+    State oldState;        ///< its state there (node's edge may change while the pass runs)
+    bool oldUsable =
+        true;  ///< the best trajectory's state there can stop safely (so a new edge may start there)
+  };
+  struct RefineLabel {
+    double time = 0.0;  ///< earliest time found by a new edge (the arrival for the goal)
+    int pred = -1;
+    bool fromOld = false;     ///< pred's state is the best trajectory's, not a new label's
+    std::vector<State> edge;  ///< from pred's state
+  };
+  std::vector<RefinePoint> refinePoints_;  ///< waypoints; the last is the goal target
+  std::vector<RefineLabel> refineLabels_;
+  std::size_t refineCursor_ = 0;
+  bool refineActive_ = false;
+  double refinedArrival_ = -1.0;  ///< best arrival when the last pass started
+  std::uint64_t refineEpoch_ = 0, treeEpoch_ = 1;
 };
 
 }  // namespace dtrrt::core

@@ -38,7 +38,8 @@ struct PlannerParams {
   double segmentLength = 1.0;     ///< BranchingTree segments the root edges into pieces this long (m)
   double maxEdgeDuration = 30.0;  ///< s; edges are simulated at most this long
   int maxParentCandidates = 64;   ///< FindParentState: ancestors tried at most (depth cap)
-  bool stopFallback = true;       ///< FindParentState: retry a failed move extension as a stop node
+  int exploreParentCandidates = 16;  ///< the same cap before the first solution (reach the goal first)
+  bool stopFallback = true;          ///< FindParentState: retry a failed move extension as a stop node
   std::size_t reconnectCascade =
       16;                    ///< ReConnectTrees: improved neighbours that reconnect their own (0 = paper)
   double bridgeBias = 0.1;   ///< probability of a bridge-test sample (narrow passages)
@@ -52,6 +53,10 @@ struct PlannerParams {
   double pruneTolerance = 0.1;   ///< m: edge pruning assumes an edge ends at most this short of its target
   double turnInPlaceAbove =
       0.5;  ///< rad: a stop start turns on the spot until the heading error is below this
+  /// After a solution, each iteration also re-solves one node of the best branch: edges from its state to
+  /// the next refineWindow workspace nodes of the branch (shortcuts), kept where they arrive sooner (0 =
+  /// off).
+  int refineWindow = 12;
   ControllerGains gains;
 
   /// Empty string when usable, else the first bad field.
