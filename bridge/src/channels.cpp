@@ -40,6 +40,7 @@ ChannelSpec jsonChannel(Channel id, std::string topic, std::string schemaName, s
 const char* kPlannerStatusSchema = R"({"type":"object","properties":{
 "status":{"type":"string"},"status_code":{"type":"integer"},"reason":{"type":"string"},
 "goal_reached":{"type":"boolean"},"plan_time_s":{"type":"number"},"best_cost_s":{"type":"number"},
+"cpu_percent":{"type":"number"},"growth_budget_s":{"type":"number"},
 "elapsed_s":{"type":"number"},"iterations":{"type":"integer"},"replans":{"type":"integer"},
 "workspace_nodes":{"type":"integer"},"state_nodes":{"type":"integer"},"refused_inputs":{"type":"integer"},
 "last_refusal":{"type":"string"},"refused_goal_reason":{"type":"string"}}})";

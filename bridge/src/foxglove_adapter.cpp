@@ -348,6 +348,8 @@ std::string plannerStatusJson(const msgs::dtrrt_msgs::PlannerStatus& s) {
               {"goal_reached", s.goal_reached},
               {"plan_time_s", s.plan_time_s},
               {"best_cost_s", s.best_cost_s},
+              {"cpu_percent", s.cpu_percent},
+              {"growth_budget_s", s.growth_budget_s},
               {"elapsed_s", s.elapsed_s},
               {"iterations", s.iterations},
               {"replans", s.replans},

@@ -149,6 +149,8 @@ msgs::dtrrt_msgs::PlannerStatus statusToMsg(const ExecutiveStatus& s, double sta
   msg.workspace_nodes = static_cast<std::uint32_t>(s.workspaceNodes);
   msg.state_nodes = static_cast<std::uint32_t>(s.stateNodes);
   msg.best_cost_s = s.bestCost;
+  msg.cpu_percent = extras.cpuPercent;
+  msg.growth_budget_s = extras.growthBudgetS;
   msg.replans = s.replans;
   msg.goal_stamp = extras.goalStamp;
   msg.refused_inputs = extras.refusedInputs;

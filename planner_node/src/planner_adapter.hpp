@@ -42,6 +42,8 @@ struct StatusExtras {
   std::uint64_t refusedInputs = 0;
   std::string lastRefusal;
   std::vector<msgs::dtrrt_msgs::RefusalCount> refusals;
+  double cpuPercent = 0.0;
+  double growthBudgetS = 0.0;
 };
 msgs::dtrrt_msgs::PlannerStatus statusToMsg(const ExecutiveStatus& status, double stamp,
                                             const StatusExtras& extras);

@@ -1,6 +1,7 @@
 #include "planner_node.hpp"
 
 #include <spdlog/spdlog.h>
+#include <time.h>
 
 #include <algorithm>
 #include <chrono>
@@ -93,8 +94,13 @@ Expected<void> PlannerNode::connect(const transport::TransportOptions& transport
   err += created(p.createSubscriber<msgs::map_msgs::OccupancyGridUpdate>(
                      "map_updates", updatesQos,
                      [this](const msgs::map_msgs::OccupancyGridUpdate& msg) {
-                       std::lock_guard<std::mutex> lock(inboxMutex_);
-                       inbox_.updates.push_back(msg);
+                       {
+                         std::lock_guard<std::mutex> lock(inboxMutex_);
+                         inbox_.updates.push_back(msg);
+                         if (inbox_.firstUpdateArrival < 0.0) inbox_.firstUpdateArrival = steadySeconds();
+                       }
+                       // The trees are repaired at once, not at the next cycle (see run()).
+                       runtime::wakeSleepers();
                      }),
                  updateSub_, "map_updates");
   err += created(p.createSubscriber<msgs::geometry_msgs::PoseStamped>(
@@ -186,6 +192,8 @@ void PlannerNode::drainInbox(double now) {
   }
   if (in.feedback) feedback_ = in.feedback;
   if (in.firstPoseArrival >= 0.0 && pendingPoseArrival_ < 0.0) pendingPoseArrival_ = in.firstPoseArrival;
+  if (in.firstUpdateArrival >= 0.0 && pendingUpdateArrival_ < 0.0 && exec_.hasMap())
+    pendingUpdateArrival_ = in.firstUpdateArrival;
   if (in.pose) pose_ = in.pose;
   if (in.map) {
     auto grid = gridFromMsg(*in.map);
@@ -226,18 +234,25 @@ void PlannerNode::publish(double now, const std::optional<core::Trajectory>& tra
     auto it = requestStamps_.find(request);
     return it == requestStamps_.end() ? msgs::builtin_interfaces::Time{} : it->second;
   };
-  StatusExtras extras{stampOf(status.planId), stampOf(status.refusedRequest), refusals_.total(), refusals_.last(),
-                      refusals_.counts()};
+  StatusExtras extras{stampOf(status.planId),
+                      stampOf(status.refusedRequest),
+                      refusals_.total(),
+                      refusals_.last(),
+                      refusals_.counts(),
+                      cpuPercent(),
+                      params_.plan_fraction / params_.cycle_hz};
   if (traj) {
     const auto msg = trajectoryToMsg(*traj, ++trajectoryId_, status.planId, params_.frame_id, wallSeconds());
     if (auto st = trajPub_->publish(msg); !st) {
       spdlog::error("trajectory not sent: {}", st.error());
-    } else if (pendingPoseArrival_ >= 0.0) {
+    } else {
       // Capped as the simulator's figures are (29 h at 10 Hz): a node that runs for weeks must not grow.
-      if (poseToTrajectoryMs_.size() < (1u << 20)) {
-        poseToTrajectoryMs_.push_back(1e3 * (steadySeconds() - pendingPoseArrival_));
-      }
-      pendingPoseArrival_ = -1.0;
+      const double sent = steadySeconds();
+      if (pendingPoseArrival_ >= 0.0 && poseToTrajectoryMs_.size() < (1u << 20))
+        poseToTrajectoryMs_.push_back(1e3 * (sent - pendingPoseArrival_));
+      if (pendingUpdateArrival_ >= 0.0 && updateToTrajectoryMs_.size() < (1u << 20))
+        updateToTrajectoryMs_.push_back(1e3 * (sent - pendingUpdateArrival_));
+      pendingPoseArrival_ = pendingUpdateArrival_ = -1.0;
     }
     if (auto st = pathPub_->publish(pathToMsg(*traj, params_.frame_id)); !st) {
       badInput_.warn("path", "path not sent: " + st.error());
@@ -248,48 +263,92 @@ void PlannerNode::publish(double now, const std::optional<core::Trajectory>& tra
   }
 }
 
+static double threadCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+// This thread's CPU over the last second (its share of one core): all the node's planning runs here.
+double PlannerNode::cpuPercent() {
+  const double wall = steadySeconds(), cpu = threadCpuSeconds();
+  cpuWindow_.emplace_back(wall, cpu);
+  while (cpuWindow_.size() > 2 && wall - cpuWindow_[1].first >= 1.0) cpuWindow_.erase(cpuWindow_.begin());
+  const auto& [w0, c0] = cpuWindow_.front();
+  return wall - w0 > 1e-3 ? 100.0 * (cpu - c0) / (wall - w0) : 0.0;
+}
+
+bool PlannerNode::updatesWaiting() {
+  std::lock_guard<std::mutex> lock(inboxMutex_);
+  return !inbox_.updates.empty() || inbox_.map.has_value();
+}
+
+// One executive cycle (Algorithm II, then growth until stopAt when `improve`), and what it sends.
+void PlannerNode::planCycle(std::chrono::steady_clock::time_point stopAt, bool improve) {
+  using Clock = std::chrono::steady_clock;
+  const double now = wallSeconds();
+  drainInbox(now);
+  std::optional<RobotFeedback> feedback = feedback_;
+  if (feedback && now - feedback->stamp > params_.max_feedback_age_s) feedback.reset();
+  const core::StopPredicate stop = [stopAt] { return Clock::now() >= stopAt || runtime::stopRequested(); };
+  const auto traj = exec_.cycle(now, feedback, pose_, stop);
+  publish(wallSeconds(), traj);
+  if (improve) exec_.improve(now, stop);
+}
+
 int PlannerNode::run() {
   using Clock = std::chrono::steady_clock;
   const auto period = std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / params_.cycle_hz));
+  // The growth budget: the trees grow for plan_fraction of each cycle, then the thread sleeps. Growth is
+  // what makes the trajectory better; the rest of the cycle is left to the machine (see README).
   const auto budget =
       std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 * params_.plan_fraction / params_.cycle_hz));
   const auto treesPeriod =
       params_.trees_rate_hz > 0.0
           ? std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / params_.trees_rate_hz))
           : std::chrono::nanoseconds::max();
-  spdlog::info("planner ready: {} Hz, seed {}", params_.cycle_hz, exec_.seed());
+  spdlog::info("planner ready: {} Hz, seed {}, growth budget {:.0f} ms a cycle", params_.cycle_hz,
+               exec_.seed(), 1e3 * params_.plan_fraction / params_.cycle_hz);
   auto next = Clock::now();
   auto nextTrees = next;
   Phase lastPhase = exec_.phase();
-  while (!runtime::stopRequested()) {
+  const double wall0 = steadySeconds(), cpu0 = threadCpuSeconds();
+  bool stopped = false;
+  while (!stopped && !runtime::stopRequested()) {
     const auto cycleStart = Clock::now();
-    const double now = wallSeconds();
-    drainInbox(now);
-    std::optional<RobotFeedback> feedback = feedback_;
-    if (feedback && now - feedback->stamp > params_.max_feedback_age_s) feedback.reset();
-    const auto stopAt = cycleStart + budget;
-    const core::StopPredicate stop = [stopAt] { return Clock::now() >= stopAt || runtime::stopRequested(); };
-    const auto traj = exec_.cycle(now, feedback, pose_, stop);
-    publish(wallSeconds(), traj);
-    exec_.improve(now, stop);
+    planCycle(cycleStart + budget, true);
     if (exec_.phase() != lastPhase) {
       spdlog::info("phase: {} ({})", toString(exec_.phase()), exec_.status().reason);
       lastPhase = exec_.phase();
     }
     if (treesPeriod != std::chrono::nanoseconds::max() && Clock::now() >= nextTrees && exec_.hasMap()) {
       nextTrees = Clock::now() + treesPeriod;
-      const auto trees = treesToMsg(exec_.trees(), exec_.status().planId, params_.frame_id, now,
+      const auto trees = treesToMsg(exec_.trees(), exec_.status().planId, params_.frame_id, wallSeconds(),
                                     static_cast<std::size_t>(params_.trees_max_edge_points));
       if (auto st = treesPub_->publish(trees); !st) badInput_.warn("trees", "trees not sent: " + st.error());
     }
     next += period;
     if (Clock::now() > next + 5 * period) next = Clock::now();
-    if (!runtime::sleepUntil(next)) break;
+    // Between cycles: a map update wakes the thread, and the repaired trajectory goes out at once (the
+    // patch deletes the colliding nodes and reconnects the orphans; no growth, the cycle keeps its cadence).
+    while (true) {
+      if (!runtime::sleepUntil(next)) {
+        stopped = true;
+        break;
+      }
+      if (Clock::now() >= next || runtime::stopRequested()) break;
+      if (updatesWaiting()) planCycle(Clock::now(), false);
+    }
   }
+  cpuSum_ = threadCpuSeconds() - cpu0;
+  cpuWall_ = steadySeconds() - wall0;
   spdlog::info(
       "planner summary {{\"pose_to_trajectory_p50_ms\": {:.2f}, \"pose_to_trajectory_p99_ms\": {:.2f}, "
-      "\"samples\": {}}}",
-      quantile(poseToTrajectoryMs_, 50), quantile(poseToTrajectoryMs_, 99), poseToTrajectoryMs_.size());
+      "\"samples\": {}, \"map_update_to_trajectory_p50_ms\": {:.2f}, \"map_update_to_trajectory_p95_ms\": "
+      "{:.2f}, \"map_update_samples\": {}, \"cpu_percent\": {:.1f}}}",
+      quantile(poseToTrajectoryMs_, 50), quantile(poseToTrajectoryMs_, 99), poseToTrajectoryMs_.size(),
+      quantile(updateToTrajectoryMs_, 50), quantile(updateToTrajectoryMs_, 95), updateToTrajectoryMs_.size(),
+      cpuWall_ > 0.0 ? 100.0 * cpuSum_ / cpuWall_ : 0.0);
   spdlog::info("planner stopping");
   return 0;
 }

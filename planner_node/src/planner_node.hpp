@@ -1,6 +1,7 @@
 #pragma once
 // The planner process: DT-RRT's Algorithm II at a control-cycle cadence over DDS. Callbacks only store what
 // arrived; the cycle thread owns the planner.
+#include <chrono>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -32,6 +33,7 @@ class PlannerNode {
     std::optional<RobotFeedback> feedback;
     std::optional<PoseEstimate> pose;
     double firstPoseArrival = -1.0;     // steady seconds of the first pose since the last drain
+    double firstUpdateArrival = -1.0;   // steady seconds of the first map update since the last drain
     std::vector<std::string> refusals;  // "input: reason" of every sample refused since the last drain
   };
 
@@ -39,6 +41,9 @@ class PlannerNode {
   Expected<void> connect(const transport::TransportOptions& transport);
   void drainInbox(double now);
   void publish(double now, const std::optional<core::Trajectory>& traj);
+  void planCycle(std::chrono::steady_clock::time_point stopAt, bool improve);
+  bool updatesWaiting();
+  double cpuPercent();
   void takeGoal(const msgs::geometry_msgs::PoseStamped& msg, double now);
   void noteRefusal(const std::string& input, const std::string& reason);
   void onPose(const msgs::geometry_msgs::PoseWithCovarianceStamped& msg, bool alias);
@@ -60,6 +65,10 @@ class PlannerNode {
   std::uint64_t trajectoryId_ = 0;
   double pendingPoseArrival_ = -1.0;
   std::vector<double> poseToTrajectoryMs_;  // latency from a pose's arrival to the next trajectory sent
+  double pendingUpdateArrival_ = -1.0;
+  std::vector<double> updateToTrajectoryMs_;  // from a map update's arrival to the repaired trajectory sent
+  std::vector<std::pair<double, double>> cpuWindow_;  // (steady s, thread CPU s) at the last cycles' starts
+  double cpuSum_ = 0.0, cpuWall_ = 0.0;               // for the mean in the summary
   runtime::ThrottledLog badInput_;
 
   std::unique_ptr<transport::Participant> participant_;

@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <iterator>
 #include <map>
 #include <set>
 #include <tuple>
@@ -252,12 +254,23 @@ TEST(DtRrt, MapChangeDeletesExactlyCollidingNodesAndDescendants) {
     }
   }
   ASSERT_GT(expectedDead, 0);
+  // The patch repairs at once: the colliding nodes go, and (no goal node surviving) the nodes nearest the
+  // goal try an edge to it, which may add up to 16 goal nodes.
   ASSERT_TRUE(p->applyMapPatch(15, 15, 10, 10, block).ok());
-  EXPECT_EQ(p->deleteCollidingNodes(), static_cast<std::size_t>(expectedDead));
+  EXPECT_EQ(p->deleteCollidingNodes(), 0U);
   const TreeView after = p->treeView();
   std::multiset<Key> actual;
   for (const auto& n : after.states) actual.insert(keyOf(n.x));
-  EXPECT_EQ(actual, expected);
+  std::multiset<Key> extra;
+  std::set_difference(actual.begin(), actual.end(), expected.begin(), expected.end(),
+                      std::inserter(extra, extra.begin()));
+  EXPECT_EQ(actual.size(), expected.size() + extra.size()) << "a node that should survive is gone";
+  EXPECT_LE(extra.size(), 16U);
+  for (const Key& k : extra) {
+    EXPECT_LE(std::hypot(std::get<0>(k) - f.request.goal.x, std::get<1>(k) - f.request.goal.y),
+              f.params.extendRadius + f.request.goal.radius)
+        << "a node added by the repair is not a goal connection";
+  }
   EXPECT_EQ(after.workspace.size(), after.states.size());
   EXPECT_EQ(dtrrt::test::checkTree(after, changed, f.limits, f.params.controlCycle), "");
   // Planning goes on around the new obstacle.

@@ -63,6 +63,9 @@ Expected<void> DtRrtPlanner::applyMapPatch(int x0, int y0, int w, int h,
   auto patched = std::make_shared<DistanceField>(*field_);
   if (auto err = patched->applyPatch(x0, y0, w, h, data); !err) return err;
   setMap(std::move(patched));
+  // Repaired at once, not at the next solve: the colliding nodes go with their descendants, the orphans are
+  // reconnected and the best goal node is found again, so bestSolution() is valid on the patched map.
+  prepareForPlanning();
   return {};
 }
 

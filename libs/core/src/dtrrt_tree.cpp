@@ -67,6 +67,7 @@ std::size_t DtRrtPlanner::deleteCollidingNodes() {
   }
   mapDirty_ = false;
   const std::size_t count = deleteMarked(dead);
+  if (count > 0 && bestGoalNode_ < 0) reconnectGoal();
   compactIfSparse();
   return count;
 }
@@ -117,6 +118,27 @@ std::size_t DtRrtPlanner::deleteMarked(std::vector<char>& dead) {
   reconnectOrphans(orphans);
   if (bestGoalNode_ >= 0 && !xnodes_[bestGoalNode_].alive) recomputeBest();
   return count;
+}
+
+// The deletion took every goal node (only a goal node that beats the best is ever kept, so they all hang
+// from one branch, the one the obstacle fell on): the surviving nodes nearest the goal try an edge to it,
+// cheapest first, before growth has to find the goal again.
+void DtRrtPlanner::reconnectGoal() {
+  index_->within(goalTarget_, params_.goalConnectRadius, neighbours_, 64);
+  std::vector<std::pair<double, int>> candidates;
+  for (const std::size_t id : neighbours_) {
+    const WNode& w = wnodes_[id];
+    if (!w.alive || w.state < 0 || !xnodes_[w.state].alive) continue;
+    const XNode& x = xnodes_[w.state];
+    const double d = std::hypot(x.x.x - goalTarget_.x, x.x.y - goalTarget_.y);
+    candidates.emplace_back(x.cost + minTravelTime(x.x, d - goal_.radius), static_cast<int>(id));
+  }
+  std::sort(candidates.begin(), candidates.end());
+  if (candidates.size() > 16) candidates.resize(16);
+  for (const auto& [bound, w] : candidates) {
+    if (bestGoalNode_ >= 0 && bound >= xnodes_[bestGoalNode_].arrival) break;
+    tryGoalConnection(w, wnodes_[w].state);
+  }
 }
 
 bool DtRrtPlanner::isWorkspaceAncestor(int maybeAncestor, int node) const {

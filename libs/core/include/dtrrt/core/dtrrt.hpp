@@ -127,6 +127,7 @@ class DtRrtPlanner final : public Planner {
   void retireStateKeepingChildren(int x);
   std::size_t deleteMarked(std::vector<char>& dead);
   void reconnectOrphans(const std::vector<int>& orphans);
+  void reconnectGoal();
   bool isWorkspaceAncestor(int maybeAncestor, int node) const;
   void compactIfSparse();
   void compact();
