@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -137,7 +138,10 @@ void MissionNode::absorb(double now) {
     if (grid_) (void)applyUpdate(*grid_, u);
   }
   if (in.sim) latest_.sim = in.sim;
-  if (in.planner) latest_.planner = in.planner;
+  if (in.planner) {
+    latest_.planner = in.planner;
+    plannerCpuMax_ = std::max(plannerCpuMax_, in.planner->cpu_percent);
+  }
   if (in.trees) latest_.trees = in.trees;
   if (in.trajectory) latest_.trajectory = in.trajectory;
   if (!in.odom) return;
@@ -210,11 +214,12 @@ int MissionNode::finish(double now, const std::string& outcome, int code) {
   const std::string json = fmt::format(
       R"({{"arrived": {}, "outcome": "{}", "travel_time_s": {:.3f}, "lower_bound_s": {:.3f}, "ratio": {:.3f}, )"
       R"("min_clearance_m": {:.3f}, "collisions": {}, "first_plan_time_s": {:.3f}, "replans": {}, )"
-      R"("trajectories_received": {}, "planner_status": "{}", "planner_reason": "{}", "elapsed_s": {:.2f}}})",
+      R"("trajectories_received": {}, "planner_status": "{}", "planner_reason": "{}", "elapsed_s": {:.2f}, )"
+      R"("planner_cpu_percent_max": {:.1f}, "planner_growth_budget_s": {:.4f}}})",
       code == kReached, outcome, travel, lowerBound_,
       lowerBound_ > 0 && travel > 0 ? travel / lowerBound_ : -1.0, clearance, collisions,
       pl ? pl->plan_time_s : -1.0, pl ? pl->replans : 0, trajectories_, pl ? statusName(pl->status) : "none",
-      pl ? pl->reason : "", now - startTime_);
+      pl ? pl->reason : "", now - startTime_, plannerCpuMax_, pl ? pl->growth_budget_s : -1.0);
   spdlog::info("------------------------------------------------------------------");
   if (code == kReached) {
     spdlog::info("SUMMARY: goal reached in {:.2f} s of travel (lower bound {:.2f} s, ratio {:.2f})", travel,
@@ -260,8 +265,8 @@ int MissionNode::run() {
   }
   if (!latest_.odom) spdlog::warn("no odometry after 15 s: sending the goal anyway");
   if (goalPub_->matchedCount() < wanted) {
-    spdlog::warn("{} of {} goal_pose readers matched after 15 s: sending the goal anyway", goalPub_->matchedCount(),
-                 wanted);
+    spdlog::warn("{} of {} goal_pose readers matched after 15 s: sending the goal anyway",
+                 goalPub_->matchedCount(), wanted);
   } else if (waitedForMatch) {
     // The match is seen on this side first; give the reader's side a moment to match the writer back.
     runtime::sleepUntil(Clock::now() + std::chrono::milliseconds(300));

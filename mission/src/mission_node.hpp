@@ -54,6 +54,7 @@ class MissionNode {
   runtime::MotionGate odomGate_;  // guarded by mutex_
   runtime::ThrottledLog refusals_;
   Latest latest_;
+  double plannerCpuMax_ = 0.0;  // highest planner CPU share its status reported (%)
   std::optional<core::OccupancyGrid> grid_;
   std::optional<core::OccupancyGrid> staticGrid_;
   std::vector<core::Point2> executed_;

@@ -52,7 +52,7 @@ void bindParams(runtime::ParamBinder& b, PlannerNodeParams& p) {
   b.addSectionFile("--planner-params", "planner", p.planner_file, "DT-RRT parameters YAML");
   bindPlannerParams(b, p.planner, p.aicardi_factor);
   b.add("cycle_hz", p.cycle_hz, "Control-cycle rate of Algorithm II (Hz)");
-  b.add("plan_fraction", p.plan_fraction, "Share of each cycle spent planning");
+  b.add("plan_fraction", p.plan_fraction, "Share of each cycle the trees grow (the growth budget)");
   b.add("trees_rate_hz", p.trees_rate_hz, "Rate of the trees topic (Hz)");
   b.add("trees_max_edge_points", p.trees_max_edge_points, "Edge points per trees message at most");
   b.add("deadline_s", p.deadline_s, "Offered deadline of the trajectory topic (s)");

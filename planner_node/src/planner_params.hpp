@@ -16,8 +16,12 @@ struct PlannerNodeParams {
   std::string planner_file;     // --planner-params: a YAML file of planner.* keys (optional)
   core::PlannerParams planner;  // DT-RRT's parameters (planner.* keys); in-class defaults are the core's
   std::string aicardi_factor = "sin_cos_over_gamma";
-  double cycle_hz = 10.0;      // control-cycle cadence of Algorithm II
-  double plan_fraction = 0.7;  // share of each cycle spent growing the trees
+  double cycle_hz = 10.0;  // control-cycle cadence of Algorithm II
+  // Share of each cycle spent growing the trees (the growth budget, 30 ms at 10 Hz). bench/budget: travel
+  // times at 10, 30 and 100 % of the cycle differ by less than their seed-to-seed spread once the robot moves
+  // (it commits early), while the first solution from rest and long routes need a few cycles at 10 %; 30 %
+  // keeps that to one or two and leaves most of a core to the rest of the machine.
+  double plan_fraction = 0.3;
   double trees_rate_hz = 2.0;
   int trees_max_edge_points = 20000;
   double deadline_s = 1.0;          // offered deadline of the trajectory topic

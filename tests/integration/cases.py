@@ -68,6 +68,9 @@ def check_arrival(mission, max_ratio=1.5):
     assert s["collisions"] == 0, f"{s['collisions']} collisions"
     assert s["lower_bound_s"] > 0, "no lower bound computed"
     assert s["ratio"] <= max_ratio, f"travel {s['travel_time_s']:.2f} s is {s['ratio']:.2f} x the lower bound"
+    # The planner's status reports the CPU it used: some while it planned, never more than its one thread.
+    assert 0.0 < s["planner_cpu_percent_max"] <= 100.0, f"planner CPU {s['planner_cpu_percent_max']} %"
+    assert s["planner_growth_budget_s"] > 0.0, "no growth budget in the planner's status"
     return s
 
 
