@@ -31,7 +31,7 @@ def summary(text, tag):
     return None
 
 
-def one_run(sc, robot_args, dds, domain, drops, distance):
+def one_run(sc, robot_args, dds, domain, drops, distance, planner_args=()):
     with NodeSet(domain, dds=dds, namespace="repair") as ns:
         world = write_world(ns.log_dir, sc["map"])
         start = sc["start"]
@@ -40,7 +40,7 @@ def one_run(sc, robot_args, dds, domain, drops, distance):
                                            "--drop-obstacle-distance", str(distance)] + robot_args)
         ns.start("mapping", "mapping", ["--map", sc["map"]])
         ns.start("localization", "localization", ["--noise-rate-hz", "20"])
-        planner = ns.start("planner", "planner_node", robot_args)
+        planner = ns.start("planner", "planner_node", robot_args + list(planner_args))
         for p in ns.procs.values():
             if not p.wait_for("ready", 30):
                 sys.exit(f"{p.name} did not start:\n{p.output()}")
@@ -56,8 +56,8 @@ def one_run(sc, robot_args, dds, domain, drops, distance):
         mission.popen.wait(timeout=200)
         planner.stop()
         sim.stop()
-        return summary(planner.output(), "planner summary"), summary(mission.output(), "summary"), \
-            summary(sim.output(), "sim summary")
+        return summary(planner.output(), "planner summary"), summary(mission.output(), "\"arrived\""), \
+            summary(sim.output(), "sim summary"), planner.output()
 
 
 def main():
@@ -68,6 +68,8 @@ def main():
     ap.add_argument("--distance", type=float, default=3.0, help="m ahead of the robot the obstacle drops")
     ap.add_argument("--dds", default="fastdds", choices=["fastdds", "cyclonedds"])
     ap.add_argument("--domain", type=int, default=118)
+    ap.add_argument("--planner-arg", action="append", default=[], help="passed to planner_node (repeatable)")
+    ap.add_argument("--show-waits", action="store_true", help="print the planner's lines on updates that waited")
     ap.add_argument("--bin-dir", default=os.path.join(HERE, "..", "..", "build", "bin"))
     args = ap.parse_args()
     harness.BIN_DIR = os.path.abspath(args.bin_dir)
@@ -77,7 +79,10 @@ def main():
         robot = os.path.join(os.path.dirname(os.path.abspath(path)), "robot.yaml")
         robot_args = ["--robot", robot] if os.path.exists(robot) else []
         for run in range(args.runs):
-            p, m, s = one_run(sc, robot_args, args.dds, args.domain, args.drops, args.distance)
+            p, m, s, out = one_run(sc, robot_args, args.dds, args.domain, args.drops, args.distance,
+                                   args.planner_arg)
+            if args.show_waits:
+                print("\n".join(line for line in out.splitlines() if "waited" in line))
             if not p:
                 sys.exit("the planner printed no summary")
             rows.append(p)

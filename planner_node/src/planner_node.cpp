@@ -98,6 +98,7 @@ Expected<void> PlannerNode::connect(const transport::TransportOptions& transport
                          std::lock_guard<std::mutex> lock(inboxMutex_);
                          inbox_.updates.push_back(msg);
                          if (inbox_.firstUpdateArrival < 0.0) inbox_.firstUpdateArrival = steadySeconds();
+                         updatePending_ = true;
                        }
                        // The trees are repaired at once, not at the next cycle (see run()).
                        runtime::wakeSleepers();
@@ -189,6 +190,7 @@ void PlannerNode::drainInbox(double now) {
   {
     std::lock_guard<std::mutex> lock(inboxMutex_);
     std::swap(in, inbox_);
+    updatePending_ = false;
   }
   if (in.feedback) feedback_ = in.feedback;
   if (in.firstPoseArrival >= 0.0 && pendingPoseArrival_ < 0.0) pendingPoseArrival_ = in.firstPoseArrival;
@@ -250,8 +252,13 @@ void PlannerNode::publish(double now, const std::optional<core::Trajectory>& tra
       const double sent = steadySeconds();
       if (pendingPoseArrival_ >= 0.0 && poseToTrajectoryMs_.size() < (1u << 20))
         poseToTrajectoryMs_.push_back(1e3 * (sent - pendingPoseArrival_));
-      if (pendingUpdateArrival_ >= 0.0 && updateToTrajectoryMs_.size() < (1u << 20))
+      if (pendingUpdateArrival_ >= 0.0 && updateToTrajectoryMs_.size() < (1u << 20)) {
         updateToTrajectoryMs_.push_back(1e3 * (sent - pendingUpdateArrival_));
+        if (updateToTrajectoryMs_.back() > 1e3 / params_.cycle_hz) {
+          spdlog::debug("a map update waited {:.0f} ms for the next trajectory (phase {}: {})",
+                        updateToTrajectoryMs_.back(), toString(exec_.phase()), status.reason);
+        }
+      }
       pendingPoseArrival_ = pendingUpdateArrival_ = -1.0;
     }
     if (auto st = pathPub_->publish(pathToMsg(*traj, params_.frame_id)); !st) {
@@ -278,11 +285,6 @@ double PlannerNode::cpuPercent() {
   return wall - w0 > 1e-3 ? 100.0 * (cpu - c0) / (wall - w0) : 0.0;
 }
 
-bool PlannerNode::updatesWaiting() {
-  std::lock_guard<std::mutex> lock(inboxMutex_);
-  return !inbox_.updates.empty() || inbox_.map.has_value();
-}
-
 // One executive cycle (Algorithm II, then growth until stopAt when `improve`), and what it sends.
 void PlannerNode::planCycle(std::chrono::steady_clock::time_point stopAt, bool improve) {
   using Clock = std::chrono::steady_clock;
@@ -293,7 +295,9 @@ void PlannerNode::planCycle(std::chrono::steady_clock::time_point stopAt, bool i
   const core::StopPredicate stop = [stopAt] { return Clock::now() >= stopAt || runtime::stopRequested(); };
   const auto traj = exec_.cycle(now, feedback, pose_, stop);
   publish(wallSeconds(), traj);
-  if (improve) exec_.improve(now, stop);
+  // Growth gives way to a map update: the repair cycle in run() sends the repaired trajectory at once.
+  const core::StopPredicate growUntil = [this, &stop] { return stop() || updatePending_.load(); };
+  if (improve) exec_.improve(now, growUntil);
 }
 
 int PlannerNode::run() {
@@ -331,13 +335,13 @@ int PlannerNode::run() {
     if (Clock::now() > next + 5 * period) next = Clock::now();
     // Between cycles: a map update wakes the thread, and the repaired trajectory goes out at once (the
     // patch deletes the colliding nodes and reconnects the orphans; no growth, the cycle keeps its cadence).
-    while (true) {
-      if (!runtime::sleepUntil(next)) {
-        stopped = true;
-        break;
+    while (!runtime::stopRequested()) {
+      if (updatePending_) {
+        planCycle(Clock::now(), false);
+        continue;
       }
-      if (Clock::now() >= next || runtime::stopRequested()) break;
-      if (updatesWaiting()) planCycle(Clock::now(), false);
+      if (Clock::now() >= next) break;
+      if (!runtime::sleepUntil(next, updatePending_)) stopped = true;
     }
   }
   cpuSum_ = threadCpuSeconds() - cpu0;

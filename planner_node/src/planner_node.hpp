@@ -1,6 +1,7 @@
 #pragma once
 // The planner process: DT-RRT's Algorithm II at a control-cycle cadence over DDS. Callbacks only store what
 // arrived; the cycle thread owns the planner.
+#include <atomic>
 #include <chrono>
 #include <map>
 #include <memory>
@@ -42,7 +43,6 @@ class PlannerNode {
   void drainInbox(double now);
   void publish(double now, const std::optional<core::Trajectory>& traj);
   void planCycle(std::chrono::steady_clock::time_point stopAt, bool improve);
-  bool updatesWaiting();
   double cpuPercent();
   void takeGoal(const msgs::geometry_msgs::PoseStamped& msg, double now);
   void noteRefusal(const std::string& input, const std::string& reason);
@@ -66,6 +66,7 @@ class PlannerNode {
   double pendingPoseArrival_ = -1.0;
   std::vector<double> poseToTrajectoryMs_;  // latency from a pose's arrival to the next trajectory sent
   double pendingUpdateArrival_ = -1.0;
+  std::atomic<bool> updatePending_{false};    // a map or map update is in the inbox (set under inboxMutex_)
   std::vector<double> updateToTrajectoryMs_;  // from a map update's arrival to the repaired trajectory sent
   std::vector<std::pair<double, double>> cpuWindow_;  // (steady s, thread CPU s) at the last cycles' starts
   double cpuSum_ = 0.0, cpuWall_ = 0.0;               // for the mean in the summary

@@ -86,6 +86,16 @@ bool sleepUntil(std::chrono::steady_clock::time_point deadline) {
   return !g_stop.load();
 }
 
+bool sleepUntil(std::chrono::steady_clock::time_point deadline, const std::atomic<bool>& ready) {
+  Wake& w = wake();
+  std::unique_lock<std::mutex> lock(w.mutex);
+  const std::uint64_t generation = w.generation;
+  w.cv.wait_until(lock, deadline, [&w, &ready, generation] {
+    return g_stop.load() || ready.load() || w.generation != generation;
+  });
+  return !g_stop.load();
+}
+
 void wakeSleepers() {
   Wake& w = wake();
   {

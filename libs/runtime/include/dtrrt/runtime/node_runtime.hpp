@@ -2,6 +2,7 @@
 // conversions between the wire types and plain numbers.
 #pragma once
 
+#include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <string>
@@ -21,6 +22,9 @@ void requestStop();
 // Sleeps until `deadline`, a stop request or a wakeSleepers() call, whichever comes first; returns false when
 // stopping.
 bool sleepUntil(std::chrono::steady_clock::time_point deadline);
+// The same, and returns at once when `ready` is (or becomes) true. Set `ready` before wakeSleepers(): the
+// flag is checked under the wake lock, so a wake between the caller's own check and the sleep is not lost.
+bool sleepUntil(std::chrono::steady_clock::time_point deadline, const std::atomic<bool>& ready);
 // Wakes sleepUntil() early, e.g. when new data arrived (the caller re-computes its deadline).
 void wakeSleepers();
 
