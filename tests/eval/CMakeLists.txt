@@ -19,3 +19,16 @@ if(TARGET dtrrt_bench)
   add_dependencies(dtrrt_bench_cli_tests dtrrt_bench)
   gtest_discover_tests(dtrrt_bench_cli_tests PROPERTIES LABELS eval TIMEOUT 120 DISCOVERY_TIMEOUT 60)
 endif()
+
+# The bench's own scenarios (build/scenarios) load, their goals are reachable, and DT-RRT solves each from
+# three seeds within its time limit: the bench prints "0 of 3" over time for every one of the six.
+if(TARGET dtrrt_bench AND DEFINED DTRRT_BENCH_SCENARIO_DIR)
+  set(_own)
+  foreach(name facing_away warehouse maze pillars zigzag long_aisles)
+    list(APPEND _own ${DTRRT_BENCH_SCENARIO_DIR}/${name}.scenario.yaml)
+  endforeach()
+  add_test(NAME eval.bench_scenarios
+    COMMAND ${CMAKE_COMMAND} -DBENCH=$<TARGET_FILE:dtrrt_bench> "-DFILES=${_own}"
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/bench_scenarios_test.cmake)
+  set_tests_properties(eval.bench_scenarios PROPERTIES LABELS eval TIMEOUT 180)
+endif()
