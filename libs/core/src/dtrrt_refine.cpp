@@ -17,7 +17,9 @@
 namespace dtrrt::core {
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kRefineSpacing = 1.0;  // m of arc between waypoints: about one Kanayama settling length
+// m of arc between waypoints. 0.5, 1 and 2 m were measured (anytime bench, obstacles and warehouse, 20 seeds):
+// 0.5 m ended 3-8 % sooner at 100 ms than 1 m and 2 m, the same at 1 s.
+constexpr double kRefineSpacing = 0.5;
 }  // namespace
 
 void DtRrtPlanner::refineStep() {
