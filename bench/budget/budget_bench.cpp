@@ -2,8 +2,6 @@
 // node's logic (the executive) and the robot's onboard controller run in one loop on simulated time, as in
 // the closed-loop tests, but each 100 ms cycle may plan only for the budget's share of the cycle on this
 // thread's CPU clock, so the figures are what a node with that budget gets, on this machine's speed.
-#include <time.h>
-
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cmath>
@@ -14,6 +12,7 @@
 
 #include "dtrrt/core/params.hpp"
 #include "dtrrt/core/scenario.hpp"
+#include "dtrrt/eval/cpu_clock.hpp"
 #include "dtrrt/eval/lower_bound.hpp"
 #include "dtrrt/eval/statistics.hpp"
 #include "executive.hpp"
@@ -22,11 +21,7 @@
 namespace {
 using namespace dtrrt;
 
-double cpuNow() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
+using eval::threadCpuSeconds;
 
 struct Run {
   bool arrived = false;
@@ -49,11 +44,13 @@ Run mission(const core::LoadedScenario& sc, const core::RobotLimits& limits, dou
   exec.setGoal(s.goal, 1, now);
   for (int tick = 0; now < kT0 + 240.0; ++tick) {
     if (tick % stepsPerCycle == 0) {
-      const double c0 = cpuNow();
-      const core::StopPredicate stop = [c0, fraction, cycle] { return cpuNow() - c0 >= fraction * cycle; };
+      const double c0 = threadCpuSeconds();
+      const core::StopPredicate stop = [c0, fraction, cycle] {
+        return threadCpuSeconds() - c0 >= fraction * cycle;
+      };
       auto traj = exec.cycle(now, planner::RobotFeedback{state, now}, std::nullopt, stop);
       exec.improve(now, stop);
-      cpu += cpuNow() - c0;
+      cpu += threadCpuSeconds() - c0;
       if (traj) {
         sim::TimedTrajectory timed{*traj, now, static_cast<std::uint64_t>(tick)};
         for (auto& p : timed.trajectory.points) p.t -= now;

@@ -10,7 +10,6 @@ script prints them per run and the median over runs, with the missions' outcomes
   node_repair_bench.py [--runs N] [--drops K] [--dds fastdds|cyclonedds] [--domain D] SCENARIO.scenario.yaml...
 """
 import argparse
-import json
 import os
 import signal
 import statistics
@@ -21,14 +20,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, "..", "..", "tests", "integration"))
 
 import harness  # noqa: E402
-from harness import NodeSet, read_scenario, write_world  # noqa: E402
-
-
-def summary(text, tag):
-    for line in reversed(text.splitlines()):
-        if tag in line and "{" in line:
-            return json.loads(line[line.index("{"):])
-    return None
+from harness import NodeSet, last_json_line, read_scenario, write_world  # noqa: E402
 
 
 def one_run(sc, robot_args, dds, domain, drops, distance, planner_args=()):
@@ -56,8 +48,8 @@ def one_run(sc, robot_args, dds, domain, drops, distance, planner_args=()):
         mission.popen.wait(timeout=200)
         planner.stop()
         sim.stop()
-        return summary(planner.output(), "planner summary"), summary(mission.output(), "\"arrived\""), \
-            summary(sim.output(), "sim summary"), planner.output()
+        return (last_json_line(planner.output(), "map_update_samples"), last_json_line(mission.output(), "arrived"),
+                last_json_line(sim.output(), "jitter_p50_us"), planner.output())
 
 
 def main():

@@ -4,8 +4,6 @@
 // update, deletion of the colliding nodes and their descendants, reconnection of the orphans, the best goal
 // node found again) and the trajectory out of it; when no goal node survives, growth until one reaches the
 // goal again. The repaired trajectory is checked against the patched map.
-#include <time.h>
-
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
@@ -19,17 +17,14 @@
 #include "dtrrt/core/dtrrt.hpp"
 #include "dtrrt/core/params.hpp"
 #include "dtrrt/core/scenario.hpp"
+#include "dtrrt/eval/cpu_clock.hpp"
 #include "dtrrt/eval/lower_bound.hpp"
 #include "dtrrt/eval/statistics.hpp"
 
 namespace {
 using namespace dtrrt;
 
-double cpuNow() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
+using eval::threadCpuSeconds;
 double wallNow() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
@@ -83,8 +78,8 @@ void runScenario(const std::string& file, const std::string& robotFile, int seed
     p.setMap(field);
     const core::State start{sc.start.x, sc.start.y, sc.start.theta, 0.0, 0.0};
     if (p.setProblem({start, sc.goal}) != core::PlanStatus::Accepted) return;
-    const double c0 = cpuNow();
-    p.solve([&] { return cpuNow() - c0 >= planS; });
+    const double c0 = threadCpuSeconds();
+    p.solve([&] { return threadCpuSeconds() - c0 >= planS; });
     const core::TargetUpdate u = p.updateTargetTrajectory(start);
     if (u.status != core::PlanStatus::Solved) {
       ++skipped;
@@ -123,7 +118,7 @@ void runScenario(const std::string& file, const std::string& robotFile, int seed
       ++blocked;
       continue;
     }
-    const double w0 = wallNow(), cpu0 = cpuNow();
+    const double w0 = wallNow(), cpu0 = threadCpuSeconds();
     if (!p.applyMapPatch(x0, y0, w, h, data).ok()) {
       ++skipped;
       continue;
@@ -132,10 +127,10 @@ void runScenario(const std::string& file, const std::string& robotFile, int seed
     const double patchMs = 1e3 * (wallNow() - w0);
     const bool regrown = best.status != core::PlanStatus::Solved;
     if (regrown) {
-      const double c1 = cpuNow();
-      best = p.solve([&] { return cpuNow() - c1 >= 1.0; }, {.stopAtFirstSolution = true});
+      const double c1 = threadCpuSeconds();
+      best = p.solve([&] { return threadCpuSeconds() - c1 >= 1.0; }, {.stopAtFirstSolution = true});
     }
-    const double totalMs = 1e3 * (wallNow() - w0), totalCpuMs = 1e3 * (cpuNow() - cpu0);
+    const double totalMs = 1e3 * (wallNow() - w0), totalCpuMs = 1e3 * (threadCpuSeconds() - cpu0);
     const bool valid = best.status == core::PlanStatus::Solved &&
                        trajectoryFree(best.trajectory, p.checker()->field(), limits.radius);
     samples.push_back({patchMs, totalMs, totalCpuMs, fieldMs, regrown, valid});

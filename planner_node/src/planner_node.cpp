@@ -1,12 +1,12 @@
 #include "planner_node.hpp"
 
 #include <spdlog/spdlog.h>
-#include <time.h>
 
 #include <algorithm>
 #include <chrono>
 
 #include "dtrrt/core/params.hpp"
+#include "dtrrt/eval/cpu_clock.hpp"
 #include "dtrrt/eval/statistics.hpp"
 #include "dtrrt/runtime/node_runtime.hpp"
 #include "planner_adapter.hpp"
@@ -270,15 +270,9 @@ void PlannerNode::publish(double now, const std::optional<core::Trajectory>& tra
   }
 }
 
-static double threadCpuSeconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
-
 // This thread's CPU over the last second (its share of one core): all the node's planning runs here.
 double PlannerNode::cpuPercent() {
-  const double wall = steadySeconds(), cpu = threadCpuSeconds();
+  const double wall = steadySeconds(), cpu = eval::threadCpuSeconds();
   cpuWindow_.emplace_back(wall, cpu);
   while (cpuWindow_.size() > 2 && wall - cpuWindow_[1].first >= 1.0) cpuWindow_.erase(cpuWindow_.begin());
   const auto& [w0, c0] = cpuWindow_.front();
@@ -316,7 +310,7 @@ int PlannerNode::run() {
   auto next = Clock::now();
   auto nextTrees = next;
   Phase lastPhase = exec_.phase();
-  const double wall0 = steadySeconds(), cpu0 = threadCpuSeconds();
+  const double wall0 = steadySeconds(), cpu0 = eval::threadCpuSeconds();
   bool stopped = false;
   while (!stopped && !runtime::stopRequested()) {
     const auto cycleStart = Clock::now();
@@ -344,7 +338,7 @@ int PlannerNode::run() {
       if (!runtime::sleepUntil(next, updatePending_)) stopped = true;
     }
   }
-  cpuSum_ = threadCpuSeconds() - cpu0;
+  cpuSum_ = eval::threadCpuSeconds() - cpu0;
   cpuWall_ = steadySeconds() - wall0;
   spdlog::info(
       "planner summary {{\"pose_to_trajectory_p50_ms\": {:.2f}, \"pose_to_trajectory_p99_ms\": {:.2f}, "

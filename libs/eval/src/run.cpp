@@ -1,10 +1,10 @@
 #include "dtrrt/eval/run.hpp"
 
-#include <time.h>
-
 #include <algorithm>
 #include <chrono>
 #include <vector>
+
+#include "dtrrt/eval/cpu_clock.hpp"
 
 namespace dtrrt::eval {
 namespace {
@@ -12,9 +12,7 @@ namespace {
 /// Seconds on the wall clock or on this thread's CPU clock (immune to other processes on a shared machine).
 double now(bool cpu) {
   if (!cpu) return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+  return threadCpuSeconds();
 }
 
 /// Statuses of a planner that can plan (as opposed to a rejected map or request).
