@@ -1,4 +1,4 @@
-foreach(dir dtrrt repair budget dds_latency node_latency bridge)
+foreach(dir dtrrt repair budget scale dds_latency node_latency bridge)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -14,6 +13,7 @@
 #include "dtrrt/core/scenario.hpp"
 #include "dtrrt/eval/cpu_clock.hpp"
 #include "dtrrt/eval/lower_bound.hpp"
+#include "dtrrt/eval/robot_file.hpp"
 #include "dtrrt/eval/statistics.hpp"
 #include "executive.hpp"
 #include "onboard_controller.hpp"
@@ -94,18 +94,12 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "budget_bench: %s: %s\n", file.c_str(), loaded.error().c_str());
       continue;
     }
-    core::RobotLimits limits;
-    std::string robot = robotFile;
-    const auto nextTo = std::filesystem::path(file).parent_path() / "robot.yaml";
-    if (robot.empty() && std::filesystem::exists(nextTo)) robot = nextTo.string();
-    if (!robot.empty()) {
-      auto l = core::loadRobotLimits(robot);
-      if (!l) {
-        std::fprintf(stderr, "budget_bench: %s: %s\n", robot.c_str(), l.error().c_str());
-        return 2;
-      }
-      limits = *l;
+    const auto robot = eval::robotLimitsFor(file, robotFile);
+    if (!robot) {
+      std::fprintf(stderr, "budget_bench: robot: %s\n", robot.error().c_str());
+      return 2;
     }
+    const core::RobotLimits limits = *robot;
     const core::DistanceField field(loaded->grid);
     const core::Scenario& s = loaded->scenario;
     const double bound = eval::lowerBound(field, s.start, s.goal, limits, kCycle).time;

@@ -1,21 +1,14 @@
 #include "bench_scenario.hpp"
 
-#include <filesystem>
 #include <memory>
 
 #include "dtrrt/core/params.hpp"
+#include "dtrrt/eval/robot_file.hpp"
 
 namespace dtrrt::bench {
 namespace {
 
 using Result = Expected<PreparedScenario>;
-
-/// --robot, else robot.yaml next to the scenario, else the defaults. Empty string = defaults.
-std::string robotFileFor(const std::string& scenarioPath, const BenchOptions& o) {
-  if (!o.robotFile.empty()) return o.robotFile;
-  const auto beside = std::filesystem::path(scenarioPath).parent_path() / "robot.yaml";
-  return std::filesystem::exists(beside) ? beside.string() : std::string();
-}
 
 Expected<void> loadRobotAndParams(const std::string& robotFile, const BenchOptions& o,
                                   eval::BenchProblem& p) {
@@ -57,7 +50,7 @@ Expected<PreparedScenario> prepareScenario(const std::string& path, const BenchO
   s.loaded = std::move(loaded).value();
   const core::Scenario& sc = s.loaded.scenario;
   eval::BenchProblem& p = s.problem;
-  const std::string robotFile = robotFileFor(path, o);
+  const std::string robotFile = eval::robotFileFor(path, o.robotFile);
   s.robotSource = robotFile.empty() ? "core defaults" : robotFile;
   if (auto err = loadRobotAndParams(robotFile, o, p); !err) return Result::failure(path + ": " + err.error());
   p.name = sc.name;

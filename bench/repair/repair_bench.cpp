@@ -9,7 +9,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
@@ -19,6 +18,7 @@
 #include "dtrrt/core/scenario.hpp"
 #include "dtrrt/eval/cpu_clock.hpp"
 #include "dtrrt/eval/lower_bound.hpp"
+#include "dtrrt/eval/robot_file.hpp"
 #include "dtrrt/eval/statistics.hpp"
 
 namespace {
@@ -53,29 +53,21 @@ void runScenario(const std::string& file, const std::string& robotFile, int seed
     std::fprintf(stderr, "repair_bench: %s: %s\n", file.c_str(), loaded.error().c_str());
     return;
   }
-  core::RobotLimits limits;
-  std::string robot = robotFile;
-  if (robot.empty()) {
-    const auto nextTo = std::filesystem::path(file).parent_path() / "robot.yaml";
-    if (std::filesystem::exists(nextTo)) robot = nextTo.string();
+  const auto robot = eval::robotLimitsFor(file, robotFile);
+  if (!robot) {
+    std::fprintf(stderr, "repair_bench: robot: %s\n", robot.error().c_str());
+    return;
   }
-  if (!robot.empty()) {
-    auto l = core::loadRobotLimits(robot);
-    if (!l) {
-      std::fprintf(stderr, "repair_bench: %s: %s\n", robot.c_str(), l.error().c_str());
-      return;
-    }
-    limits = *l;
-  }
+  const core::RobotLimits limits = *robot;
   const core::PlannerParams params;
-  const auto field = std::make_shared<const core::DistanceField>(loaded->grid);
   const core::Scenario& sc = loaded->scenario;
   const core::OccupancyGrid& g = loaded->grid;
   std::vector<Sample> samples;
   int skipped = 0, blocked = 0;
   for (int seed = 0; seed < seeds; ++seed) {
     core::DtRrtPlanner p(limits, params, static_cast<std::uint64_t>(seed));
-    p.setMap(field);
+    // Its own field, as in the node, so that the patch updates it in place rather than copying a shared one.
+    (void)p.setMap(g);
     const core::State start{sc.start.x, sc.start.y, sc.start.theta, 0.0, 0.0};
     if (p.setProblem({start, sc.goal}) != core::PlanStatus::Accepted) return;
     const double c0 = threadCpuSeconds();
@@ -106,9 +98,9 @@ void runScenario(const std::string& file, const std::string& robotFile, int seed
         data[static_cast<std::size_t>(j) * w + i] = in ? std::int8_t{100} : g.at(x0 + i, y0 + j);
       }
     }
-    // The distance field alone, on a copy (what the patch costs before the trees are touched).
+    // The distance field alone, on a copy made beforehand (what the patch costs before the trees are touched).
+    core::DistanceField copy(p.checker()->field());
     const double f0 = wallNow();
-    core::DistanceField copy(p.checker()->field());  // the planner's patch copies the shared field too
     (void)copy.applyPatch(x0, y0, w, h, data);
     const double fieldMs = 1e3 * (wallNow() - f0);
     // A disc that closes the only way (narrow's doorway) leaves nothing to repair: not counted.

@@ -146,8 +146,54 @@ def long_aisles(out):
             (2.0, 1.5, 0.0), (62.0, 18.5))
 
 
+def site(out, size_m, name, seed):
+    """A storage site of any size at one obstacle density: 4 m main aisles around 24 m blocks of shelf rows
+    (1 m deep, 2.5 m aisles, 8 m runs with 2 m gaps), and boxes scattered in the main aisles."""
+    m = Map(size_m, size_m)
+    rng = random.Random(seed)
+    block, main = 24.0, 4.0
+    starts = [main / 2 + block * k for k in range(int(size_m // block) + 1)]
+    for bx in starts:
+        for by in starts:
+            x1, y1 = min(bx + block - main, size_m - main / 2), min(by + block - main, size_m - main / 2)
+            if x1 - bx < 6 or y1 - by < 4:
+                continue
+            y = by + 1.0
+            while y + 1.0 <= y1 - 0.5:
+                x = bx + 1.0 + (1.0 if int(y) % 2 else 0.0)
+                while x + 2.0 <= x1 - 0.5:
+                    m.box(x, y, min(x + 8.0, x1 - 0.5), y + 1.0)
+                    x += 10.0
+                y += 3.5
+    # Boxes in the main aisles, 0.5-1.0 m, one per 60 m^2 of aisle, never closer than 1.4 m to another
+    # obstacle's side so that the aisle stays passable.
+    lines = [b - main / 2 for b in starts if b - main / 2 < size_m]
+    placed = []
+    aisle_area = 2 * len(lines) * size_m * main
+    for _ in range(int(aisle_area / 60)):
+        a = rng.choice(lines) + rng.uniform(0.6, main - 0.6)
+        b = rng.uniform(3.0, size_m - 3.0)
+        x, y = (a, b) if rng.random() < 0.5 else (b, a)
+        side = rng.uniform(0.5, 1.0)
+        if any(abs(x - px) < 2.4 and abs(y - py) < 2.4 for px, py in placed):
+            continue
+        if x < 0.5 or y < 0.5 or x + side > size_m - 0.5 or y + side > size_m - 0.5:
+            continue
+        placed.append((x, y))
+        m.box(x, y, x + side, y + side)
+    far = size_m - 1.2
+    m.write(out, name, f"A {size_m:g} x {size_m:g} m storage site: shelf rows in 24 m blocks, 4 m main aisles with "
+            "scattered boxes; start and goal in opposite corners.", (1.2, 1.2, 0.0), (far, far))
+
+
 if __name__ == "__main__":
     out_dir = sys.argv[1]
     os.makedirs(out_dir, exist_ok=True)
     for make in (facing_away, warehouse, maze, pillars, zigzag, long_aisles):
         make(out_dir)
+    # The big-map pair: 100 m (4000 x 4000 cells, 16 M) and the same density on 20 m, for the first-solution
+    # ratio. They are not in the anytime set: the big one is the scale benchmark's and the node-set test's.
+    big = os.path.join(out_dir, "large")
+    os.makedirs(big, exist_ok=True)
+    site(big, 100.0, "site_100m", 1)
+    site(big, 20.0, "site_20m", 1)

@@ -6,6 +6,7 @@ add_library(dtrrt_eval
   src/svg.cpp
   src/run.cpp
   src/report.cpp
+  src/robot_file.cpp
 )
 add_library(dtrrt::eval ALIAS dtrrt_eval)
 target_include_directories(dtrrt_eval PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

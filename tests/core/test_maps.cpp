@@ -227,3 +227,99 @@ TEST(OccupancyGrid, APatchWhoseEndOverflowsIsRefused) {
   EXPECT_FALSE(g.applyPatch(0, 2147483647, 0, 1, {}).ok());
   EXPECT_FALSE(DistanceField(g).applyPatch(1828716544, 0, 1526726656, 0, {}).ok());
 }
+
+namespace {
+
+void expectSameField(const DistanceField& local, const DistanceField& full, int step) {
+  const OccupancyGrid& g = full.grid();
+  for (int j = 0; j < g.height; ++j) {
+    for (int i = 0; i < g.width; ++i) {
+      ASSERT_EQ(local.cellDistance(i, j), full.cellDistance(i, j)) << "patch " << step << " cell " << i << "," << j;
+      const Point2 c = g.cellCenter(i, j);
+      ASSERT_EQ(local.clearance(c.x, c.y), full.clearance(c.x, c.y)) << "patch " << step << " cell " << i << "," << j;
+    }
+  }
+}
+
+}  // namespace
+
+// The local update must be the full rebuild, cell for cell: patches that add obstacles, clear them (one of
+// them the map's only obstacle, which changes every cell), write unknown cells and values that do not cross
+// the threshold, on both unknown-cell settings.
+TEST(DistanceField, LocalPatchEqualsFullRebuildOverRandomPatches) {
+  for (bool unknownIsOccupied : {true, false}) {
+    std::mt19937 rng(unknownIsOccupied ? 11 : 12);
+    OccupancyGrid g;
+    g.width = 97;
+    g.height = 71;
+    g.resolution = 0.05;
+    g.origin = {-1.0, 2.0, 0.0};
+    g.cells.assign(static_cast<std::size_t>(g.width) * g.height, kFree);
+    for (auto& c : g.cells) c = (rng() % 29 == 0) ? kOccupied : ((rng() % 41 == 0) ? kUnknown : kFree);
+    const DistanceFieldOptions options{unknownIsOccupied, 50};
+    DistanceField local(g, options);
+    const std::vector<std::int8_t> values{kFree, kFree, kOccupied, kUnknown, 10, 49, 50, 70};
+    for (int step = 0; step < 150; ++step) {
+      const int w = 1 + static_cast<int>(rng() % 24), h = 1 + static_cast<int>(rng() % 24);
+      const int x0 = static_cast<int>(rng() % (g.width - w + 1)), y0 = static_cast<int>(rng() % (g.height - h + 1));
+      const int mode = static_cast<int>(rng() % 3);  // all free, all occupied, mixed
+      std::vector<std::int8_t> data(static_cast<std::size_t>(w) * h);
+      for (auto& c : data) c = mode == 0 ? kFree : (mode == 1 ? kOccupied : values[rng() % values.size()]);
+      ASSERT_TRUE(local.applyPatch(x0, y0, w, h, data).ok());
+      expectSameField(local, DistanceField(local.grid(), options), step);
+    }
+    // Clear everything but one cell, then that cell: every distance changes, and stays exact.
+    std::vector<std::int8_t> free(static_cast<std::size_t>(g.width) * g.height, kFree);
+    free[static_cast<std::size_t>(40) * g.width + 50] = kOccupied;
+    ASSERT_TRUE(local.applyPatch(0, 0, g.width, g.height, free).ok());
+    expectSameField(local, DistanceField(local.grid(), options), 1000);
+    ASSERT_TRUE(local.applyPatch(50, 40, 1, 1, {kFree}).ok());
+    EXPECT_EQ(local.lastPatchCells(), static_cast<std::size_t>(g.width) * g.height);
+    expectSameField(local, DistanceField(local.grid(), options), 1001);
+    EXPECT_TRUE(std::isinf(local.cellDistance(3, 3)));
+  }
+}
+
+// Locality: between walls 20 rows apart, no cell is more than 10 cells from an obstacle, so a box changes
+// only a small neighbourhood; a patch that turns no cell from free to obstacle or back changes none.
+TEST(DistanceField, APatchRecomputesOnlyTheRowsItCanChange) {
+  std::mt19937 rng(5);
+  OccupancyGrid g;
+  g.width = 400;
+  g.height = 400;
+  g.resolution = 0.025;
+  g.cells.assign(static_cast<std::size_t>(g.width) * g.height, kFree);
+  for (int j = 0; j < g.height; j += 20) {
+    for (int i = 0; i < g.width; ++i) g.at(i, j) = (i % 50 < 45) ? kOccupied : kFree;  // walls with doors
+  }
+  for (auto& c : g.cells) c = (rng() % 200 == 0) ? kOccupied : c;
+  DistanceField f(g);
+  ASSERT_TRUE(f.applyPatch(200, 205, 4, 4, std::vector<std::int8_t>(16, kOccupied)).ok());
+  EXPECT_GE(f.lastPatchCells(), 16U);
+  EXPECT_LE(f.lastPatchCells(), 40U * 40U);  // of 160 000
+  ASSERT_TRUE(f.applyPatch(200, 205, 4, 4, std::vector<std::int8_t>(16, 90)).ok());
+  EXPECT_EQ(f.lastPatchCells(), 0U);
+  expectSameField(f, DistanceField(f.grid()), 0);
+}
+
+// A field that someone else also holds is never patched under them; one the caller alone holds is.
+TEST(DistanceField, PatchFieldCopiesASharedFieldAndPatchesAnOwnedOneInPlace) {
+  const OccupancyGrid g = gridFromAscii({"........", "........", "........"}, 0.1);
+  auto shared = std::make_shared<const DistanceField>(g);
+  std::shared_ptr<const DistanceField> field = shared;
+  std::shared_ptr<DistanceField> owned;
+  ASSERT_TRUE(patchField(field, owned, 2, 1, 1, 1, {kOccupied}).ok());
+  EXPECT_NE(field.get(), shared.get());
+  EXPECT_FALSE(shared->isObstacle(2, 1));
+  EXPECT_TRUE(field->isObstacle(2, 1));
+  const DistanceField* copy = field.get();
+  ASSERT_TRUE(patchField(field, owned, 3, 1, 1, 1, {kOccupied}).ok());
+  EXPECT_EQ(field.get(), copy);  // now the caller's own: patched in place
+  EXPECT_TRUE(field->isObstacle(3, 1));
+  const auto reader = field;     // a third holder: the next patch copies again
+  ASSERT_TRUE(patchField(field, owned, 4, 1, 1, 1, {kOccupied}).ok());
+  EXPECT_NE(field.get(), reader.get());
+  EXPECT_FALSE(reader->isObstacle(4, 1));
+  EXPECT_FALSE(patchField(field, owned, 7, 2, 2, 1, {kFree, kFree}).ok());  // outside: nothing changes
+  EXPECT_TRUE(field->isObstacle(4, 1));
+}

@@ -63,21 +63,21 @@ RrtPlanner::~RrtPlanner() = default;
 Expected<void> RrtPlanner::setMap(const OccupancyGrid& grid, DistanceFieldOptions options) {
   if (!grid.valid()) return Error{"map is invalid (size, resolution or cell count)"};
   if (grid.origin.theta != 0.0) return Error{"maps with a rotated origin are not supported"};
-  setMap(std::make_shared<const DistanceField>(grid, options));
+  ownedField_ = std::make_shared<DistanceField>(grid, options);
+  setMap(ownedField_);
   return {};
 }
 
 void RrtPlanner::setMap(std::shared_ptr<const DistanceField> field) {
+  if (ownedField_ != field) ownedField_.reset();
   field_ = std::move(field);
   checker_ = std::make_unique<CollisionChecker>(field_.get(), limits_, params_.controlCycle);
   hasProblem_ = false;  // the baseline does not repair its tree: a new map needs a new problem
 }
 
 Expected<void> RrtPlanner::applyMapPatch(int x0, int y0, int w, int h, const std::vector<std::int8_t>& data) {
-  if (!field_) return Error{"no map to patch"};
-  auto patched = std::make_shared<DistanceField>(*field_);
-  if (auto err = patched->applyPatch(x0, y0, w, h, data); !err) return err;
-  setMap(std::move(patched));
+  if (auto err = patchField(field_, ownedField_, x0, y0, w, h, data); !err) return err;
+  setMap(field_);  // the checker, the goal target and the tree checks follow the patched field
   return {};
 }
 

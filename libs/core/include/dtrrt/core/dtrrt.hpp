@@ -141,6 +141,7 @@ class DtRrtPlanner final : public Planner {
   std::mt19937_64 rng_;
   EdgeGenerator edges_;
   std::shared_ptr<const DistanceField> field_;
+  std::shared_ptr<DistanceField> ownedField_;  ///< field_ when this planner built it, so it may patch in place
   std::unique_ptr<CollisionChecker> checker_;
   bool mapDirty_ = false;
   bool hasProblem_ = false;

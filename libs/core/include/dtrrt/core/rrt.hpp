@@ -49,6 +49,7 @@ class RrtPlanner final : public Planner {
   std::mt19937_64 rng_;
   EdgeGenerator edges_;
   std::shared_ptr<const DistanceField> field_;
+  std::shared_ptr<DistanceField> ownedField_;  ///< field_ when this planner built it, so it may patch in place
   std::unique_ptr<CollisionChecker> checker_;
   bool hasProblem_ = false;
   Goal goal_;
