@@ -12,7 +12,7 @@ target_link_libraries(dtrrt_bench PRIVATE dtrrt::eval dtrrt::core dtrrt::atomic_
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 set(DTRRT_BENCH_SCENARIO_DIR ${CMAKE_BINARY_DIR}/scenarios CACHE INTERNAL "")
 set(_scenario_outputs)
-foreach(name facing_away warehouse maze pillars zigzag long_aisles)
+foreach(name facing_away warehouse maze pillars zigzag long_aisles large/site_100m large/site_20m)
   list(APPEND _scenario_outputs ${DTRRT_BENCH_SCENARIO_DIR}/${name}.scenario.yaml
        ${DTRRT_BENCH_SCENARIO_DIR}/${name}.map.yaml ${DTRRT_BENCH_SCENARIO_DIR}/${name}.pgm)
 endforeach()

@@ -9,13 +9,15 @@ foreach(vendor fastdds cyclonedds)
   list(APPEND cases rviz_goal_${vendor} zero_quaternion_${vendor} refused_goal_keeps_${vendor}
     two_planners_${vendor} odom_jump_${vendor} tf_${vendor})
 endforeach()
+# The 100 m site (issue 13): 16 M cells through mapping, DDS and the planner; domains 152-153.
+list(APPEND cases big_map_fastdds big_map_cyclonedds)
 foreach(case ${cases})
   add_test(NAME integration.${case}
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cases.py ${case})
   set_tests_properties(integration.${case} PROPERTIES
     LABELS integration
     TIMEOUT 300
-    ENVIRONMENT "DTRRT_BIN_DIR=${CMAKE_BINARY_DIR}/bin;DTRRT_SHARED_DIR=${DTRRT_SHARED_DIR};PYTHONDONTWRITEBYTECODE=1"
+    ENVIRONMENT "DTRRT_BIN_DIR=${CMAKE_BINARY_DIR}/bin;DTRRT_SHARED_DIR=${DTRRT_SHARED_DIR};DTRRT_BENCH_SCENARIO_DIR=${DTRRT_BENCH_SCENARIO_DIR};PYTHONDONTWRITEBYTECODE=1"
     # Two node sets at once at most (ctest -j 2): a third on two cores would starve the 100 Hz loops.
     PROCESSORS 1)
 endforeach()

@@ -329,7 +329,42 @@ case_tf_fastdds = lambda: case_tf("fastdds")  # noqa: E731
 case_tf_cyclonedds = lambda: case_tf("cyclonedds")  # noqa: E731
 
 
+BIG_SITE = os.path.join(os.environ.get("DTRRT_BENCH_SCENARIO_DIR", ""), "large", "site_100m.scenario.yaml")
+BIG_GOAL = {"x": 93.0, "y": 24.5, "radius": 0.5}  # 95 m from the start, across three blocks of shelves
+
+
+def big_map(dds, domain, drive):
+    """The 100 m x 100 m, 2.5 cm site (16 M cells): mapping loads and publishes it, a planner that starts
+    late gets it (transient-local), and the robot drives to a goal 95 m away (drive) or sets off (not)."""
+    assert os.path.exists(BIG_SITE), f"{BIG_SITE} missing: build the target dtrrt_bench_scenarios"
+    sc = read_scenario(BIG_SITE)
+    with NodeSet(domain, dds=dds) as ns:
+        world = write_world(ns.log_dir, sc["map"])
+        start_robot_side(ns, world, sc["start"], dds=dds)
+        time.sleep(2.0)  # mapping has published the map before the planner exists
+        started = time.monotonic()
+        planner = ns.start("planner", "planner_node", ["--robot", ROBOT], dds=dds)
+        got = planner.wait_for(r"map: 4000x4000 cells", 30)
+        assert got, f"the late planner never got the 16 M-cell map: {planner.output()[-2000:]}"
+        print(f"late planner had the map {time.monotonic() - started:.2f} s after it started")
+        assert planner.wait_for("planner ready", 30), "planner did not become ready"
+        mission = run_mission(ns, BIG_GOAL, dds=dds, timeout_s=240.0)
+        if drive:
+            s = check_arrival(mission, max_ratio=1.6)
+            assert s["lower_bound_s"] > 90.0, f"the route is only {s['lower_bound_s']:.1f} s"
+        else:
+            wait_for_speed(mission)
+            assert "COLLISION" not in ns.procs["sim"].output()
+        rss = [l for l in open(f"/proc/{planner.popen.pid}/status") if l.startswith("VmHWM")]
+        print("planner peak RSS:", rss[0].split(":")[1].strip())
+
+
+case_big_map_fastdds = lambda: big_map("fastdds", 152, drive=True)  # noqa: E731
+case_big_map_cyclonedds = lambda: big_map("cyclonedds", 153, drive=False)  # noqa: E731
+
+
 if __name__ == "__main__":
     name = sys.argv[1]
     globals()["case_" + name]()
     print(f"case {name}: passed")
+
