@@ -4,6 +4,7 @@
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <fstream>
@@ -34,6 +35,8 @@ struct Args {
   int domain_base = 200;  // tests use 10..119; the demo keeps clear of them
   bool shm = false;
   double pair_timeout_s = 120;
+  int late_map_readers = 0;          // > 0: the late-joiner map measurement instead of the ping-pong
+  std::size_t late_map_cells = 16'000'000;
   // hidden roles
   std::string role;
   tr::TransportOptions dds;
@@ -110,6 +113,56 @@ std::vector<Row> runPair(const Args& a, const std::string& pair, int domain) {
   return parseResults(pair, ping->output());
 }
 
+// The map to late joiners: per DDS pair (writer vendor first), one writer and `late_map_readers` readers
+// started one after another, each a new process.
+int lateMap(const Args& a, const std::vector<std::string>& pairs) {
+  std::printf("%-22s %8s %14s %14s %14s  target: delivery <= 250 ms\n", "writer-reader", "cells",
+              "discovery p50", "delivery p50", "delivery max");
+  bool ok = true;
+  int domain = a.domain_base;
+  for (const auto& pair : pairs) {
+    if (pair == "raw_udp") continue;
+    const auto dash = pair.find('-');
+    const std::string d = std::to_string(domain++);
+    auto writer = ChildProcess::spawn({self(), "--role", "map-writer", "--dds", pair.substr(0, dash), "--domain", d,
+                                       "--late-map-cells", std::to_string(a.late_map_cells)});
+    if (!writer || !writer->waitForLine("READY", 15s)) {
+      spdlog::error("{}: the map writer did not start: {}", pair, writer ? writer->output() : "spawn failed");
+      ok = false;
+      continue;
+    }
+    std::vector<double> discovery, delivery;
+    std::size_t cells = 0;
+    for (int k = 0; k < a.late_map_readers; ++k) {
+      auto reader = ChildProcess::spawn({self(), "--role", "map-reader", "--dds", pair.substr(dash + 1), "--domain", d});
+      if (!reader) continue;
+      (void)reader->waitExit(30s);
+      std::istringstream in(reader->output());
+      for (std::string line; std::getline(in, line);) {
+        if (line.rfind("LATE ", 0) != 0) continue;
+        double disc = 0, del = 0;
+        std::istringstream(line.substr(5)) >> cells >> disc >> del;
+        discovery.push_back(disc);
+        delivery.push_back(del);
+      }
+    }
+    if (delivery.empty()) {
+      spdlog::error("{}: no reader got the map", pair);
+      ok = false;
+      continue;
+    }
+    auto median = [](std::vector<double> v) {
+      std::sort(v.begin(), v.end());
+      return v[v.size() / 2];
+    };
+    const double worst = *std::max_element(delivery.begin(), delivery.end());
+    std::printf("%-22s %8zu %11.1f ms %11.1f ms %11.1f ms  %s (%zu readers)\n", pair.c_str(), cells,
+                median(discovery), median(delivery), worst, median(delivery) <= 250.0 ? "met" : "MISSED",
+                delivery.size());
+  }
+  return ok ? 0 : 1;
+}
+
 int orchestrate(const Args& a) {
   std::vector<std::string> pairs;
   if (a.pairs == "all") {
@@ -127,6 +180,7 @@ int orchestrate(const Args& a) {
       pairs.push_back(p);
     }
   }
+  if (a.late_map_readers > 0) return lateMap(a, pairs);
   std::vector<Row> rows;
   bool all_ok = true;
   int domain = a.domain_base;
@@ -163,6 +217,11 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 228));
   app.add_flag("--dds-shm", a.shm, "Fast DDS: add the shared-memory transport");
   app.add_option("--pair-timeout-s", a.pair_timeout_s, "give up on a pair after this long");
+  app.add_option("--late-map", a.late_map_readers,
+                 "instead of the ping-pong: a 16 MiB map to this many late-joining readers per pair "
+                 "(writer vendor first)")
+      ->check(CLI::Range(1, 100));
+  app.add_option("--late-map-cells", a.late_map_cells, "cells of that map")->check(CLI::Range(4000, 16'000'000));
   app.add_option("--role", a.role)->group("");  // hidden: the child processes
   app.add_option("--dds", a.dds.vendor)
       ->transform(CLI::CheckedTransformer(std::map<std::string, tr::Vendor>{
@@ -184,6 +243,8 @@ int main(int argc, char** argv) {
   int rc = 2;
   if (a.role == "pong") rc = runDdsPong(a.dds);
   if (a.role == "ping") rc = runDdsPing(a.dds, a.ping);
+  if (a.role == "map-writer") rc = runMapWriter(a.dds, a.late_map_cells);
+  if (a.role == "map-reader") rc = runMapReader(a.dds);
   if (a.role == "udp-pong") rc = runUdpPong();
   if (a.role == "udp-ping") rc = runUdpPing(a.port, a.ping);
   std::fflush(stdout);

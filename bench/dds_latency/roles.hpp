@@ -33,6 +33,12 @@ int runDdsPing(const transport::TransportOptions& options, const PingConfig& con
 int runUdpPong();
 int runUdpPing(int port, const PingConfig& config);
 
+// The map to a late joiner: the writer publishes one map of `cells` cells (transient-local) and stays; the
+// reader, started afterwards, prints "LATE cells discovery_ms delivery_ms" (participant start -> matched,
+// matched -> the map in its callback).
+int runMapWriter(const transport::TransportOptions& options, std::size_t cells);
+int runMapReader(const transport::TransportOptions& options);
+
 // Ping roles print one "RESULT size p50 p90 p99 msgs_per_s lost" line per size.
 void printResult(const SizeResult& r);
 

@@ -10,6 +10,7 @@
 #include "dtrrt/transport/options.hpp"
 #include "dtrrt/transport/participant.hpp"
 #include "dtrrt/transport/qos.hpp"
+#include "socket_buffers.hpp"
 
 namespace dtrrt::transport {
 namespace {
@@ -149,4 +150,15 @@ TEST(Interfaces, ARunningInterfaceIsThereAtOnceAndAMissingOneIsNamed) {
   const auto missing = dtrrt::transport::waitInterfaceRunning("dtrrt-none0", 0.0);
   ASSERT_FALSE(missing.ok());
   EXPECT_NE(missing.error().find("'dtrrt-none0' does not exist"), std::string::npos) << missing.error();
+}
+
+// The product never changes kernel settings; where a limit is too low for large samples it names the command.
+TEST(SocketBuffers, TooLowKernelLimitsGiveTheExactSysctlCommand) {
+  EXPECT_EQ(dtrrt::transport::detail::socketBufferAdvice(4194304, 8388608), "");
+  const std::string both = dtrrt::transport::detail::socketBufferAdvice(212992, 212992);
+  EXPECT_NE(both.find("sudo sysctl -w net.core.rmem_max=4194304 (now 212992)"), std::string::npos) << both;
+  EXPECT_NE(both.find("sudo sysctl -w net.core.wmem_max=4194304"), std::string::npos) << both;
+  const std::string one = dtrrt::transport::detail::socketBufferAdvice(4194304, 1000);
+  EXPECT_EQ(one.find("rmem_max"), std::string::npos) << one;
+  EXPECT_NE(one.find("wmem_max=4194304 (now 1000)"), std::string::npos) << one;
 }

@@ -7,6 +7,7 @@
 #include <mutex>
 
 #include "backends.hpp"
+#include "socket_buffers.hpp"
 
 namespace dtrrt::transport {
 
@@ -24,6 +25,7 @@ Expected<std::unique_ptr<Participant>> Participant::create(const TransportOption
     if (*address != peer) spdlog::info("discovery peer '{}' is {}", peer, *address);
     peer = *address;
   }
+  detail::warnAboutSocketBuffersOnce();
   auto backend = options.vendor == Vendor::kFastDds ? detail::makeFastDdsBackend(options)
                                                     : detail::makeCycloneDdsBackend(options);
   if (!backend) return Error{std::string(toString(options.vendor)) + ": " + backend.error()};

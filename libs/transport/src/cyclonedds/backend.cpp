@@ -11,6 +11,7 @@
 #include "../backends.hpp"
 #include "../bounds.hpp"
 #include "../security.hpp"
+#include "../socket_buffers.hpp"
 #include "convert.hpp"
 
 namespace dtrrt::transport::cyclone {
@@ -53,10 +54,14 @@ std::string domainConfig(const TransportOptions& o) {
     for (const auto& p : o.peers) x += "<Peer address=\"" + p + "\"/>";
     x += "</Peers></Discovery>";
   }
-  // Large samples (maps) arrive in bursts of fragments; a bigger socket buffer avoids loss and repair.
+  // Large samples (maps) arrive in bursts of fragments; a bigger socket buffer avoids loss and repair. With
+  // min = max = 4 MiB the 1 MiB p99 fell from 5-6 ms to 3-4 ms (dds_latency_bench). Cyclone refuses to start
+  // when it cannot get `min`, so where the kernel caps buffers lower it takes what it gets (and the
+  // participant's start-up warning gives the sysctl command).
   // A writer holding more unacknowledged data than the high watermark blocks until acked; the adaptive
   // default starts at 30 KiB, far below one map, so every map would wait for an ACK of the one before.
-  x += "<Internal><SocketReceiveBufferSize min=\"default\" max=\"4MB\"/>"
+  x += std::string("<Internal><SocketReceiveBufferSize min=\"") +
+       (detail::socketBufferAdvice().empty() ? "4MB" : "default") + "\" max=\"4MB\"/>"
        "<Watermarks><WhcHigh>16MB</WhcHigh><WhcHighInit>16MB</WhcHighInit></Watermarks></Internal>";
   // Expert override for tuning or tracing, appended last so that it wins.
   if (const char* extra = std::getenv("DTRRT_CYCLONEDDS_XML")) x += extra;
