@@ -194,6 +194,34 @@ TEST_F(LaunchTest, SubstitutesVariablesAndPassesTransportSettings) {
   EXPECT_THAT(output(), HasSubstr("[b     ] env: cyclonedds 53 r2"));
 }
 
+// Three robots, each finishing its own run at its own time: the launch ends when the last one has.
+const std::string kFleetHead = "domain: 60\nnamespace: fleet\ngrace_period_s: 1\nrobots:\n  count: 3\n";
+const std::string kRobotRun =
+    "sleep 0.${robot_index}\necho \"ns=$DTRRT_NAMESPACE robot=${robot}\"\nexit ${code}";
+const std::string kPerRobotExitWith = "    per_robot: true\n    exit_with: true\n    after: [hub]\n";
+
+TEST_F(LaunchTest, FleetRunsEveryRobotInItsNamespaceUntilAllHaveFinished) {
+  auto yaml = writeFile("set.yaml", nodeSet(shNode("hub", "echo up; exec sleep 30", kReadyUp) +
+                                                shNode("run", kRobotRun, kPerRobotExitWith),
+                                            kFleetHead + "vars: {code: '0'}\n"));
+  EXPECT_EQ(run({yaml.string()}), 0);
+  for (const std::string k : {"1", "2", "3"}) {
+    EXPECT_THAT(output(), HasSubstr("[run_" + k + " ] ns=fleet/robot" + k + " robot=robot" + k + "\n"));
+  }
+  EXPECT_THAT(output(), HasSubstr("last exit_with instance of run"));
+  EXPECT_THAT(output(), HasSubstr("hub stopped"));
+  EXPECT_TRUE(liveChildren().empty());
+}
+
+TEST_F(LaunchTest, FleetExitsWithTheFirstFailingRobotsCodeOnceAllHaveFinished) {
+  auto yaml = writeFile(
+      "set.yaml",
+      nodeSet(shNode("hub", "echo up; exec sleep 30", kReadyUp) + shNode("run", kRobotRun, kPerRobotExitWith),
+              kFleetHead + "  slots: [{code: '0'}, {code: '3'}, {code: '5'}]\n"));
+  EXPECT_EQ(run({yaml.string()}), 3);
+  EXPECT_THAT(output(), HasSubstr("[run_3 ] ns=fleet/robot3 robot=robot3"));  // it was waited for
+}
+
 struct BadSet {
   const char* label;
   std::string yaml;  // empty: the file does not exist

@@ -20,6 +20,10 @@ TEST(Substitute, ReplacesKnownNamesAndKeepsOtherDollars) {
   EXPECT_EQ(out.value(), "x1y-planner-$HOME-${a}-$");
 }
 
+TEST(Substitute, ListsReferencedNames) {
+  EXPECT_THAT(referencedNames("a${x}b$${y}${z}$w ${open"), ElementsAre("x", "z"));
+}
+
 TEST(Substitute, RejectsUnknownAndUnclosed) {
   EXPECT_THAT(substitute("${missing}", {}).error(), HasSubstr("unknown variable '${missing}'"));
   EXPECT_THAT(substitute("abc ${open", {{"open", "x"}}).error(), HasSubstr("unclosed"));
@@ -145,6 +149,170 @@ TEST(MakePlan, SetOverridesVarsAndWarnsAboutUndeclared) {
 TEST(MakePlan, RejectsRedefiningABuiltIn) {
   const auto set = parsed("vars: {domain: '3'}\nnodes:\n  - {name: a, exec: /bin/true}\n");
   EXPECT_THAT(makePlan(set, {}, "/usr/bin").error(), HasSubstr("built-in ${domain}"));
+}
+
+// A fleet file: a shared mapping node and viewer, per_robot sim and mission; `robots` and `extra` vary.
+std::string fleet(const std::string& robots, const std::string& viewer_extra = "",
+                  const std::string& head = "") {
+  return head + robots +
+         "nodes:\n"
+         "  - {name: mapping, exec: /bin/true}\n"
+         "  - name: sim\n    exec: /bin/true\n    per_robot: true\n    after: [mapping]\n"
+         "    args: ['${namespace}|${robot}|${robot_index}|${node}']\n"
+         "  - {name: mission, exec: /bin/true, per_robot: true, after: [sim], exit_with: true}\n"
+         "  - name: viewer\n    exec: /bin/true\n    after: [mission]\n" +
+         viewer_extra;
+}
+
+std::vector<std::string> names(const LaunchPlan& plan) {
+  std::vector<std::string> out;
+  for (const auto& node : plan.nodes) out.push_back(node.name);
+  return out;
+}
+
+Expected<LaunchPlan> planOf(const std::string& text, const Overrides& overrides = {}) {
+  auto set = parseNodeSet(text, "/tmp");
+  if (!set.ok()) return Expected<LaunchPlan>::failure(set.error());
+  return makePlan(set.value(), overrides, "/usr/bin");
+}
+
+TEST(Fleet, PerRobotNodesBecomeOneNamedInstancePerRobot) {
+  auto plan = planOf(fleet("robots: {count: 3}\n"));
+  ASSERT_TRUE(plan.ok()) << plan.error();
+  EXPECT_THAT(names(plan.value()), ElementsAre("mapping", "sim_1", "sim_2", "sim_3", "mission_1", "mission_2",
+                                               "mission_3", "viewer"));
+  EXPECT_EQ(plan.value().nodes[0].robot, 0);
+  EXPECT_EQ(plan.value().nodes[3].robot, 3);
+  EXPECT_EQ(plan.value().nodes[4].exit_group, "mission");  // its instances end the run together
+  EXPECT_EQ(plan.value().nodes[7].exit_group, "");
+}
+
+TEST(Fleet, DefaultCountIsTheNumberOfSlotsOrOne) {
+  auto one = planOf(fleet(""));
+  ASSERT_TRUE(one.ok()) << one.error();
+  EXPECT_THAT(names(one.value()), ElementsAre("mapping", "sim_1", "mission_1", "viewer"));
+  auto two = planOf(fleet("robots:\n  slots: [{x: '1'}, {x: '2'}]\n"));
+  ASSERT_TRUE(two.ok()) << two.error();
+  EXPECT_EQ(two.value().nodes.size(), 6u);
+}
+
+TEST(Fleet, GivesEachRobotItsJoinedNamespaceInArgvAndEnvironment) {
+  auto plan = planOf(fleet("robots: {count: 2}\n", "    args: ['${namespace}']\n", "namespace: demo\n"));
+  ASSERT_TRUE(plan.ok()) << plan.error();
+  const auto& sim_2 = plan.value().nodes[2];
+  EXPECT_THAT(sim_2.argv, ElementsAre("/bin/true", "demo/robot2|robot2|2|sim_2", "--dds", "fastdds",
+                                      "--domain", "0", "--namespace", "demo/robot2"));
+  EXPECT_EQ(sim_2.env.at("DTRRT_NAMESPACE"), "demo/robot2");
+  EXPECT_EQ(sim_2.ns, "demo/robot2");
+  const auto& viewer = plan.value().nodes.back();
+  EXPECT_THAT(viewer.argv,
+              ElementsAre("/bin/true", "demo", "--dds", "fastdds", "--domain", "0", "--namespace", "demo"));
+  EXPECT_EQ(viewer.env.at("DTRRT_NAMESPACE"), "demo");
+  EXPECT_THAT(plan.value().robot_namespaces, ElementsAre("demo/robot1", "demo/robot2"));
+
+  auto bare = planOf(fleet("robots: {count: 1}\n"));  // no set namespace: just the robot's
+  ASSERT_TRUE(bare.ok()) << bare.error();
+  EXPECT_EQ(bare.value().nodes[1].argv[1], "robot1|robot1|1|sim_1");
+  EXPECT_EQ(bare.value().nodes[1].argv.back(), "robot1");
+
+  auto named = planOf(fleet("robots:\n  namespace: 'r_${id}'\n  slots: [{id: a}, {id: b}]\n"));
+  ASSERT_TRUE(named.ok()) << named.error();
+  EXPECT_EQ(named.value().nodes[2].argv[1], "r_b|r_b|2|sim_2");
+  EXPECT_THAT(planOf(fleet("robots: {count: 2, namespace: same}\n")).error(),
+              HasSubstr("robots 1 and 2 have the same namespace 'same'"));
+}
+
+TEST(Fleet, SlotVariablesOverrideVarsForTheirRobotAndSetHasTheLastWord) {
+  const std::string text =
+      "vars: {start_x: '0'}\nrobots:\n  slots:\n    - {start_x: '2.0', goal: '${robot_index}:9'}\n"
+      "    - {start_x: '3.0', goal: '8'}\n"
+      "nodes:\n"
+      "  - {name: sim, exec: /bin/true, per_robot: true, transport_args: false, args: ['${start_x}', "
+      "'${goal}']}\n"
+      "  - {name: viewer, exec: /bin/true, transport_args: false, args: ['${start_x}']}\n";
+  auto plan = planOf(text);
+  ASSERT_TRUE(plan.ok()) << plan.error();
+  EXPECT_THAT(plan.value().nodes[0].argv, ElementsAre("/bin/true", "2.0", "1:9"));
+  EXPECT_THAT(plan.value().nodes[1].argv, ElementsAre("/bin/true", "3.0", "8"));
+  EXPECT_THAT(plan.value().nodes[2].argv, ElementsAre("/bin/true", "0"));  // shared: the vars value
+  Overrides overrides;
+  overrides.sets = {"start_x=5", "goal=7"};
+  auto set = planOf(text, overrides);
+  ASSERT_TRUE(set.ok()) << set.error();
+  EXPECT_THAT(set.value().nodes[1].argv, ElementsAre("/bin/true", "5", "7"));
+  EXPECT_TRUE(set.value().warnings.empty()) << "goal is declared, in robots.slots";
+}
+
+TEST(Fleet, RobotsFlagOverridesTheCount) {
+  Overrides overrides;
+  overrides.robots = 2;
+  auto plan = planOf(fleet("robots: {count: 5}\n"), overrides);
+  ASSERT_TRUE(plan.ok()) << plan.error();
+  EXPECT_THAT(names(plan.value()),
+              ElementsAre("mapping", "sim_1", "sim_2", "mission_1", "mission_2", "viewer"));
+  overrides.robots = 65;
+  EXPECT_THAT(planOf(fleet(""), overrides).error(), HasSubstr("--robots 65 is outside 0..64"));
+  EXPECT_THAT(planOf(fleet("robots: {count: 65}\n")).error(), HasSubstr("'robots.count' must be 0..64"));
+}
+
+TEST(Fleet, CountAboveTheSlotsIsAnErrorNamingBothNumbers) {
+  const std::string slots = "  slots: [{x: '1'}, {x: '2'}]\n";
+  EXPECT_THAT(planOf(fleet("robots:\n  count: 3\n" + slots)).error(),
+              HasSubstr("robots.count 3 asks for more robots than the 2 entries of robots.slots"));
+  Overrides overrides;
+  overrides.robots = 4;
+  EXPECT_THAT(planOf(fleet("robots:\n" + slots), overrides).error(),
+              HasSubstr("--robots 4 asks for more robots than the 2 entries of robots.slots"));
+  overrides.robots = 1;  // fewer robots than slots: the first ones
+  EXPECT_TRUE(planOf(fleet("robots:\n" + slots), overrides).ok());
+}
+
+TEST(Fleet, SharedNodeCannotUseRobotVariables) {
+  const std::string robots = "vars: {log: 'log_${robot}'}\nrobots:\n  slots: [{goal: '9'}]\n";
+  for (const std::string name : {"robot", "robot_index", "goal", "log"}) {
+    auto plan = planOf(fleet(robots, "    args: ['${" + name + "}']\n"));
+    ASSERT_FALSE(plan.ok()) << name;
+    EXPECT_THAT(plan.error(), HasSubstr("node 'viewer': args: unknown variable '${" + name + "}'"));
+    EXPECT_THAT(plan.error(), HasSubstr("only per_robot nodes have"));
+  }
+  EXPECT_THAT(planOf(fleet("vars: {robot: x}\n")).error(), HasSubstr("may not redefine built-in ${robot}"));
+  EXPECT_THAT(planOf(fleet("robots:\n  slots: [{domain: '3'}]\n")).error(),
+              HasSubstr("robots.slots[0] may not redefine built-in ${domain}"));
+}
+
+TEST(Fleet, AfterMeansTheSameRobotsInstanceOrEveryInstance) {
+  auto plan = planOf(fleet("robots: {count: 2}\n"));
+  ASSERT_TRUE(plan.ok()) << plan.error();
+  const auto& nodes = plan.value().nodes;        // mapping sim_1 sim_2 mission_1 mission_2 viewer
+  EXPECT_THAT(nodes[1].after, ElementsAre(0u));  // per_robot after shared: the shared one
+  EXPECT_THAT(nodes[2].after, ElementsAre(0u));
+  EXPECT_THAT(nodes[3].after, ElementsAre(1u));      // mission_1 after sim_1
+  EXPECT_THAT(nodes[4].after, ElementsAre(2u));      // mission_2 after sim_2
+  EXPECT_THAT(nodes[5].after, ElementsAre(3u, 4u));  // shared after per_robot: every instance
+}
+
+TEST(Fleet, CycleThroughPerRobotNodesIsFound) {
+  auto set = parseNodeSet(
+      "nodes:\n  - {name: hub, exec: x, after: [sim]}\n  - {name: sim, exec: x, per_robot: true, after: "
+      "[hub]}\n",
+      "/tmp");
+  ASSERT_FALSE(set.ok());
+  EXPECT_THAT(set.error(), HasSubstr("cycle in 'after': hub -> sim -> hub"));
+}
+
+TEST(Fleet, CountZeroDropsPerRobotNodesAndAfterEntriesNamingThem) {
+  auto plan = planOf(fleet("robots: {count: 0}\n", "    args: ['${namespace}']\n"));
+  ASSERT_TRUE(plan.ok()) << plan.error();
+  EXPECT_THAT(names(plan.value()), ElementsAre("mapping", "viewer"));
+  EXPECT_TRUE(plan.value().nodes[1].after.empty());
+  EXPECT_TRUE(plan.value().robot_namespaces.empty());
+}
+
+TEST(Fleet, InstanceNamedLikeASharedNodeIsAnError) {
+  auto plan = planOf(
+      "nodes:\n  - {name: sim, exec: /bin/true, per_robot: true}\n  - {name: sim_2, exec: /bin/true}\n"
+      "robots: {count: 2}\n");
+  EXPECT_THAT(plan.error(), HasSubstr("robot 2's instance of per_robot node 'sim' would be named 'sim_2'"));
 }
 
 TEST(FindExecutable, LooksInBinDirThenPathThenYamlDir) {

@@ -6,6 +6,7 @@ find_package(spdlog REQUIRED)
 add_library(dtrrt_launch_lib STATIC
   node_set.cpp
   substitute.cpp
+  fleet.cpp
   launch_plan.cpp
   child_process.cpp
   output.cpp

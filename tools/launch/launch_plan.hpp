@@ -19,7 +19,8 @@ struct Overrides {
   std::optional<std::string> dds;  // the default vendor; a node's own `dds` still wins
   std::optional<double> grace_period_s;
   std::optional<std::string> secure;  // DDS Security directory for every DDS node
-  std::vector<std::string> sets;      // "key=value", each overriding or adding a `vars` entry
+  std::vector<std::string> sets;      // "key=value", each overriding or adding a `vars` entry (or slot entry)
+  std::optional<int> robots;          // robots.count
 };
 
 struct PlannedNode {
@@ -35,6 +36,10 @@ struct PlannedNode {
   bool required = true;
   bool exit_with = false;
   int stop_signal = 2;
+  std::string ns;  // the namespace it gets: the set's, or for a per_robot node its robot's joined one
+  int robot = 0;   // 1..N for an instance of a per_robot node; 0 for a shared node
+  // For the instances of an exit_with per_robot node, that node's name: the run ends once all have exited.
+  std::string exit_group;
 };
 
 struct LaunchPlan {
@@ -42,7 +47,8 @@ struct LaunchPlan {
   int domain = 0;
   std::string ns;
   double grace_period_s = 3.0;
-  std::string secure;  // absolute; empty: no DDS Security
+  std::string secure;                         // absolute; empty: no DDS Security
+  std::vector<std::string> robot_namespaces;  // robot k's joined namespace at k-1; empty without robots
   std::vector<std::string> warnings;
 };
 

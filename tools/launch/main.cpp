@@ -2,6 +2,7 @@
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <iostream>
 
 #include "launch_plan.hpp"
@@ -30,6 +31,9 @@ void addOptions(CLI::App& app, Options& options) {
                  "DDS Security directory (scripts/make_pki.sh) for every DDS node; overrides 'secure'");
   app.add_option("--set", options.overrides.sets, "override a 'vars' entry: key=value (repeatable)")
       ->allow_extra_args(false);  // one key=value per --set, so that a later positional is not taken
+  app.add_option("--robots", options.overrides.robots,
+                 "number of robots the per_robot nodes are started for (overrides robots.count)")
+      ->check(CLI::Range(0, kMaxRobots));
   app.add_option("--grace", options.overrides.grace_period_s,
                  "seconds between the stop signal and SIGKILL (overrides grace_period_s)")
       ->check(CLI::NonNegativeNumber);
@@ -42,10 +46,25 @@ std::vector<std::string> nodeNames(const NodeSet& set) {
   return names;
 }
 
+std::vector<std::string> nodeNames(const LaunchPlan& plan) {
+  std::vector<std::string> names;
+  for (const auto& node : plan.nodes) names.push_back(node.name);
+  return names;
+}
+
 void printPlan(const LaunchPlan& plan) {
+  const bool fleet =
+      std::any_of(plan.nodes.begin(), plan.nodes.end(), [](const auto& n) { return n.robot > 0; });
+  if (fleet) {
+    std::string namespaces;
+    for (const auto& ns : plan.robot_namespaces) namespaces += (namespaces.empty() ? "" : ", ") + ns;
+    spdlog::info("{} robot(s): {}", plan.robot_namespaces.size(), namespaces);
+  }
   for (const auto& node : plan.nodes) {
-    spdlog::info("{} ({}{}{}): {}", node.name, node.dds, node.required ? ", required" : "",
-                 node.exit_with ? ", exit_with" : "", displayCommand(node.argv));
+    const std::string robot = node.robot > 0 ? ", robot " + std::to_string(node.robot) : "";
+    spdlog::info("{} ({}{}{}{}, namespace '{}'): {}", node.name, node.dds, robot,
+                 node.required ? ", required" : "", node.exit_with ? ", exit_with" : "", node.ns,
+                 displayCommand(node.argv));
   }
 }
 
@@ -75,6 +94,7 @@ int run(int argc, char** argv) {
     spdlog::error("{}: {}", options.file, plan.error());
     return kExitBadConfig;
   }
+  setupLauncherLog(prefixWidth(nodeNames(plan.value())));  // per_robot instances have longer names
   for (const auto& warning : plan.value().warnings) spdlog::warn("{}", warning);
   if (options.dry_run) {
     printPlan(plan.value());

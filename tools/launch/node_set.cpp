@@ -105,11 +105,44 @@ NodeSpec parseNode(const YAML::Node& node, std::vector<std::string>& warnings) {
     spec.transport_args = as<bool>(node["transport_args"], "transport_args", "true or false");
   }
   if (node["stop_signal"]) spec.stop_signal = parseStopSignal(node["stop_signal"]);
-  static const std::set<std::string> known{
-      "name",     "exec",      "args",           "dds",        "env", "ready", "ready_timeout_s", "after",
-      "required", "exit_with", "transport_args", "stop_signal"};
+  if (node["per_robot"]) spec.per_robot = as<bool>(node["per_robot"], "per_robot", "true or false");
+  static const std::set<std::string> known{"name",
+                                           "exec",
+                                           "args",
+                                           "dds",
+                                           "env",
+                                           "ready",
+                                           "ready_timeout_s",
+                                           "after",
+                                           "required",
+                                           "exit_with",
+                                           "transport_args",
+                                           "stop_signal",
+                                           "per_robot"};
   warnUnknownKeys(node, known, ctx, warnings);
   return spec;
+}
+
+RobotsSpec parseRobots(const YAML::Node& node, std::vector<std::string>& warnings) {
+  if (!node.IsMap()) fail(node, "'robots' must be a map with 'count', 'namespace' and/or 'slots'");
+  RobotsSpec robots;
+  if (node["count"]) {
+    robots.count = as<int>(node["count"], "robots.count", "an integer");
+    if (*robots.count < 0 || *robots.count > kMaxRobots) {
+      fail(node["count"], "'robots.count' must be 0.." + std::to_string(kMaxRobots) + ", got " +
+                              std::to_string(*robots.count));
+    }
+  }
+  if (node["namespace"])
+    robots.ns_pattern = as<std::string>(node["namespace"], "robots.namespace", "a string");
+  if (const YAML::Node slots = node["slots"]) {
+    if (!slots.IsSequence()) fail(slots, "'robots.slots' must be a list of maps, one per robot");
+    for (std::size_t i = 0; i < slots.size(); ++i) {
+      robots.slots.push_back(asStringMap(slots[i], "robots.slots[" + std::to_string(i) + "]"));
+    }
+  }
+  warnUnknownKeys(node, {"count", "namespace", "slots"}, "'robots'", warnings);
+  return robots;
 }
 
 void checkNames(const std::vector<NodeSpec>& nodes) {
@@ -138,12 +171,13 @@ NodeSet parseRoot(const YAML::Node& root, const std::filesystem::path& yaml_dir)
   if (root["grace_period_s"]) set.grace_period_s = nonNegative(root["grace_period_s"], "grace_period_s");
   if (root["vars"]) set.vars = asStringMap(root["vars"], "vars");
   if (root["secure"]) set.secure = as<std::string>(root["secure"], "secure", "a string (a directory)");
+  if (root["robots"]) set.robots = parseRobots(root["robots"], set.warnings);
   const YAML::Node nodes = root["nodes"];
   if (!nodes || !nodes.IsSequence() || nodes.size() == 0) {
     throw SpecError("the node set needs a non-empty 'nodes' list");
   }
   for (const auto& node : nodes) set.nodes.push_back(parseNode(node, set.warnings));
-  warnUnknownKeys(root, {"domain", "namespace", "dds", "grace_period_s", "vars", "secure", "nodes"},
+  warnUnknownKeys(root, {"domain", "namespace", "dds", "grace_period_s", "vars", "secure", "robots", "nodes"},
                   "the node set", set.warnings);
   checkNames(set.nodes);
   return set;

@@ -22,7 +22,17 @@ struct NodeSpec {
   bool required = true;
   bool exit_with = false;
   bool transport_args = true;
-  int stop_signal = 2;  // SIGINT
+  int stop_signal = 2;     // SIGINT
+  bool per_robot = false;  // one instance per robot, named <name>_<k>, in the robot's namespace
+};
+
+inline constexpr int kMaxRobots = 64;
+
+// The `robots:` block: how many robots the per_robot nodes are started for, and what sets each apart.
+struct RobotsSpec {
+  std::optional<int> count;                               // unset: the number of slots, or 1 without slots
+  std::string ns_pattern = "robot${robot_index}";         // each robot's own namespace
+  std::vector<std::map<std::string, std::string>> slots;  // robot k's extra ${...} variables; may be empty
 };
 
 struct NodeSet {
@@ -33,11 +43,13 @@ struct NodeSet {
   std::map<std::string, std::string> vars;
   std::string secure;  // DDS Security directory for every DDS node (--secure DIR); empty: none
   std::vector<NodeSpec> nodes;
+  RobotsSpec robots;
   std::filesystem::path yaml_dir;     // absolute
   std::vector<std::string> warnings;  // unknown keys and the like; loading still succeeded
 };
 
 // Reads and checks a node-set file: structure, types, duplicate names, `after` naming known nodes, no cycle.
+// Nodes are checked as written: a cycle through per_robot nodes is one for any robot count.
 Expected<NodeSet> loadNodeSet(const std::filesystem::path& file);
 
 // The same from text (tests); `yaml_dir` stands for the file's directory.

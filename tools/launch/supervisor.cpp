@@ -231,14 +231,43 @@ void Supervisor::onExit(Node& node, int wait_status) {
   if (stopping_) {
     spdlog::info("{} stopped ({})", name, status);
   } else if (node.spec->exit_with) {
-    spdlog::info("{} exited ({}); it is exit_with: stopping the others", name, status);
-    beginStop(exitCodeOf(wait_status), name + " finished");
+    onExitWith(node, wait_status);
   } else if (node.spec->required) {
     spdlog::error("required node {} died ({})", name, status);
     beginStop(kExitNodeFailed, "required node " + name + " died");
   } else {
     onOptionalExit(node, wait_status);
   }
+}
+
+// An exit_with node ends the run with its exit code. The instances of an exit_with per_robot node end it
+// together: each robot finishes its own run, so the set stops once the last has exited, with the code of the
+// first that failed (0 when none did).
+void Supervisor::onExitWith(Node& node, int wait_status) {
+  const std::string& name = node.spec->name;
+  const std::string status = describeStatus(wait_status);
+  const std::string& group = node.spec->exit_group;
+  if (group.empty()) {
+    spdlog::info("{} exited ({}); it is exit_with: stopping the others", name, status);
+    beginStop(exitCodeOf(wait_status), name + " finished");
+    return;
+  }
+  if (const int code = exitCodeOf(wait_status); code != 0) group_failure_.emplace(group, code);
+  const auto running = std::count_if(nodes_.begin(), nodes_.end(), [&](const Node& other) {
+    return other.spec->exit_group == group && !other.exited;
+  });
+  if (running > 0) {
+    spdlog::info("{} exited ({}); exit_with: waiting for {} more instance(s) of {}", name, status, running,
+                 group);
+    // Like a one-shot step: a clean finish frees whatever waits for this instance.
+    if (WIFEXITED(wait_status) && WEXITSTATUS(wait_status) == 0) markReady(node, "finished");
+    return;
+  }
+  const auto failure = group_failure_.find(group);
+  spdlog::info("{} exited ({}); it is the last exit_with instance of {}: stopping the others", name, status,
+               group);
+  beginStop(failure == group_failure_.end() ? 0 : failure->second,
+            "every instance of " + group + " finished");
 }
 
 // A node that is not required may finish; one that finishes cleanly before it is ready counts as ready.

@@ -2,6 +2,7 @@
 // Runs a launch plan: starts nodes in dependency order once their dependencies are ready, relays their
 // output, and stops them all when asked to, when a required node dies, or when an exit_with node exits.
 #include <chrono>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -50,6 +51,7 @@ class Supervisor {
   void reap();
   void onExit(Node& node, int wait_status);
   void onOptionalExit(Node& node, int wait_status);
+  void onExitWith(Node& node, int wait_status);
   void checkDeadlines();
   void beginStop(int exit_code, const std::string& why);
   void killAll(bool verbose);
@@ -68,6 +70,8 @@ class Supervisor {
   bool killed_ = false;
   bool all_ready_reported_ = false;
   int exit_code_ = 0;
+  // Per exit_group: the code of its first instance that exited with a non-zero one.
+  std::map<std::string, int> group_failure_;
   Clock::time_point start_time_, kill_deadline_, give_up_deadline_;
 };
 
