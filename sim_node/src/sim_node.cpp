@@ -140,7 +140,67 @@ Expected<void> SimNode::connect(const transport::TransportOptions& transport) {
       events);
   if (!sub) return Error{"cannot subscribe to trajectory: " + sub.error()};
   trajSub_ = std::move(sub.value());
+  return params_.fleet_topic.empty() ? Expected<void>{} : connectFleet();
+}
+
+Expected<void> SimNode::connectFleet() {
+  robotId_ = participant_->options().ns.empty() ? participant_->guid() : participant_->options().ns;
+  // Best effort and volatile: only the latest body matters, and a lost one is replaced 20 ms later.
+  auto pub = participant_->createPublisher<msgs::dtrrt_msgs::FleetBody>(params_.fleet_topic,
+                                                                         transport::QosProfile::kSensor);
+  if (!pub) return Error{"fleet: " + pub.error()};
+  bodyPub_ = std::move(pub.value());
+  auto sub = participant_->createSubscriber<msgs::dtrrt_msgs::FleetBody>(
+      params_.fleet_topic, transport::QosProfile::kSensor, [this](const msgs::dtrrt_msgs::FleetBody& b) {
+        if (b.robot == robotId_) return;
+        if (!std::isfinite(b.x) || !std::isfinite(b.y) || !std::isfinite(b.radius) || b.radius <= 0.0 ||
+            b.radius > 10.0) {
+          refusals_.note("fleet", "body of " + b.robot.substr(0, 64) + " is not finite or has a bad radius");
+          return;
+        }
+        std::lock_guard<std::mutex> lock(inboxMutex_);
+        otherBodies_[b.robot] = b;
+        otherBodiesChanged_ = true;
+      });
+  if (!sub) return Error{"fleet: " + sub.error()};
+  bodySub_ = std::move(sub.value());
+  spdlog::info("fleet: sharing the world on {} as '{}'", bodyPub_->topic(), robotId_);
   return {};
+}
+
+void SimNode::publishBody(double now) {
+  msgs::dtrrt_msgs::FleetBody b;
+  b.header.stamp = toStamp(now);
+  b.header.frame_id = params_.frame_id;
+  b.robot = robotId_;
+  b.x = state_.x;
+  b.y = state_.y;
+  b.theta = state_.theta;
+  b.v = state_.v;
+  b.omega = state_.omega;
+  b.radius = limits_.radius;
+  if (auto st = bodyPub_->publish(b); !st) spdlog::warn("fleet body not sent: {}", st.error());
+}
+
+// The other robots stay where they were last heard of: a robot whose simulator stopped is still standing
+// there.
+void SimNode::takeOtherRobots() {
+  std::vector<Shape> others;
+  {
+    std::lock_guard<std::mutex> lock(inboxMutex_);
+    if (!otherBodiesChanged_) return;
+    otherBodiesChanged_ = false;
+    for (const auto& [name, b] : otherBodies_) {
+      Shape s;
+      s.kind = Shape::Kind::Circle;
+      s.radius = b.radius;
+      s.path = {{b.x, b.y}};
+      s.name = name;
+      others.push_back(std::move(s));
+    }
+  }
+  if (others.size() != world_.otherRobots().size()) spdlog::info("fleet: {} other robots", others.size());
+  world_.setOtherRobots(std::move(others));
 }
 
 void SimNode::takeInbox(double now) {
@@ -216,6 +276,7 @@ void SimNode::step(double now, double dt) {
     dropObstacleAhead();
   }
   takeInbox(now);
+  takeOtherRobots();
   monitorStopZone(now);
   const core::Velocity cmd = controller_.update(state_, now, dt);
   const core::State before = state_;
@@ -318,6 +379,7 @@ int SimNode::run() {
   const int scanEvery = std::max(1, static_cast<int>(std::lround(params_.rate_hz / params_.scan_rate_hz)));
   const int statusEvery =
       std::max(1, static_cast<int>(std::lround(params_.rate_hz / params_.status_rate_hz)));
+  const int bodyEvery = std::max(1, static_cast<int>(std::lround(params_.rate_hz / params_.fleet_rate_hz)));
   simStart_ = clock();
   const double clearance = world_.clearance({state_.x, state_.y}, 0.0) - limits_.radius;
   if (clearance < 0.0) spdlog::warn("the robot starts in collision (clearance {:.3f} m)", clearance);
@@ -346,6 +408,7 @@ int SimNode::run() {
     }
     if (tick % scanEvery == 0) publishScan(now);
     if (tick % statusEvery == 0) publishStatus(now);
+    if (bodyPub_ && tick % bodyEvery == 0) publishBody(now);
     if (Clock::now() - next > 20 * period) next = Clock::now();  // fell far behind (suspended): do not race
   }
   const std::string summary = summaryJson();

@@ -1,6 +1,7 @@
 #pragma once
 // The robot simulator process: integrates the dynamics at a fixed rate in the world, runs the onboard
 // controller on the received trajectory, and publishes odometry, ground truth, a laser scan and its status.
+#include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -35,6 +36,9 @@ class SimNode {
   void monitorStopZone(double now);
   void dropObstacleAhead();
   void publishStatus(double now);
+  Expected<void> connectFleet();
+  void publishBody(double now);
+  void takeOtherRobots();
   std::string summaryJson() const;
   /// This robot's clock: the wall clock, offset by clock_offset_s (a robot whose clock is not synchronised).
   double clock() const { return runtime::wallSeconds() + params_.clock_offset_s; }
@@ -59,6 +63,9 @@ class SimNode {
   std::string ignoredWriterNotice_;  // set when a sample of another writer was ignored
   std::string ignoredWriter_;        // whose: the GUID, for the log
   std::vector<double> latencyMs_;    // trajectory stamp to arrival
+  std::map<std::string, msgs::dtrrt_msgs::FleetBody> otherBodies_;  // the fleet's robots but this one
+  bool otherBodiesChanged_ = false;
+  std::string robotId_;  // this robot's name on the fleet topic
 
   std::unique_ptr<transport::Participant> participant_;
   std::unique_ptr<transport::Publisher<msgs::nav_msgs::Odometry>> odomPub_;
@@ -68,6 +75,8 @@ class SimNode {
   std::unique_ptr<transport::Publisher<msgs::tf2_msgs::TFMessage>> tfPub_;
   std::unique_ptr<transport::Publisher<msgs::tf2_msgs::TFMessage>> tfStaticPub_;
   std::unique_ptr<transport::Subscriber<msgs::dtrrt_msgs::Trajectory>> trajSub_;
+  std::unique_ptr<transport::Publisher<msgs::dtrrt_msgs::FleetBody>> bodyPub_;
+  std::unique_ptr<transport::Subscriber<msgs::dtrrt_msgs::FleetBody>> bodySub_;
 
   // What the tests and the summary count.
   ControlMode lastMode_ = ControlMode::Idle;

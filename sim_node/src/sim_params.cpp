@@ -42,6 +42,10 @@ void bindParams(runtime::ParamBinder& b, SimParams& p) {
   b.add("laser_frame_id", p.laser_frame_id, "Laser frame id (tf_static: robot -> laser)");
   b.add("log_level", p.log_level, "trace, debug, info, warn or error");
   b.add("summary_file", p.summary_file, "Write a JSON summary here on exit");
+  b.add("fleet_topic", p.fleet_topic,
+        "Share the world with other robots' simulators on this absolute topic (e.g. /fleet/bodies); empty: "
+        "none");
+  b.add("fleet_rate_hz", p.fleet_rate_hz, "How often this robot's body goes out on fleet_topic (Hz)");
 }
 
 Expected<void> validate(const SimParams& p) {
@@ -57,6 +61,9 @@ Expected<void> validate(const SimParams& p) {
   need(p.odom_rate_hz > 0.0 && p.odom_rate_hz <= p.rate_hz, "odom_rate_hz must be in (0, rate_hz]");
   need(p.scan_rate_hz > 0.0 && p.scan_rate_hz <= p.rate_hz, "scan_rate_hz must be in (0, rate_hz]");
   need(p.status_rate_hz > 0.0 && p.status_rate_hz <= p.rate_hz, "status_rate_hz must be in (0, rate_hz]");
+  need(p.fleet_rate_hz > 0.0 && p.fleet_rate_hz <= p.rate_hz, "fleet_rate_hz must be in (0, rate_hz]");
+  need(p.fleet_topic.empty() || p.fleet_topic.front() == '/',
+       "fleet_topic must be absolute (start with '/'), so that every robot's simulator uses the same topic");
   need(std::isfinite(p.start_x) && std::isfinite(p.start_y) && std::isfinite(p.start_theta),
        "start pose must be finite");
   need(p.scan_beams >= 1 && p.scan_beams <= 16384, "scan_beams must be in [1, 16384]");

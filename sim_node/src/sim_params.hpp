@@ -39,6 +39,10 @@ struct SimParams {
   std::string laser_frame_id = "laser";  // the scan's frame, at the robot's centre (tf_static)
   std::string log_level = "info";
   std::string summary_file;  // written on exit: collisions, min clearance, distance travelled (JSON)
+  // A world shared with other robots' simulators: each publishes its body on this topic (absolute, e.g.
+  // /fleet/bodies, so outside the robots' namespaces) and sees the others'. Empty: a world of its own.
+  std::string fleet_topic;
+  double fleet_rate_hz = 50.0;
 };
 
 void bindParams(runtime::ParamBinder& binder, SimParams& p);

@@ -112,6 +112,7 @@ double World::gridClearance(core::Point2 p) const {
 double World::clearance(core::Point2 p, double t) const {
   double c = gridClearance(p);
   for (const Shape& s : shapes_) c = std::min(c, s.distance(p, t));
+  for (const Shape& s : others_) c = std::min(c, s.distance(p, t));
   return c;
 }
 
@@ -136,6 +137,7 @@ double World::rayCast(core::Point2 o, double angle, double maxRange, double t) c
   const core::Point2 d{std::cos(angle), std::sin(angle)};
   double range = gridRay(o, d, maxRange);
   for (const Shape& s : shapes_) range = std::min(range, s.rayHit(o, d, t));
+  for (const Shape& s : others_) range = std::min(range, s.rayHit(o, d, t));
   return std::min(range, maxRange);
 }
 

@@ -42,6 +42,10 @@ class World {
   const core::DistanceField& field() const { return *field_; }
   const std::vector<Shape>& shapes() const { return shapes_; }
   void addShape(Shape shape) { shapes_.push_back(std::move(shape)); }
+  /// The other robots of a shared world (a fleet): discs where their simulators last said they were. They
+  /// block the laser and count as contacts like any obstacle.
+  void setOtherRobots(std::vector<Shape> others) { others_ = std::move(others); }
+  const std::vector<Shape>& otherRobots() const { return others_; }
 
  private:
   double gridRay(core::Point2 o, core::Point2 d, double maxRange) const;
@@ -49,6 +53,7 @@ class World {
 
   std::shared_ptr<const core::DistanceField> field_;
   std::vector<Shape> shapes_;
+  std::vector<Shape> others_;
 };
 
 }  // namespace dtrrt::sim

@@ -18,8 +18,16 @@ namespace {
 TEST(TopicName, NamespaceIsOptional) {
   EXPECT_EQ(topicName("", "map").value(), "rt/map");
   EXPECT_EQ(topicName("robot1", "map").value(), "rt/robot1/map");
-  EXPECT_EQ(topicName("/robot1/", "/map").value(), "rt/robot1/map");
+  EXPECT_EQ(topicName("/robot1/", "map").value(), "rt/robot1/map");
+  EXPECT_EQ(topicName("/robot1/", "map/").value(), "rt/robot1/map");
   EXPECT_EQ(topicName("fleet/robot1", "goal_pose").value(), "rt/fleet/robot1/goal_pose");
+}
+
+// As ROS 2 resolves names: a leading '/' makes a name absolute, outside the namespace.
+TEST(TopicName, AnAbsoluteNameIgnoresTheNamespace) {
+  EXPECT_EQ(topicName("robot1", "/fleet/bodies").value(), "rt/fleet/bodies");
+  EXPECT_EQ(topicName("", "/map").value(), "rt/map");
+  EXPECT_FALSE(topicName("robot1", "/"));
 }
 
 TEST(TopicName, RejectsBadNames) {

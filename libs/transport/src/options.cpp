@@ -65,7 +65,9 @@ std::string_view trimSlashes(std::string_view s) {
 }  // namespace
 
 Expected<std::string> topicName(std::string_view ns, std::string_view name) {
-  const auto n = trimSlashes(ns);
+  // As in ROS 2, a name that starts with '/' is absolute: the namespace does not apply (a fleet's shared
+  // topics live outside the robots' namespaces).
+  const auto n = !name.empty() && name.front() == '/' ? std::string_view{} : trimSlashes(ns);
   const auto t = trimSlashes(name);
   if (t.empty()) return Error{"topic name is empty"};
   if (!validNameChars(n))

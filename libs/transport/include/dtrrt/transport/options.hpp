@@ -58,7 +58,8 @@ Expected<void> waitInterfaceRunning(const std::string& nameOrAddress, double wai
 // naming it.
 Expected<std::string> resolvePeer(const std::string& hostOrAddress, double wait_s);
 
-// "rt/<ns>/<name>" with the namespace's leading and trailing slashes trimmed; an error names what is wrong.
+// "rt/<ns>/<name>" with the namespace's leading and trailing slashes trimmed, or "rt/<name>" for an absolute
+// name ("/fleet/bodies"), as ROS 2 resolves names; an error names what is wrong.
 Expected<std::string> topicName(std::string_view ns, std::string_view name);
 
 }  // namespace dtrrt::transport
