@@ -82,6 +82,43 @@ Intrusion CollisionMonitor::check(const core::State& robot, const std::vector<co
   return out;
 }
 
+Intrusion CollisionMonitor::checkMovers(const core::State& robot, const std::vector<Mover>& movers,
+                                        const std::vector<core::State>& intended) const {
+  Intrusion out;
+  if (movers.empty()) return out;
+  const double v = std::abs(robot.v);
+  // At least 1.5 s: a robot that starts again after a stop is slow, and its own stopping time would let it
+  // creep into a robot it is about to meet.
+  const double window = std::max(1.5, params_.reactionTime + v / params_.limits.maxAccel + 0.5);
+  // Own poses every `step` seconds: the trajectory ahead, or braking where there is none.
+  std::vector<core::State> own = intended.empty() ? stopZone(robot) : intended;
+  if (own.empty() || std::hypot(own.front().x - robot.x, own.front().y - robot.y) > 1e-6) {
+    own.insert(own.begin(), robot);
+  }
+  const auto steps = static_cast<std::size_t>(std::ceil(window / params_.step));
+  double nearest = 1e300;
+  for (const Mover& m : movers) {
+    const double reach = params_.limits.radius + m.radius + params_.margin;
+    const double d0 = std::hypot(m.state.x - robot.x, m.state.y - robot.y);
+    // Farther than both can travel in the window: cannot meet.
+    if (d0 - reach > window * (params_.limits.maxV + std::abs(m.state.v)) || d0 >= nearest) continue;
+    core::State other = m.state;
+    for (std::size_t k = 0; k <= steps; ++k) {
+      const core::State& self = own[std::min(k, own.size() - 1)];
+      const double d = std::hypot(other.x - self.x, other.y - self.y);
+      if (d < reach && d < d0 - 1e-9) {
+        out.intruded = true;
+        out.distance = d0;
+        nearest = d0;
+        break;
+      }
+      other = core::integrate(other, {other.v, other.omega}, params_.step);
+    }
+  }
+  if (out.intruded) out.zoneLength = v * window;
+  return out;
+}
+
 std::vector<core::Point2> scanPoints(const core::State& pose, double angleMin, double angleIncrement,
                                      const std::vector<float>& ranges, double rangeMin, double rangeMax) {
   std::vector<core::Point2> out;

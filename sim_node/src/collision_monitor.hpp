@@ -23,6 +23,12 @@ struct CollisionMonitorParams {
   double step = 0.02;          ///< s between the sampled poses of the swept motion
 };
 
+/// Another robot as it reports itself on the fleet topic (a V2V broadcast): pose, velocities and size.
+struct Mover {
+  core::State state;
+  double radius = 0.25;
+};
+
 struct Intrusion {
   bool intruded = false;
   double distance = 0.0;    ///< m from the robot centre to the intruding point
@@ -41,6 +47,13 @@ class CollisionMonitor {
   /// Checks obstacle points (world frame) against the stop zone.
   Intrusion check(const core::State& robot, const std::vector<core::Point2>& points,
                   const std::vector<core::State>& intended = {}) const;
+  /// Checks other robots, each predicted at its reported velocities, against the robot's own motion (along
+  /// `intended`, sampled every `step` s from now, or its braking motion): an intrusion when the two discs
+  /// (plus the margin) would touch within the robot's stopping time plus a reaction time and half a second
+  /// (at least 1.5 s), and the robots are closing. A laser point is where another robot is; this is where it is going, which
+  /// for two robots closing at twice the top speed is the difference between stopping and contact.
+  Intrusion checkMovers(const core::State& robot, const std::vector<Mover>& movers,
+                        const std::vector<core::State>& intended = {}) const;
   /// Seconds of trajectory that `intended` must cover to hold the stopping distance at any speed.
   double horizon() const {
     return params_.reactionTime + params_.limits.maxV / params_.limits.maxAccel + 0.5;

@@ -105,8 +105,13 @@ core::TrajectoryPoint OnboardController::referenceAt(double now) const {
 }
 
 std::vector<core::State> OnboardController::intendedPath(double now, double horizon, double step) const {
+  if (!protective_.empty() || mode_ != ControlMode::Tracking) return {};
+  return pathIfReleased(now, horizon, step);
+}
+
+std::vector<core::State> OnboardController::pathIfReleased(double now, double horizon, double step) const {
   std::vector<core::State> out;
-  if (!active_ || !protective_.empty() || mode_ != ControlMode::Tracking) return out;
+  if (!active_) return out;
   const double end = current_.start + current_.trajectory.points.back().t;
   for (double t = now; t <= std::min(now + horizon, end) + 1e-9; t += step) {
     const core::TrajectoryPoint p = referenceAt(t);

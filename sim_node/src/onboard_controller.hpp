@@ -53,6 +53,8 @@ class OnboardController {
   /// Where the trajectory being tracked takes the robot from `now`, every `step` s for `horizon` s; empty
   /// when nothing is tracked (idle, braking, a protective stop).
   std::vector<core::State> intendedPath(double now, double horizon, double step) const;
+  /// The same path as if a protective stop were released now: whether releasing it would be safe.
+  std::vector<core::State> pathIfReleased(double now, double horizon, double step) const;
 
   /// The velocities to command this cycle (already within the acceleration and velocity limits).
   core::Velocity update(const core::State& robot, double now, double dt);

@@ -190,7 +190,9 @@ void SimNode::takeOtherRobots() {
     std::lock_guard<std::mutex> lock(inboxMutex_);
     if (!otherBodiesChanged_) return;
     otherBodiesChanged_ = false;
+    movers_.clear();
     for (const auto& [name, b] : otherBodies_) {
+      movers_.push_back({{b.x, b.y, b.theta, b.v, b.omega}, b.radius});
       Shape s;
       s.kind = Shape::Kind::Circle;
       s.radius = b.radius;
@@ -239,18 +241,21 @@ void SimNode::takeInbox(double now) {
 
 void SimNode::monitorStopZone(double now) {
   if (!params_.collision_monitor) return;
-  const Intrusion in =
-      monitor_.check(state_, scanPoints_, controller_.intendedPath(now, monitor_.horizon(), 0.02));
+  const std::vector<core::State> path = controller_.intendedPath(now, monitor_.horizon(), 0.02);
+  Intrusion in = monitor_.check(state_, scanPoints_, path);
+  const bool byLaser = in.intruded;
+  // Another robot is checked against where this one would go if it were not stopped, so that a stop for a
+  // robot on a collision course ends only when the course no longer collides, not once this one is at rest.
+  if (!byLaser) in = monitor_.checkMovers(state_, movers_, controller_.pathIfReleased(now, monitor_.horizon(), 0.02));
   if (in.intruded) {
+    const std::string what = byLaser ? fmt::format("obstacle {:.2f} m away in the stop zone", in.distance)
+                                     : fmt::format("robot {:.2f} m away on a collision course", in.distance);
     if (!controller_.protectiveStopActive()) {
       ++protectiveStops_;
-      spdlog::warn(
-          "collision monitor: obstacle {:.2f} m away in the stop zone ({:.2f} m at v {:.2f}): braking",
-          in.distance, in.zoneLength, state_.v);
+      spdlog::warn("collision monitor: {} ({:.2f} m at v {:.2f}): braking", what, in.zoneLength, state_.v);
     }
     lastIntrusion_ = now;
-    controller_.protectiveStop(
-        fmt::format("collision monitor: obstacle {:.2f} m away in the stop zone", in.distance));
+    controller_.protectiveStop("collision monitor: " + what);
   } else if (controller_.protectiveStopActive() && now - lastIntrusion_ > 0.5) {
     // Held a little after the zone clears, so that a flickering beam does not start and stop the robot.
     spdlog::info("collision monitor: stop zone clear");

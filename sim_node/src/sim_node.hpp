@@ -65,6 +65,7 @@ class SimNode {
   std::vector<double> latencyMs_;    // trajectory stamp to arrival
   std::map<std::string, msgs::dtrrt_msgs::FleetBody> otherBodies_;  // the fleet's robots but this one
   bool otherBodiesChanged_ = false;
+  std::vector<Mover> movers_;  // the same, for the collision monitor
   std::string robotId_;  // this robot's name on the fleet topic
 
   std::unique_ptr<transport::Participant> participant_;
