@@ -368,10 +368,12 @@ std::string SimNode::summaryJson() const {
       R"("ignored_trajectories": {}, "refused_trajectories": {}, "protective_stops": {}, )"
       R"("clock_skewed": {}, "clock_offset_s": {:.3f}, "trajectory_latency_p50_ms": {:.2f}, )"
       R"("trajectory_latency_p99_ms": {:.2f}, )"
-      R"("ticks": {}, "jitter_p50_us": {:.1f}, "jitter_p99_us": {:.1f}, "jitter_max_us": {:.1f}}})",
+      R"("ticks": {}, "loop_rate_hz": {:.2f}, "jitter_p50_us": {:.1f}, "jitter_p99_us": {:.1f}, )"
+      R"("jitter_max_us": {:.1f}}})",
       collisions_, minClearance_, distance_, state_.x, state_.y, binding_.ignored(), refusedTrajectories_,
       protectiveStops_, controller_.clockSkewed(), controller_.clockOffset().value_or(0.0),
-      quantile(latencyMs_, 50), quantile(latencyMs_, 99), jitterUs_.size(), quantile(jitterUs_, 50),
+      quantile(latencyMs_, 50), quantile(latencyMs_, 99), jitterUs_.size(),
+      loopSeconds_ > 0.0 ? static_cast<double>(jitterUs_.size()) / loopSeconds_ : 0.0, quantile(jitterUs_, 50),
       quantile(jitterUs_, 99),
       jitterUs_.empty() ? 0.0 : *std::max_element(jitterUs_.begin(), jitterUs_.end()));
 }
@@ -395,6 +397,7 @@ int SimNode::run() {
   fixed.transforms.push_back(toTransform({}, simStart_, params_.child_frame_id, params_.laser_frame_id));
   if (auto st = tfStaticPub_->publish(fixed); !st) spdlog::warn("tf_static not sent: {}", st.error());
   auto next = Clock::now();
+  const auto loopStart = Clock::now();
   for (long tick = 0; !runtime::stopRequested(); ++tick) {
     next += period;
     if (!runtime::sleepUntil(next)) break;
@@ -416,6 +419,7 @@ int SimNode::run() {
     if (bodyPub_ && tick % bodyEvery == 0) publishBody(now);
     if (Clock::now() - next > 20 * period) next = Clock::now();  // fell far behind (suspended): do not race
   }
+  loopSeconds_ = std::chrono::duration<double>(Clock::now() - loopStart).count();
   const std::string summary = summaryJson();
   spdlog::info("sim summary {}", summary);
   if (!params_.summary_file.empty()) {

@@ -86,6 +86,7 @@ class SimNode {
   double minClearance_ = 1e9;
   double distance_ = 0.0;
   std::vector<double> jitterUs_;
+  double loopSeconds_ = 0.0;  // how long the control loop ran: ticks / this is the rate it held
   std::uint64_t refusedTrajectories_ = 0;
   runtime::RefusalCounter refusals_;  // trajectories refused or ignored, per reason, for the status
 };
