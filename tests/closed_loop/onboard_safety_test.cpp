@@ -170,4 +170,30 @@ TEST(CollisionMonitor, ScanPointsAreInTheWorldFrame) {
   EXPECT_NEAR(pts[0].y, 3.0, 1e-6);
 }
 
+// Another robot of a fleet, predicted at the velocities it broadcasts: head-on or crossing at the same time
+// brakes this one; a robot in a parallel lane, one driving away and one that crosses later do not.
+TEST(CollisionMonitor, AnotherRobotOnACollisionCourseBrakesTheRobot) {
+  const core::State robot{0, 0, 0, 1.0, 0};
+  auto course = [](double x0, double y0, double theta, double v) {
+    return std::vector<sim::Mover>{{{x0, y0, theta, v, 0.0}, 0.25}};
+  };
+  // Own straight path at 1 m/s along x, sampled every 20 ms.
+  std::vector<core::State> path;
+  for (double t = 0.0; t <= 3.0; t += 0.02) path.push_back({t, 0.0, 0.0, 1.0, 0.0});
+  const auto m = monitor();
+  // Head-on, 3 m apart, closing at 2 m/s: contact in 1.25 s, within the window.
+  EXPECT_TRUE(m.checkMovers(robot, course(3.0, 0.0, core::kPi, 1.0), path).intruded);
+  // Head-on but 6 m apart: contact in 2.75 s, beyond it (reaction 0.11 + braking 1.67 + 0.5 s).
+  EXPECT_FALSE(m.checkMovers(robot, course(6.0, 0.0, core::kPi, 1.0), path).intruded);
+  // Crossing from the side, reaching our path at x = 1.5 when we do.
+  EXPECT_TRUE(m.checkMovers(robot, course(1.5, -1.5, core::kPi / 2, 1.0), path).intruded);
+  // Crossing the same point 1.5 s after us: no contact.
+  EXPECT_FALSE(m.checkMovers(robot, course(1.5, -3.0, core::kPi / 2, 1.0), path).intruded);
+  // A parallel lane 1 m aside, and a robot ahead driving away faster than us.
+  EXPECT_FALSE(m.checkMovers(robot, course(2.0, 1.0, core::kPi, 1.0), path).intruded);
+  EXPECT_FALSE(m.checkMovers(robot, course(1.0, 0.0, 0.0, 1.2), path).intruded);
+  // At rest with no trajectory, a robot that stands still 0.3 m away cannot be run into.
+  EXPECT_FALSE(m.checkMovers({0, 0, 0, 0, 0}, course(0.8, 0.0, 0.0, 0.0)).intruded);
+}
+
 }  // namespace
