@@ -129,7 +129,7 @@ EOF
 publishes() {
   case "$1" in
     planner) echo "*/trajectory */plan */planner_*" ;;
-    sim_node) echo "*/odom */ground_truth */scan */tf */tf_static */sim_*" ;;
+    sim_node) echo "*/odom */ground_truth */scan */tf */tf_static */sim_* */fleet/bodies" ;;
     mapping) echo "*/map */map_updates */mapping_*" ;;
     localization) echo "*/pose */tf */localization_*" ;;
     mission) echo "*/goal_pose */mission_*" ;;

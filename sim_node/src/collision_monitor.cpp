@@ -91,10 +91,9 @@ Intrusion CollisionMonitor::checkMovers(const core::State& robot, const std::vec
   // creep into a robot it is about to meet.
   const double window = std::max(1.5, params_.reactionTime + v / params_.limits.maxAccel + 0.5);
   // Own poses every `step` seconds: the trajectory ahead, or braking where there is none.
+  // The first pose is the robot itself: `intended` starts at now, where the reference may lead or trail it.
   std::vector<core::State> own = intended.empty() ? stopZone(robot) : intended;
-  if (own.empty() || std::hypot(own.front().x - robot.x, own.front().y - robot.y) > 1e-6) {
-    own.insert(own.begin(), robot);
-  }
+  own.front() = robot;
   const auto steps = static_cast<std::size_t>(std::ceil(window / params_.step));
   double nearest = 1e300;
   for (const Mover& m : movers) {

@@ -18,6 +18,8 @@ namespace dtrrt::sim {
 namespace {
 
 constexpr const char* kDeadlineMissed = "trajectory deadline missed";
+constexpr std::size_t kMaxOtherRobots = 64;  // a bound on what a flood of made-up names can cost
+constexpr double kBodyFreshS = 1.0;
 
 // A summary figure that stays a JSON number for an empty sample.
 double quantile(const std::vector<double>& v, double p) {
@@ -153,13 +155,22 @@ Expected<void> SimNode::connectFleet() {
   auto sub = participant_->createSubscriber<msgs::dtrrt_msgs::FleetBody>(
       params_.fleet_topic, transport::QosProfile::kSensor, [this](const msgs::dtrrt_msgs::FleetBody& b) {
         if (b.robot == robotId_) return;
-        if (!std::isfinite(b.x) || !std::isfinite(b.y) || !std::isfinite(b.radius) || b.radius <= 0.0 ||
-            b.radius > 10.0) {
-          refusals_.note("fleet", "body of " + b.robot.substr(0, 64) + " is not finite or has a bad radius");
+        const bool finite = std::isfinite(b.x) && std::isfinite(b.y) && std::isfinite(b.theta) &&
+                            std::isfinite(b.v) && std::isfinite(b.omega) && std::isfinite(b.radius);
+        // A NaN velocity would make every prediction NaN, and the monitor would never see that robot coming.
+        if (!finite || b.radius <= 0.0 || b.radius > 10.0 || std::abs(b.v) > 10.0 || std::abs(b.omega) > 10.0) {
+          refusals_.note("fleet", "body of " + b.robot.substr(0, 64) +
+                                      " is not finite or has a radius or velocity out of range");
           return;
         }
         std::lock_guard<std::mutex> lock(inboxMutex_);
-        otherBodies_[b.robot] = b;
+        auto it = otherBodies_.find(b.robot);
+        if (it == otherBodies_.end() && otherBodies_.size() >= kMaxOtherRobots) {
+          refusals_.note("fleet", "more than " + std::to_string(kMaxOtherRobots) + " other robots; " +
+                                      b.robot.substr(0, 64) + " is ignored");
+          return;
+        }
+        otherBodies_[b.robot] = {b, clock()};
         otherBodiesChanged_ = true;
       });
   if (!sub) return Error{"fleet: " + sub.error()};
@@ -188,11 +199,17 @@ void SimNode::takeOtherRobots() {
   std::vector<Shape> others;
   {
     std::lock_guard<std::mutex> lock(inboxMutex_);
-    if (!otherBodiesChanged_) return;
+    // Also when nothing new arrived, once a second: a body that went quiet must lose its velocity.
+    if (!otherBodiesChanged_ && clock() - lastBodiesTaken_ < kBodyFreshS) return;
+    lastBodiesTaken_ = clock();
     otherBodiesChanged_ = false;
     movers_.clear();
-    for (const auto& [name, b] : otherBodies_) {
-      movers_.push_back({{b.x, b.y, b.theta, b.v, b.omega}, b.radius});
+    for (const auto& [name, heard] : otherBodies_) {
+      const auto& b = heard.body;
+      // A body not heard of for a second is where it was last, at rest: a simulator that stopped leaves its
+      // robot standing, and an old velocity must not be extrapolated for ever.
+      const bool fresh = clock() - heard.arrival < kBodyFreshS;
+      movers_.push_back({{b.x, b.y, b.theta, fresh ? b.v : 0.0, fresh ? b.omega : 0.0}, b.radius});
       Shape s;
       s.kind = Shape::Kind::Circle;
       s.radius = b.radius;

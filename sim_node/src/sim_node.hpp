@@ -63,8 +63,13 @@ class SimNode {
   std::string ignoredWriterNotice_;  // set when a sample of another writer was ignored
   std::string ignoredWriter_;        // whose: the GUID, for the log
   std::vector<double> latencyMs_;    // trajectory stamp to arrival
-  std::map<std::string, msgs::dtrrt_msgs::FleetBody> otherBodies_;  // the fleet's robots but this one
+  struct HeardBody {
+    msgs::dtrrt_msgs::FleetBody body;
+    double arrival = 0.0;  // this robot's clock
+  };
+  std::map<std::string, HeardBody> otherBodies_;  // the fleet's robots but this one, by name
   bool otherBodiesChanged_ = false;
+  double lastBodiesTaken_ = -1e9;
   std::vector<Mover> movers_;  // the same, for the collision monitor
   std::string robotId_;  // this robot's name on the fleet topic
 

@@ -21,4 +21,6 @@ foreach(case ${cases})
     # Two node sets at once at most (ctest -j 2): a third on two cores would starve the 100 Hz loops.
     PROCESSORS 1)
 endforeach()
+# The 95 m drive alone takes about two minutes.
+set_tests_properties(integration.big_map_fastdds integration.big_map_cyclonedds PROPERTIES TIMEOUT 420)
 

@@ -341,7 +341,8 @@ def big_map(dds, domain, drive):
     with NodeSet(domain, dds=dds) as ns:
         world = write_world(ns.log_dir, sc["map"])
         start_robot_side(ns, world, sc["start"], dds=dds)
-        time.sleep(2.0)  # mapping has published the map before the planner exists
+        # mapping said "ready: map ... published" (start_robot_side waits for it): the planner joins late.
+        time.sleep(2.0)
         started = time.monotonic()
         planner = ns.start("planner", "planner_node", ["--robot", ROBOT], dds=dds)
         got = planner.wait_for(r"map: 4000x4000 cells", 30)
@@ -355,11 +356,13 @@ def big_map(dds, domain, drive):
         else:
             wait_for_speed(mission)
             assert "COLLISION" not in ns.procs["sim"].output()
-        rss = [l for l in open(f"/proc/{planner.popen.pid}/status") if l.startswith("VmHWM")]
-        print("planner peak RSS:", rss[0].split(":")[1].strip())
+        peak_kib = int([l for l in open(f"/proc/{planner.popen.pid}/status") if l.startswith("VmHWM")][0].split()[1])
+        print(f"planner peak RSS: {peak_kib / 1024:.0f} MiB")
+        assert peak_kib <= 1024 * 1024, f"the planner's peak RSS is {peak_kib / 1024:.0f} MiB, over 1 GiB"
 
 
 case_big_map_fastdds = lambda: big_map("fastdds", 152, drive=True)  # noqa: E731
+# On Cyclone the robot only sets off: the 95 m drive takes two minutes, and the vendor is not what it tests.
 case_big_map_cyclonedds = lambda: big_map("cyclonedds", 153, drive=False)  # noqa: E731
 
 
