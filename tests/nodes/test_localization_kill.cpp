@@ -83,12 +83,15 @@ TEST_F(LocalizationKillTest, KilledWhileRecordingTheLogKeepsEveryPoseAndReplaySa
   std::cout << "killed log: " << log.samples.size() << " samples, " << log.file_bytes << " bytes, "
             << log.dropped_bytes << " dropped; the last recorded pose " << (kill_ns - last_ns) / 1'000'000
             << " ms before the kill\n";
-  EXPECT_GE(last_ns, kill_ns - kMaxLossNs) << "poses published before the kill are missing from the log";
-  // And what went on the wire is what was recorded: each pose received well before the kill is in the log.
+  // What went on the wire is what was recorded: each pose received up to 100 ms before the kill is in the
+  // log. (Not "the log reaches to 100 ms before the kill": on a loaded machine the node may simply have been
+  // given no CPU to publish in its last 100 ms; CI saw 121 ms beside a container test.)
+  std::int64_t newestChecked = 0;
   std::size_t checked = 0;
   for (const PoseSample& got : live.samples()) {
     if (got.receive_time_ns >= kill_ns - kMaxLossNs) continue;
     ++checked;
+    newestChecked = std::max(newestChecked, got.receive_time_ns);
     const auto it = std::find_if(log.samples.begin(), log.samples.end(),
                                  [&](const PoseSample& s) { return s.stamp_ns == got.stamp_ns; });
     ASSERT_NE(it, log.samples.end()) << "a pose received " << (kill_ns - got.receive_time_ns) / 1'000'000
@@ -97,6 +100,7 @@ TEST_F(LocalizationKillTest, KilledWhileRecordingTheLogKeepsEveryPoseAndReplaySa
     EXPECT_DOUBLE_EQ(it->y, got.y);
   }
   EXPECT_GE(checked, log.samples.size() * 8 / 10) << "live stream mostly lost?";
+  EXPECT_GE(last_ns, newestChecked - kMaxLossNs) << "the log ends before the last pose seen on the wire";
 
   // Tear the tail as a kill inside a write (or a power cut) would, then replay: the complete records play
   // and the torn bytes are reported.
