@@ -116,10 +116,14 @@ Expected<void> SimNode::connect(const transport::TransportOptions& transport) {
       std::chrono::nanoseconds(static_cast<std::int64_t>(params_.liveliness_lease_s * 1e9));
   transport::ReaderEvents events;
   events.on_liveliness_changed = [this](const transport::LivelinessChangedStatus& s) {
-    if (s.alive_count == 0 && s.alive_count_change < 0) {
-      std::lock_guard<std::mutex> lock(inboxMutex_);
-      plannerLostReason_ = "planner liveliness lost";
-    }
+    if (s.alive_count_change >= 0) return;
+    std::lock_guard<std::mutex> lock(inboxMutex_);
+    // The followed planner's loss counts even while another writer is alive: a restarted planner may be
+    // matched before the dead one's lease ran out, and the robot does not follow that one yet.
+    const bool followed = binding_.isBound(s.last_writer);
+    spdlog::info("trajectory writer {} lost its liveliness ({} alive{})", s.last_writer.str(), s.alive_count,
+                 followed ? ", the followed planner" : "");
+    if (followed || s.alive_count == 0) plannerLostReason_ = "planner liveliness lost";
   };
   events.on_deadline_missed = [this](const transport::DeadlineMissedStatus&) {
     std::lock_guard<std::mutex> lock(inboxMutex_);
@@ -149,7 +153,7 @@ Expected<void> SimNode::connectFleet() {
   robotId_ = participant_->options().ns.empty() ? participant_->guid() : participant_->options().ns;
   // Best effort and volatile: only the latest body matters, and a lost one is replaced 20 ms later.
   auto pub = participant_->createPublisher<msgs::dtrrt_msgs::FleetBody>(params_.fleet_topic,
-                                                                         transport::QosProfile::kSensor);
+                                                                        transport::QosProfile::kSensor);
   if (!pub) return Error{"fleet: " + pub.error()};
   bodyPub_ = std::move(pub.value());
   auto sub = participant_->createSubscriber<msgs::dtrrt_msgs::FleetBody>(
@@ -158,7 +162,8 @@ Expected<void> SimNode::connectFleet() {
         const bool finite = std::isfinite(b.x) && std::isfinite(b.y) && std::isfinite(b.theta) &&
                             std::isfinite(b.v) && std::isfinite(b.omega) && std::isfinite(b.radius);
         // A NaN velocity would make every prediction NaN, and the monitor would never see that robot coming.
-        if (!finite || b.radius <= 0.0 || b.radius > 10.0 || std::abs(b.v) > 10.0 || std::abs(b.omega) > 10.0) {
+        if (!finite || b.radius <= 0.0 || b.radius > 10.0 || std::abs(b.v) > 10.0 ||
+            std::abs(b.omega) > 10.0) {
           refusals_.note("fleet", "body of " + b.robot.substr(0, 64) +
                                       " is not finite or has a radius or velocity out of range");
           return;
@@ -263,7 +268,8 @@ void SimNode::monitorStopZone(double now) {
   const bool byLaser = in.intruded;
   // Another robot is checked against where this one would go if it were not stopped, so that a stop for a
   // robot on a collision course ends only when the course no longer collides, not once this one is at rest.
-  if (!byLaser) in = monitor_.checkMovers(state_, movers_, controller_.pathIfReleased(now, monitor_.horizon(), 0.02));
+  if (!byLaser)
+    in = monitor_.checkMovers(state_, movers_, controller_.pathIfReleased(now, monitor_.horizon(), 0.02));
   if (in.intruded) {
     const std::string what = byLaser ? fmt::format("obstacle {:.2f} m away in the stop zone", in.distance)
                                      : fmt::format("robot {:.2f} m away on a collision course", in.distance);
@@ -390,8 +396,8 @@ std::string SimNode::summaryJson() const {
       collisions_, minClearance_, distance_, state_.x, state_.y, binding_.ignored(), refusedTrajectories_,
       protectiveStops_, controller_.clockSkewed(), controller_.clockOffset().value_or(0.0),
       quantile(latencyMs_, 50), quantile(latencyMs_, 99), jitterUs_.size(),
-      loopSeconds_ > 0.0 ? static_cast<double>(jitterUs_.size()) / loopSeconds_ : 0.0, quantile(jitterUs_, 50),
-      quantile(jitterUs_, 99),
+      loopSeconds_ > 0.0 ? static_cast<double>(jitterUs_.size()) / loopSeconds_ : 0.0,
+      quantile(jitterUs_, 50), quantile(jitterUs_, 99),
       jitterUs_.empty() ? 0.0 : *std::max_element(jitterUs_.begin(), jitterUs_.end()));
 }
 

@@ -37,6 +37,7 @@ class WriterBinding {
     }
     return static_cast<std::uint32_t>(heard_.size());
   }
+  bool isBound(const WriterKey& writer) const { return bound_ && *bound_ == writer; }
   std::uint64_t ignored() const { return ignored_; }
   /// True once the followed writer was replaced after it fell silent.
   bool switchedOver() const { return switchedOver_; }

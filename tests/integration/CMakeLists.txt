@@ -7,7 +7,7 @@ set(cases open obstacles narrow unknown_obstacle kill_planner mixed_fast_planner
 # The defects seen from outside (issue 7), each on both vendors.
 foreach(vendor fastdds cyclonedds)
   list(APPEND cases rviz_goal_${vendor} zero_quaternion_${vendor} refused_goal_keeps_${vendor}
-    two_planners_${vendor} odom_jump_${vendor} tf_${vendor})
+    two_planners_${vendor} odom_jump_${vendor} tf_${vendor} planner_failover_${vendor})
 endforeach()
 # The 100 m site (issue 13): 16 M cells through mapping, DDS and the planner; domains 152-153.
 list(APPEND cases big_map_fastdds big_map_cyclonedds)

@@ -119,17 +119,28 @@ def case_unknown_obstacle():
         assert "map update" in planner.output(), "the planner never heard of the obstacle"
 
 
-def sim_rest_time(sim_log, after_wall):
-    """Wall time (s) of the first 'stopped' line the simulator logged after `after_wall`."""
+def log_wall_time(line):
+    """Wall time of a [HH:MM:SS.mmm] log line (local time, today), or None."""
     import datetime
+    if not line.startswith("[") or len(line) < 13:
+        return None
+    clock = datetime.datetime.strptime(line[1:13], "%H:%M:%S.%f").time()
+    return datetime.datetime.combine(datetime.date.today(), clock).timestamp()
+
+
+def sim_mode_after(sim_log, mode, after_wall):
+    """(wall time, reason) of the first `mode: <mode> (reason)` line logged after `after_wall`, or None."""
+    import re
     for line in sim_log.splitlines():
-        if "mode: stopped" not in line:
-            continue
-        clock = datetime.datetime.strptime(line[1:13], "%H:%M:%S.%f").time()  # [HH:MM:SS.mmm], local time
-        t = datetime.datetime.combine(datetime.date.today(), clock).timestamp()
-        if t >= after_wall:
-            return t
+        m = re.search(rf"mode: {mode} \(([^)]*)\)", line)
+        t = log_wall_time(line) if m else None
+        if t is not None and t >= after_wall:
+            return t, m.group(1)
     return None
+
+
+# The onboard brakes for a lost planner (bench/faults/kill_brake_bench.py measures which fires first).
+PLANNER_LOST = ("planner liveliness lost", "trajectory deadline missed", "trajectory is stale")
 
 
 def case_kill_planner():
@@ -145,11 +156,16 @@ def case_kill_planner():
         os.kill(planner.popen.pid, signal.SIGKILL)
         planner.popen.wait(timeout=5)
         deadline_s, braking_s = 1.0, 1.0 / 0.6
-        time.sleep(deadline_s + braking_s + 1.5)
-        rest = sim_rest_time(sim.output(), killed_at)
-        assert rest is not None, "the robot did not come to rest after the planner died"
-        print(f"the robot was at rest {rest - killed_at:.2f} s after the planner was killed")
-        assert rest - killed_at <= deadline_s + braking_s + 0.5, f"at rest only {rest - killed_at:.2f} s after the kill"
+        give_up = time.monotonic() + deadline_s + braking_s + 10
+        while time.monotonic() < give_up and not sim_mode_after(sim.output(), "stopped", killed_at):
+            time.sleep(0.1)
+        braking = sim_mode_after(sim.output(), "braking", killed_at)
+        rest = sim_mode_after(sim.output(), "stopped", killed_at)
+        assert braking and rest, "the robot did not brake to rest after the planner died"
+        print(f"braking {braking[0] - killed_at:.2f} s after the kill ({braking[1]}), at rest "
+              f"{rest[0] - killed_at:.2f} s after it")
+        assert braking[1] in PLANNER_LOST, f"the robot braked for '{braking[1]}', not for the lost planner"
+        assert rest[0] - killed_at <= deadline_s + braking_s + 0.5, f"at rest only {rest[0] - killed_at:.2f} s after the kill"
         assert "COLLISION" not in sim.output()
         start_planner(ns, name="planner-restarted")
         check_arrival(mission, max_ratio=10.0)
@@ -311,6 +327,45 @@ def two_planners(dds):
         assert s["collisions"] == 0
 
 
+def planner_failover(robot_dds):
+    """The followed planner is killed while a second one is alive and matched (a restarted planner can be
+    matched before the dead one's lease runs out): the robot brakes for the lost planner and is at rest within
+    the deadline plus its braking time, then follows the other planner, which plans from rest, and arrives.
+    The planners run on Fast DDS, the split set's offboard vendor. A Cyclone robot brakes on the followed
+    planner's lease (0.5 s). A Fast DDS robot cannot: Fast DDS 2.9.1 renews every automatic writer's lease
+    when any one of them asserts (Fast-DDS #4373), so there the deadline, 1 s, brakes (README "Safety";
+    bench/faults/kill_brake_bench.py measures both)."""
+    with NodeSet(170 + VENDOR_DOMAIN[robot_dds], dds="fastdds") as ns:
+        sc = read_scenario(OPEN)
+        sim = start_robot_side(ns, write_world(ns.log_dir, sc["map"]), sc["start"], dds=robot_dds)
+        first = start_planner(ns)
+        mission = run_mission(ns, sc["goal"])
+        wait_for_speed(mission)  # the robot follows the first planner
+        second = ns.start("planner2", "planner_node", ["--robot", ROBOT, "--seed", "2"])
+        # It waits for the robot to stop before it plans, but its trajectory writer is matched and alive.
+        assert second.wait_for("goal request 1", 30), "the second planner never heard the goal"
+        time.sleep(1.0)
+        killed_at = time.time()
+        os.kill(first.popen.pid, signal.SIGKILL)
+        first.popen.wait(timeout=5)
+        deadline_s, braking_s = 1.0, 1.0 / 0.6
+        give_up = time.monotonic() + deadline_s + braking_s + 10
+        while time.monotonic() < give_up and not sim_mode_after(sim.output(), "stopped", killed_at):
+            time.sleep(0.05)
+        braking = sim_mode_after(sim.output(), "braking", killed_at)
+        rest = sim_mode_after(sim.output(), "stopped", killed_at)
+        assert braking and rest, "the robot did not brake to rest when the followed planner died"
+        print(f"braking {braking[0] - killed_at:.2f} s after the kill ({braking[1]}), at rest "
+              f"{rest[0] - killed_at:.2f} s after it")
+        expected = ("planner liveliness lost",) if robot_dds == "cyclonedds" else PLANNER_LOST
+        assert braking[1] in expected, f"braked for '{braking[1]}', expected one of {expected}"
+        assert rest[0] - killed_at <= deadline_s + braking_s + 0.5, f"at rest only {rest[0] - killed_at:.2f} s after the kill"
+        if robot_dds == "cyclonedds":
+            assert "1 alive, the followed planner" in sim.output(), "the other planner was not alive at the loss"
+        check_arrival(mission, max_ratio=10.0)
+        assert "COLLISION" not in sim.output()
+
+
 def odom_jump(dds):
     """An odometry sample 100 m away mid-run: planner, mapping and mission each refuse it and say why."""
     with NodeSet(96 + VENDOR_DOMAIN[dds], dds=dds) as ns:
@@ -326,7 +381,7 @@ def odom_jump(dds):
 
 
 for _vendor in VENDOR_DOMAIN:
-    for _case in (rviz_goal, zero_quaternion, refused_goal_keeps, two_planners, odom_jump):
+    for _case in (rviz_goal, zero_quaternion, refused_goal_keeps, two_planners, odom_jump, planner_failover):
         globals()[f"case_{_case.__name__}_{_vendor}"] = (lambda c, v: (lambda: c(v)))(_case, _vendor)
 
 case_tf_fastdds = lambda: case_tf("fastdds")  # noqa: E731

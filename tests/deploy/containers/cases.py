@@ -91,8 +91,32 @@ def split_case(case, vendor, domain, multicast):
 
 def stops_after(run, t):
     """(time, reason) of every `mode: stopped` the simulator logged after wall time t."""
+    return modes_after(run, "stopped", t)
+
+
+def modes_after(run, mode, t):
     return [(lt, m.group(1)) for lt, text in run.log_lines("sim") if lt >= t
-            for m in [re.search(r"mode: stopped \(([^)]*)\)", text)] if m]
+            for m in [re.search(rf"mode: {mode} \(([^)]*)\)", text)] if m]
+
+
+# The onboard brakes for a lost planner (bench/faults/kill_brake_bench.py measures which fires first).
+PLANNER_LOST = ("planner liveliness lost", "trajectory deadline missed", "trajectory is stale")
+
+
+def check_braked_for_lost_planner(run, killed_at):
+    """At rest within the deadline plus the braking time, braking for one of the lost-planner brakes."""
+    deadline = time.monotonic() + DEADLINE_S + BRAKING_S + 10
+    while time.monotonic() < deadline and not stops_after(run, killed_at):
+        time.sleep(0.5)
+    braking, stops = modes_after(run, "braking", killed_at), stops_after(run, killed_at)
+    assert braking, "the robot did not brake after the planner was killed"
+    assert stops, "the robot did not come to rest after the planner was killed"
+    (brake_t, why), rest = braking[0], stops[0][0] - killed_at
+    print(f"braking {brake_t - killed_at:.2f} s after the kill ({why}); at rest {rest:.2f} s after it "
+          f"(bound: deadline {DEADLINE_S} s + braking {BRAKING_S:.2f} s)")
+    assert why in PLANNER_LOST, f"the robot braked for '{why}', not for the lost planner"
+    # 0.5 s of slack: the log's timestamps are the engine's, taken when it reads the container's output.
+    assert rest <= DEADLINE_S + BRAKING_S + 0.5, f"at rest only {rest:.2f} s after the kill"
 
 
 def kill_case(service, domain):
@@ -102,18 +126,12 @@ def kill_case(service, domain):
         run.build_image()
         run.up()
         assert run.wait_log("mission", r"speed 0\.[5-9]|speed 1\.0", 90), "the robot never got up to speed"
-        killed_at = time.time()
         restarts = run.crash(service)
+        killed_at = run.killed_at
         run.wait_restarted(service, restarts, 30)
         print(f"{service} killed and restarted {time.time() - killed_at:.1f} s later")
         if service == "planner":
-            assert run.wait_log("sim", r"(planner liveliness lost|trajectory deadline missed): braking", 10,
-                                after=killed_at), "the simulator did not brake for the lost planner"
-            assert run.wait_log("sim", r"mode: stopped", 10, after=killed_at), "the robot did not come to rest"
-            rest = stops_after(run, killed_at)[0][0] - killed_at
-            print(f"the robot was at rest {rest:.2f} s after the kill (deadline {DEADLINE_S} s + braking "
-                  f"{BRAKING_S:.2f} s)")
-            assert rest <= DEADLINE_S + BRAKING_S + 0.5, f"at rest only {rest:.2f} s after the kill"
+            check_braked_for_lost_planner(run, killed_at)
         if service in ("planner", "mapping"):
             assert run.wait_log("planner", r"map: \d+x\d+ cells", 30, after=killed_at), \
                 "the map did not arrive again after the restart"

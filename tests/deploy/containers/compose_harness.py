@@ -201,6 +201,7 @@ class ComposeRun:
         info = self.inspect(service)
         pid = info["State"]["Pid"]
         assert info["State"]["Status"] == "running" and pid > 1, f"{service} is not running: {info['State']}"
+        self.killed_at = time.time()  # after the inspect, which takes up to a second under load
         os.kill(pid, signal.SIGKILL)
         return info["RestartCount"]
 

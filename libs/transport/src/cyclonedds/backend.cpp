@@ -61,7 +61,8 @@ std::string domainConfig(const TransportOptions& o) {
   // A writer holding more unacknowledged data than the high watermark blocks until acked; the adaptive
   // default starts at 30 KiB, far below one map, so every map would wait for an ACK of the one before.
   x += std::string("<Internal><SocketReceiveBufferSize min=\"") +
-       (detail::socketBufferAdvice().empty() ? "4MB" : "default") + "\" max=\"4MB\"/>"
+       (detail::socketBufferAdvice().empty() ? "4MB" : "default") +
+       "\" max=\"4MB\"/>"
        "<Watermarks><WhcHigh>16MB</WhcHigh><WhcHighInit>16MB</WhcHighInit></Watermarks></Internal>";
   // Expert override for tuning or tracing, appended last so that it wins.
   if (const char* extra = std::getenv("DTRRT_CYCLONEDDS_XML")) x += extra;
@@ -201,10 +202,15 @@ class Reader final : public detail::ReaderBase {
         });
     dds_lset_liveliness_changed(l, [](dds_entity_t, const dds_liveliness_changed_status_t s, void* arg) {
       auto* self = static_cast<Reader*>(arg);
-      if (self->events_.on_liveliness_changed)
-        self->events_.on_liveliness_changed({static_cast<int>(s.alive_count),
-                                             static_cast<int>(s.not_alive_count), s.alive_count_change,
-                                             s.not_alive_count_change});
+      if (!self->events_.on_liveliness_changed) return;
+      LivelinessChangedStatus out{static_cast<int>(s.alive_count),
+                                  static_cast<int>(s.not_alive_count),
+                                  s.alive_count_change,
+                                  s.not_alive_count_change,
+                                  {}};
+      std::memcpy(out.last_writer.bytes.data(), &s.last_publication_handle,
+                  sizeof(s.last_publication_handle));
+      self->events_.on_liveliness_changed(out);
     });
     dds_lset_requested_incompatible_qos(
         l, [](dds_entity_t, const dds_requested_incompatible_qos_status_t s, void* arg) {

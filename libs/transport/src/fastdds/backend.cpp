@@ -180,9 +180,12 @@ class Reader final : public detail::ReaderBase, public fdds::DataReaderListener 
       events_.on_deadline_missed({static_cast<int>(s.total_count), static_cast<int>(s.total_count_change)});
   }
   void on_liveliness_changed(fdds::DataReader*, const fdds::LivelinessChangedStatus& s) override {
-    if (events_.on_liveliness_changed)
-      events_.on_liveliness_changed(
-          {s.alive_count, s.not_alive_count, s.alive_count_change, s.not_alive_count_change});
+    if (!events_.on_liveliness_changed) return;
+    LivelinessChangedStatus out{
+        s.alive_count, s.not_alive_count, s.alive_count_change, s.not_alive_count_change, {}};
+    for (std::size_t k = 0; k < out.last_writer.bytes.size(); ++k)
+      out.last_writer.bytes[k] = s.last_publication_handle.value[k];
+    events_.on_liveliness_changed(out);
   }
   void on_requested_incompatible_qos(fdds::DataReader*,
                                      const fdds::RequestedIncompatibleQosStatus& s) override {

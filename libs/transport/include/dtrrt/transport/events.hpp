@@ -43,6 +43,7 @@ struct LivelinessChangedStatus {
   int not_alive_count = 0;
   int alive_count_change = 0;
   int not_alive_count_change = 0;
+  WriterId last_writer;  // the writer whose change this is (same identity as SampleInfo::writer)
 };
 
 struct WriterEvents {
