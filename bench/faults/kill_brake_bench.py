@@ -37,7 +37,8 @@ BRAKES = {
     "ended": r"mode: braking \(trajectory ended\)",
 }
 FIRST = r"mode: braking \(([^)]*)\)"
-REST = r"mode: stopped"
+# At rest: stopped, or a new trajectory taken up from (nearly) rest before the stop was logged.
+REST = r"mode: stopped|mode: tracking \(tracking\) at \([^)]*\), v 0\.0[0-4]"
 
 
 def log_time(line):

@@ -137,6 +137,7 @@ void Executive::takePendingGoal(double now, const RobotFeedback& robot) {
   status_.refusedRequest = previous.refusedRequest;
   status_.refusedReason = previous.refusedReason;
   goalTime_ = now;
+  turnedOnTheSpot_ = false;
   if (executing && planner_->setGoal(goal_) == core::PlanStatus::Accepted) return;
   if (executing) {
     brakeNow(now, "the new goal needs a new plan from rest");
@@ -159,6 +160,7 @@ void Executive::startFromRest(double now, const RobotFeedback& robot) {
   if (s != core::PlanStatus::Accepted) {
     status_.code = codeFor(s);
     status_.reason = std::string("cannot plan from the robot's pose: ") + core::toString(s);
+    if (s == core::PlanStatus::StartInCollision) status_.reason += " (" + whyNothingLeaves(start) + ")";
     hasGoal_ = false;
     phase_ = Phase::Idle;
     return;
@@ -166,6 +168,7 @@ void Executive::startFromRest(double now, const RobotFeedback& robot) {
   rootState_ = start;
   plan_.points.clear();
   phase_ = Phase::Planning;
+  planningSince_ = now;
   if (goalTime_ <= 0.0) goalTime_ = now;
 }
 
@@ -202,8 +205,19 @@ core::PlanResult Executive::timedSolve(const core::StopPredicate& stop) {
 }
 
 void Executive::planFromRest(double now, const core::StopPredicate& stop) {
+  if (!planner_->checker()->stateFree(rootState_)) {
+    // A map update put an obstacle into the robot's disc while it plans: set up again from rest, which
+    // moves it clear where it can and says why where it cannot.
+    phase_ = Phase::WaitingForRest;
+    status_.reason = "an obstacle appeared at the start: " + whyNothingLeaves(rootState_);
+    return;
+  }
   const core::PlanResult r = timedSolve(stop);
   noteResult(r, now);
+  if (r.stateNodes <= 1 && now - planningSince_ >= exec_.stuck_after_s) {
+    noteStuck(now);
+    return;
+  }
   const bool good = r.status == core::PlanStatus::Solved;
   const bool goodEnough =
       r.status == core::PlanStatus::Approximate && status_.elapsed >= exec_.initial_budget_s;
@@ -286,6 +300,9 @@ void Executive::branch(double now, const std::optional<PoseEstimate>& pose) {
     // Nothing grows beyond the root: the robot stops there (every node can), then plans again from rest.
     while (plan_.points.size() > 1 && plan_.points.back().t > rootTime_ + 1e-9) plan_.points.pop_back();
     settle(now, "no trajectory beyond the root: braking to plan again from rest");
+    // From where the robot comes to rest, not from the old root: the trees grew from a moving state, and
+    // moved onto the robot at rest they would hold a velocity it does not have.
+    phase_ = Phase::WaitingForRest;
     return;
   }
   splice(plan_, rootTime_, u.trajectory);
@@ -302,6 +319,19 @@ void Executive::branch(double now, const std::optional<PoseEstimate>& pose) {
 
 void Executive::improve(double now, const core::StopPredicate& stop) {
   if (phase_ == Phase::Executing) noteResult(timedSolve(stop), now);
+}
+
+void Executive::noteStuck(double now) {
+  const std::string why = whyNothingLeaves(rootState_);
+  if (!turnedOnTheSpot_) {
+    turnedOnTheSpot_ = true;
+    turnOnTheSpot(now, rootState_);
+    status_.reason = "no edge leaves the start (" + why + "): turning on the spot to look around";
+    return;
+  }
+  // Still trying: the map may change (an obstacle that moves away, a door that opens).
+  status_.code = Code::NoPath;
+  status_.reason = "boxed in: no edge leaves the start (" + why + ")";
 }
 
 void Executive::execute(double now, const std::optional<RobotFeedback>& robot,

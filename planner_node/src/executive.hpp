@@ -39,6 +39,11 @@ struct ExecutiveParams {
   // obstacle the laser has just added) is first moved clear, along the distance field's gradient.
   double escape_depth = 0.12;
   double escape_speed = 0.2;  // m/s
+  // From rest, a tree that still holds only its root after this long means no edge leaves the start: the
+  // executive says why (which check fails, the clearance and the nearest obstacle), turns the robot once on
+  // the spot (a disc turning in place sweeps nothing new) so that the laser sees all around, and then
+  // reports the robot boxed in while it goes on trying.
+  double stuck_after_s = 1.0;
   // The planner plans with these shares of the robot's turn-rate, angular and linear acceleration limits, so
   // that the onboard tracker keeps some authority to correct errors (a plan at the limits cannot be tracked).
   double turn_margin = 0.8;
@@ -123,6 +128,12 @@ class Executive {
   void takePendingGoal(double now, const RobotFeedback& robot);
   void startFromRest(double now, const RobotFeedback& robot);
   bool escapeFromObstacle(double now, const core::State& start);
+  /// A turn on the spot through a full circle from `start` (at rest), then back to waiting for rest.
+  void turnOnTheSpot(double now, const core::State& start);
+  /// Why no edge leaves `start`: its clearance and nearest obstacle, and what the edges toward 16 directions
+  /// ran into (executive_diagnose.cpp).
+  std::string whyNothingLeaves(const core::State& start) const;
+  void noteStuck(double now);
   bool finishInGoal(double now);
   void settle(double now, const std::string& reason);
   /// Braking at the planning limits from p to rest (times continue p's); brakingFrom also checks it.
@@ -157,7 +168,9 @@ class Executive {
   core::Trajectory plan_;  // absolute times
   double rootTime_ = 0.0;
   double lastSolveS_ = 0.0;
-  bool escaping_ = false;  // plan_ moves the robot clear of an obstacle (checked by its own rule)
+  bool escaping_ = false;         // plan_ moves the robot clear of an obstacle (checked by its own rule)
+  bool turnedOnTheSpot_ = false;  // the one look around of this goal is done (or under way)
+  double planningSince_ = 0.0;    // when the tree was last set up from rest
   ExecutiveStatus status_;
 };
 

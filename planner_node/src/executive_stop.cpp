@@ -162,4 +162,27 @@ bool Executive::escapeFromObstacle(double now, const core::State& start) {
   return true;
 }
 
+void Executive::turnOnTheSpot(double now, const core::State& start) {
+  const double dt = params_.controlCycle;
+  core::Trajectory turn;
+  double t = now + exec_.start_delay_s;
+  core::State s = start;
+  turn.points.push_back({t, s.x, s.y, s.theta, 0.0, 0.0});
+  // A full circle at the turn-rate limit, then braking: the turn sweeps nothing the disc does not cover.
+  double turned = 0.0;
+  for (int k = 0; k < 2000 && !(turned >= 2.0 * core::kPi - 0.3 && atRestExactly(s)); ++k) {
+    const double previous = s.theta;
+    const bool brakeNow = turned + s.omega * s.omega / (2.0 * limits_.maxAlpha) >= 2.0 * core::kPi;
+    s = core::stepDynamics(s, {0.0, brakeNow ? 0.0 : limits_.maxOmega}, limits_, dt);
+    turned += std::abs(core::wrapAngle(s.theta - previous));
+    t += dt;
+    turn.points.push_back({t, s.x, s.y, s.theta, s.v, s.omega});
+  }
+  plan_ = turn;
+  rootTime_ = t;
+  rootState_ = s;
+  escaping_ = false;
+  phase_ = Phase::WaitingForRest;
+}
+
 }  // namespace dtrrt::planner

@@ -213,7 +213,8 @@ void PlannerNode::drainInbox(double now) {
     if (!err) {
       noteRefusal("map_updates", err.error());
     } else {
-      spdlog::info("map update {}x{} at ({}, {})", u.width, u.height, u.x, u.y);
+      ++mapUpdates_;
+      spdlog::debug("map update {}x{} at ({}, {})", u.width, u.height, u.x, u.y);
     }
   }
   for (const auto& r : in.refusals) {
@@ -270,6 +271,20 @@ void PlannerNode::publish(double now, const std::optional<core::Trajectory>& tra
   }
 }
 
+// Once per goal and cause: a goal that does not plan says why in the log as well as in its status.
+void PlannerNode::logTrouble() {
+  using Code = ExecutiveStatus::Code;
+  const ExecutiveStatus& st = exec_.status();
+  const bool trouble = st.code == Code::NoPath || st.code == Code::InvalidStart ||
+                       st.reason.rfind("no edge leaves", 0) == 0 ||
+                       st.reason.rfind("an obstacle appeared at", 0) == 0;
+  if (!trouble) return;
+  const std::string key = std::to_string(st.planId) + ":" + st.reason.substr(0, st.reason.find(" ("));
+  if (key == loggedTrouble_) return;
+  loggedTrouble_ = key;
+  spdlog::warn("goal {}: {}", st.planId, st.reason);
+}
+
 // This thread's CPU over the last second (its share of one core): all the node's planning runs here.
 double PlannerNode::cpuPercent() {
   const double wall = steadySeconds(), cpu = eval::threadCpuSeconds();
@@ -319,6 +334,7 @@ int PlannerNode::run() {
       spdlog::info("phase: {} ({})", toString(exec_.phase()), exec_.status().reason);
       lastPhase = exec_.phase();
     }
+    logTrouble();
     if (treesPeriod != std::chrono::nanoseconds::max() && Clock::now() >= nextTrees && exec_.hasMap()) {
       nextTrees = Clock::now() + treesPeriod;
       const auto trees = treesToMsg(exec_.trees(), exec_.status().planId, params_.frame_id, wallSeconds(),
@@ -343,10 +359,10 @@ int PlannerNode::run() {
   spdlog::info(
       "planner summary {{\"pose_to_trajectory_p50_ms\": {:.2f}, \"pose_to_trajectory_p99_ms\": {:.2f}, "
       "\"samples\": {}, \"map_update_to_trajectory_p50_ms\": {:.2f}, \"map_update_to_trajectory_p95_ms\": "
-      "{:.2f}, \"map_update_samples\": {}, \"cpu_percent\": {:.1f}}}",
+      "{:.2f}, \"map_update_samples\": {}, \"map_updates\": {}, \"cpu_percent\": {:.1f}}}",
       quantile(poseToTrajectoryMs_, 50), quantile(poseToTrajectoryMs_, 99), poseToTrajectoryMs_.size(),
       quantile(updateToTrajectoryMs_, 50), quantile(updateToTrajectoryMs_, 95), updateToTrajectoryMs_.size(),
-      cpuWall_ > 0.0 ? 100.0 * cpuSum_ / cpuWall_ : 0.0);
+      mapUpdates_, cpuWall_ > 0.0 ? 100.0 * cpuSum_ / cpuWall_ : 0.0);
   spdlog::info("planner stopping");
   return 0;
 }

@@ -47,6 +47,7 @@ class PlannerNode {
   void takeGoal(const msgs::geometry_msgs::PoseStamped& msg, double now);
   void noteRefusal(const std::string& input, const std::string& reason);
   void onPose(const msgs::geometry_msgs::PoseWithCovarianceStamped& msg, bool alias);
+  void logTrouble();
 
   PlannerNodeParams params_;
   Executive exec_;
@@ -57,6 +58,9 @@ class PlannerNode {
   std::uint64_t requests_ = 0;  // goal messages received
   std::map<std::uint64_t, msgs::builtin_interfaces::Time> requestStamps_;
   std::uint64_t loggedRefusal_ = 0;
+  std::string loggedTrouble_;
+  std::uint64_t mapUpdates_ = 0;  // applied (info: the planner summary; each one is logged at debug level) //
+                                  // goal and cause of the last "why it does not plan" log line
   runtime::RefusalCounter refusals_;  // every input refused, per input and reason, for the status
   // Guarded by inboxMutex_: the DDS callbacks check every odometry and pose step against the robot's limits.
   runtime::MotionGate odomGate_;

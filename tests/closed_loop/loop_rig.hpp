@@ -79,6 +79,9 @@ class LoopRig {
   /// trajectories are checked against them too. Until then the planner cannot be blamed for crossing them.
   void revealUnknown() { known_ = world_.get(); }
 
+  /// The last trajectory the executive published (absolute times).
+  const core::Trajectory& lastTrajectory() const { return lastTraj_; }
+
   bool atRestIn(const core::Goal& g) const {
     return state.v == 0.0 && state.omega == 0.0 && g.contains(state.x, state.y);
   }
@@ -95,6 +98,7 @@ class LoopRig {
   int iterationsPerCycle = 300;
   std::optional<planner::PoseEstimate> pose;  // handed to every planner cycle when set
   std::string lastStatus;
+  std::string cycleStatus;  // the status as the node publishes it: after the cycle, before growth
   // Published while the executive was not extending them, yet not ending at rest.
   int unfinishedIdlePlans = 0;
 
@@ -103,6 +107,7 @@ class LoopRig {
     int budget = iterationsPerCycle;
     const core::StopPredicate stop = [&budget] { return --budget < 0; };
     auto traj = exec_.cycle(now, planner::RobotFeedback{state, now}, pose, stop);
+    cycleStatus = exec_.status().reason;
     exec_.improve(now, stop);
     lastStatus = exec_.status().reason;
     if (!traj) return;

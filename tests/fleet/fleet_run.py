@@ -55,7 +55,7 @@ def run_fleet(robots, domain, dds="fastdds", timeout_s=240, extra_sets=()):
         summary = [l for l in planner if "planner summary {" in l]
         r["planner"] = json.loads(summary[-1][summary[-1].index("{"):]) if summary else None
         r["goal_requests"] = [l for l in planner if "goal request" in l]
-        r["map_updates"] = sum(1 for l in planner if "map update" in l)
+        r["map_updates"] = r["planner"]["map_updates"] if r["planner"] else 0
         mission = [l for l in lines if l.startswith(f"[mission_{k} ")]
         ready = [seconds(l) for l in mission if "mission ready" in l]
         sent = [seconds(l) for l in mission if "goal sent" in l]

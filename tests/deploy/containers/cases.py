@@ -94,9 +94,15 @@ def stops_after(run, t):
     return modes_after(run, "stopped", t)
 
 
+# At rest: stopped, or a new trajectory taken up from (nearly) rest before the stop was logged (a planner
+# plans from rest below 0.02 m/s, and the robot then tracks again without passing v = 0 exactly).
+AT_REST = r"stopped \(([^)]*)\)|tracking \(([^)]*)\) at \([^)]*\), v 0\.0[0-4]"
+
+
 def modes_after(run, mode, t):
-    return [(lt, m.group(1)) for lt, text in run.log_lines("sim") if lt >= t
-            for m in [re.search(rf"mode: {mode} \(([^)]*)\)", text)] if m]
+    pattern = AT_REST if mode == "rest" else rf"{mode} \(([^)]*)\)"
+    return [(lt, next(g for g in m.groups() if g is not None)) for lt, text in run.log_lines("sim") if lt >= t
+            for m in [re.search(rf"mode: (?:{pattern})", text)] if m]
 
 
 # The onboard brakes for a lost planner (bench/faults/kill_brake_bench.py measures which fires first).
@@ -106,9 +112,9 @@ PLANNER_LOST = ("planner liveliness lost", "trajectory deadline missed", "trajec
 def check_braked_for_lost_planner(run, killed_at):
     """At rest within the deadline plus the braking time, braking for one of the lost-planner brakes."""
     deadline = time.monotonic() + DEADLINE_S + BRAKING_S + 10
-    while time.monotonic() < deadline and not stops_after(run, killed_at):
+    while time.monotonic() < deadline and not modes_after(run, "rest", killed_at):
         time.sleep(0.5)
-    braking, stops = modes_after(run, "braking", killed_at), stops_after(run, killed_at)
+    braking, stops = modes_after(run, "braking", killed_at), modes_after(run, "rest", killed_at)
     assert braking, "the robot did not brake after the planner was killed"
     assert stops, "the robot did not come to rest after the planner was killed"
     (brake_t, why), rest = braking[0], stops[0][0] - killed_at
