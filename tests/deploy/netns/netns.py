@@ -34,12 +34,24 @@ def _on_sigterm(signum, frame):
     raise SystemExit(f"signal {signum}: cleaning up")
 
 
+def sweep_stale_namespaces():
+    """Namespaces left by test processes killed before their cleanup ran."""
+    out = subprocess.run(["ip", "netns", "list"], capture_output=True, text=True).stdout
+    for name in (line.split()[0] for line in out.splitlines() if line.startswith("dtrrt-")):
+        pid = name.rsplit("-", 2)[-2]
+        if pid.isdigit() and not os.path.exists(f"/proc/{pid}"):
+            run("ip", "netns", "del", name, check=False)
+
+
 class Link:
     """Namespaces `off` and `on` (the robot) joined by a veth pair, 10.231.<net>.1 and .2."""
 
     def __init__(self, tag, net):
-        self.off = f"dtrrt-{tag}-off"
-        self.on = f"dtrrt-{tag}-on"
+        # The test's pid in the names: two suites on one machine (or a developer's run beside CI) must not
+        # delete each other's namespaces. Those of test processes that no longer exist are swept.
+        sweep_stale_namespaces()
+        self.off = f"dtrrt-{tag}-{os.getpid()}-off"
+        self.on = f"dtrrt-{tag}-{os.getpid()}-on"
         self.off_if = f"vo{net}"
         self.on_if = f"vr{net}"
         self.off_ip = f"10.231.{net}.1"
