@@ -4,7 +4,7 @@
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 repo=$(dirname "$here")
-nodes=(planner_node sim_node mapping localization mission dtrrt_launch)
+nodes=(planner_node controller_node sim_node mapping localization mission dtrrt_launch)
 optional=(dds_latency_bench bridge)  # when they were built: figures across containers, and the viewer
 
 usage() {

@@ -19,6 +19,12 @@ nodes:
            --start-x, "${start_x}", --start-y, "${start_y}", --summary-file, "${out_dir}/sim_summary.json"]
     ready: "sim ready"
     ready_timeout_s: 20
+  - name: controller
+    exec: controller_node
+    dds: cyclonedds
+    args: [--robot, "${yaml_dir}/config/robot.yaml", --summary-file, "${out_dir}/controller_summary.json"]
+    ready: "controller ready"
+    ready_timeout_s: 20
   - name: mapping
     exec: mapping
     dds: cyclonedds
@@ -47,7 +53,7 @@ nodes:
   - name: mission
     exec: mission
     dds: fastdds
-    after: [sim, mapping, localization, planner]
+    after: [sim, controller, mapping, localization, planner]
     args: [--goal-x, "${goal_x}", --goal-y, "${goal_y}", --robot, "${yaml_dir}/config/robot.yaml",
            --svg, "${out_dir}/demo.svg", --summary, "${out_dir}/summary.json", --timeout-s, "150"]
     exit_with: true

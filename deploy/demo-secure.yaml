@@ -35,6 +35,12 @@ nodes:
            --start-x, "${start_x}", --start-y, "${start_y}", --summary-file, "${out_dir}/sim_summary.json"]
     ready: "sim ready"
     ready_timeout_s: 20
+  - name: controller
+    exec: controller_node
+    after: [pki]
+    args: [--robot, "${yaml_dir}/config/robot.yaml", --summary-file, "${out_dir}/controller_summary.json"]
+    ready: "controller ready"
+    ready_timeout_s: 20
   - name: mapping
     exec: mapping
     after: [pki]
@@ -62,7 +68,7 @@ nodes:
     required: false  # a busy port costs the viewer, not the demo
   - name: mission
     exec: mission
-    after: [sim, mapping, localization, planner]
+    after: [sim, controller, mapping, localization, planner]
     args: [--goal-x, "${goal_x}", --goal-y, "${goal_y}", --robot, "${yaml_dir}/config/robot.yaml",
            --svg, "${out_dir}/demo.svg", --summary, "${out_dir}/summary.json", --timeout-s, "150"]
     exit_with: true

@@ -33,6 +33,13 @@ nodes:
            --fleet-topic, /fleet/bodies, --summary-file, "${out_dir}/${robot}/sim_summary.json"]
     ready: "sim ready"
     ready_timeout_s: 30
+  - name: controller
+    exec: controller_node
+    per_robot: true
+    args: [--robot, "${robot_file}", --fleet-topic, /fleet/bodies,
+           --summary-file, "${out_dir}/${robot}/controller_summary.json"]
+    ready: "controller ready"
+    ready_timeout_s: 30
   - name: mapping
     exec: mapping
     per_robot: true
@@ -54,7 +61,7 @@ nodes:
   - name: mission
     exec: mission
     per_robot: true
-    after: [sim, mapping, localization, planner]
+    after: [sim, controller, mapping, localization, planner]
     args: [--goal-x, "${goal_x}", --goal-y, "${goal_y}", --robot, "${robot_file}",
            --summary, "${out_dir}/${robot}/summary.json", --timeout-s, "${timeout_s}"]
     exit_with: true

@@ -37,7 +37,7 @@ target_include_directories(dtrrt_fuzz_dds_consumers PUBLIC ${CMAKE_CURRENT_SOURC
     ${PROJECT_SOURCE_DIR}/services/localization/src)
 target_link_libraries(dtrrt_fuzz_dds_consumers
   PUBLIC dtrrt::idl_app
-  PRIVATE dtrrt::planner_adapter dtrrt::sim_logic dtrrt::mapping_logic dtrrt::localization_logic
+  PRIVATE dtrrt::planner_adapter dtrrt::controller_adapter dtrrt::sim_logic dtrrt::mapping_logic dtrrt::localization_logic
     dtrrt::bridge_logic dtrrt::runtime dtrrt::warnings)
 
 # One target per vendor: each includes its own generated headers (same file names) and the backend's private

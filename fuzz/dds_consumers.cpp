@@ -6,6 +6,8 @@
 
 #include <cmath>
 
+#include "controller.hpp"
+#include "controller_adapter.hpp"
 #include "dtrrt/core/occupancy_grid.hpp"
 #include "dtrrt/localization/pose_estimator.hpp"
 #include "dtrrt/mapping/obstacle_layer.hpp"
@@ -17,7 +19,6 @@
 #include "localization_adapter.hpp"
 #include "mapping_adapter.hpp"
 #include "mission_adapter.hpp"
-#include "onboard_controller.hpp"
 #include "planner_adapter.hpp"
 #include "sim_adapter.hpp"
 
@@ -118,18 +119,18 @@ void consume(const msgs::sensor_msgs::LaserScan& msg) {
 }
 
 void consume(const msgs::dtrrt_msgs::Trajectory& msg) {
-  // Simulator: received now, on its own clock, by a robot at rest at the origin; then a few control cycles.
-  sim::TimedTrajectory traj = sim::fromMsg(msg);
+  // Onboard controller: received now, on its own clock, by a robot at rest at the origin; then a few control
+  // cycles.
+  controller::TimedTrajectory traj = controller::fromMsg(msg);
   const double now = std::isfinite(traj.start) ? traj.start : 0.0;
-  sim::OnboardController controller{sim::OnboardParams{}};
-  core::State robot;
-  if (controller.accept(std::move(traj), robot, now)) {
-    for (int k = 0; k < 3; ++k) {
-      const core::Velocity cmd = controller.update(robot, now + 0.05 * k, 0.05);
-      robot.v = cmd.v;
-      robot.omega = cmd.omega;
-    }
-    (void)controller.intendedPath(now, 1.0, 0.1);
+  controller::ControllerParams params;
+  params.collisionMonitor = false;
+  controller::Controller c{params};
+  c.onOdometry({now, core::State{}});
+  c.onMapToOdom({}, now);
+  (void)c.step(now, 0.02);
+  if (c.onTrajectory(std::move(traj), msg.header.frame_id, now)) {
+    for (int k = 1; k <= 3; ++k) (void)c.step(now + 0.02 * k, 0.02);
   }
   (void)mission::trajectoryFromMsg(msg);        // mission
   (void)bridge::trajectoryMessage(msg, "map");  // bridge

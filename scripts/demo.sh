@@ -6,7 +6,7 @@
 # Pass a node-set file to run another one, e.g. `bash scripts/demo.sh deploy/demo-mixed.yaml`.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/build.sh planner_node sim_node mapping localization mission bridge dtrrt_launch
+bash scripts/build.sh planner_node controller_node sim_node mapping localization mission bridge dtrrt_launch
 nodeset=${1:-deploy/demo-fastdds.yaml}
 shift || true
 mkdir -p build/demo

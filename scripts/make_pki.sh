@@ -7,7 +7,7 @@
 #
 # DIR then holds what every node's --secure DIR reads (libs/transport/README.md, "Security"):
 #   identity_ca.pem  permissions_ca.pem  governance.p7s  permissions.p7s  <identity>.pem  <identity>.key
-# with the identities planner sim_node mapping localization mission bridge (the nodes' participant names) and
+# with the identities planner controller sim_node mapping localization mission bridge (the nodes' participant names) and
 # the test identities tester and tester2 (may publish anything) and rogue (may read, may publish only
 # */rogue_*).
 # Also, for the tests only:
@@ -18,7 +18,8 @@
 #                   signed by the real permissions CA: it stands for a rogue whose DDS skips its local checks
 #   private/        the two CA keys; src/ the unsigned XML documents
 # The PKI is a build or test artifact: never commit it, and keep real CA keys off the robot.
-# --if-missing does nothing when DIR already holds a PKI (for a node set's one-shot step).
+# --if-missing does nothing when DIR already holds a PKI with every node's identity (for a node set's one-shot
+# step).
 set -euo pipefail
 
 days=3650
@@ -38,13 +39,18 @@ if [[ -z "$dir" ]]; then
   exit 2
 fi
 command -v openssl >/dev/null || { echo "make_pki.sh: openssl not found (apt-get install openssl)" >&2; exit 2; }
-if $if_missing && [[ -s "$dir/permissions.p7s" && -s "$dir/governance.p7s" ]]; then
+nodes=(planner controller sim_node mapping localization mission bridge)
+tests=(tester tester2 rogue)
+# A PKI of an older node set (without a node added since) is made again.
+complete() {
+  [[ -s "$dir/permissions.p7s" && -s "$dir/governance.p7s" ]] || return 1
+  for n in "${nodes[@]}"; do [[ -s "$dir/$n.pem" ]] || return 1; done
+}
+if $if_missing && complete; then
   echo "PKI already in $dir"
   exit 0
 fi
 
-nodes=(planner sim_node mapping localization mission bridge)
-tests=(tester tester2 rogue)
 mkdir -p "$dir"/{private,src,test-outsider,test-forged,test-lax}
 dir="$(cd "$dir" && pwd)"
 chmod 700 "$dir/private"
@@ -129,6 +135,7 @@ EOF
 publishes() {
   case "$1" in
     planner) echo "*/trajectory */plan */planner_*" ;;
+    controller) echo "*/cmd_vel */controller_*" ;;
     sim_node) echo "*/odom */ground_truth */scan */tf */tf_static */sim_* */fleet/bodies" ;;
     mapping) echo "*/map */map_updates */mapping_*" ;;
     localization) echo "*/pose */tf */localization_*" ;;

@@ -1,4 +1,4 @@
-# sim_node: the robot simulator with its onboard controller.
+# sim_node: the world and a base like a real one (cmd_vel in; odometry, tf, scan and the truth out).
 if(NOT TARGET dtrrt::transport OR NOT TARGET dtrrt::runtime)
   return()
 endif()
@@ -10,9 +10,7 @@ find_package(fmt REQUIRED)
 # The logic, without DDS, so that tests can drive it directly.
 add_library(dtrrt_sim_logic
   src/world.cpp
-  src/clock_skew.cpp
-  src/collision_monitor.cpp
-  src/onboard_controller.cpp)
+  src/base_model.cpp)
 add_library(dtrrt::sim_logic ALIAS dtrrt_sim_logic)
 target_include_directories(dtrrt_sim_logic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(dtrrt_sim_logic PUBLIC dtrrt::core PRIVATE fmt::fmt dtrrt::warnings)

@@ -1,7 +1,8 @@
 // budget_bench: travel time against the planner node's per-cycle growth budget (issue 12 item 4). The planner
-// node's logic (the executive) and the robot's onboard controller run in one loop on simulated time, as in
-// the closed-loop tests, but each 100 ms cycle may plan only for the budget's share of the cycle on this
-// thread's CPU clock, so the figures are what a node with that budget gets, on this machine's speed.
+// node's logic, the onboard controller and the base run in the closed loop on simulated time
+// (dtrrt/closed_loop), as in the closed-loop tests, but each 100 ms cycle may plan only for the budget's
+// share of the cycle on this thread's CPU clock, so the figures are what a node with that budget gets, on
+// this machine's speed.
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cmath>
@@ -9,14 +10,13 @@
 #include <string>
 #include <vector>
 
+#include "dtrrt/closed_loop/closed_loop.hpp"
 #include "dtrrt/core/params.hpp"
 #include "dtrrt/core/scenario.hpp"
 #include "dtrrt/eval/cpu_clock.hpp"
 #include "dtrrt/eval/lower_bound.hpp"
 #include "dtrrt/eval/robot_file.hpp"
 #include "dtrrt/eval/statistics.hpp"
-#include "executive.hpp"
-#include "onboard_controller.hpp"
 
 namespace {
 using namespace dtrrt;
@@ -31,42 +31,37 @@ struct Run {
 };
 
 Run mission(const core::LoadedScenario& sc, const core::RobotLimits& limits, double fraction,
-            std::uint64_t seed, const core::DistanceField& field, double cycle) {
-  planner::Executive exec(limits, core::PlannerParams{}, planner::ExecutiveParams{}, seed);
-  sim::OnboardController robot({limits, {}, 1.0, 1.0});
-  Run run;
-  if (!exec.setMap(sc.grid).ok()) return run;
+            std::uint64_t seed, double cycle, bool idealBase) {
   const core::Scenario& s = sc.scenario;
-  core::State state{s.start.x, s.start.y, s.start.theta, 0.0, 0.0};
-  constexpr double kDt = 0.01, kT0 = 1000.0;
-  const int stepsPerCycle = static_cast<int>(std::lround(cycle / kDt));
-  double now = kT0, cpu = 0.0;
-  exec.setGoal(s.goal, 1, now);
-  for (int tick = 0; now < kT0 + 240.0; ++tick) {
-    if (tick % stepsPerCycle == 0) {
-      const double c0 = threadCpuSeconds();
-      const core::StopPredicate stop = [c0, fraction, cycle] {
-        return threadCpuSeconds() - c0 >= fraction * cycle;
-      };
-      auto traj = exec.cycle(now, planner::RobotFeedback{state, now}, std::nullopt, stop);
-      exec.improve(now, stop);
-      cpu += threadCpuSeconds() - c0;
-      if (traj) {
-        sim::TimedTrajectory timed{*traj, now, static_cast<std::uint64_t>(tick)};
-        for (auto& p : timed.trajectory.points) p.t -= now;
-        (void)robot.accept(timed, state, now);
-      }
-    }
-    state = core::integrate(state, robot.update(state, now, kDt), kDt);
-    now += kDt;
-    if (field.clearance(state.x, state.y) <= limits.radius) ++run.collisions;
-    if (s.goal.contains(state.x, state.y)) {
+  closed_loop::LoopOptions options;
+  options.seed = seed;
+  options.idealBase = idealBase;
+  options.controller.collisionMonitor = false;
+  closed_loop::ClosedLoop loop(limits, sc.grid, {}, {s.start.x, s.start.y, s.start.theta, 0.0, 0.0}, options);
+  double cpu = 0.0;
+  // Each cycle may plan for the budget's share of the cycle on this thread's CPU clock.
+  loop.setPlannerStop([&cpu, fraction, cycle] {
+    const double c0 = threadCpuSeconds();
+    return core::StopPredicate([c0, &cpu, fraction, cycle, last = std::make_shared<double>(c0)] {
+      const double t = threadCpuSeconds();
+      cpu += t - *last;
+      *last = t;
+      return t - c0 >= fraction * cycle;
+    });
+  });
+  Run run;
+  const double t0 = loop.now();
+  loop.exec().setGoal(s.goal, 1, t0);
+  while (loop.now() < t0 + 240.0) {
+    loop.step();
+    if (loop.clearance() <= 0.0) ++run.collisions;
+    if (s.goal.contains(loop.truth().x, loop.truth().y)) {
       run.arrived = true;
-      run.travel = now - kT0;
+      run.travel = loop.now() - t0;
       break;
     }
   }
-  run.cpuShare = cpu / std::max(1e-9, now - kT0);
+  run.cpuShare = cpu / std::max(1e-9, loop.now() - t0);
   return run;
 }
 
@@ -78,12 +73,14 @@ int main(int argc, char** argv) {
   std::vector<double> fractions{0.1, 0.3, 1.0};
   int seeds = 10;
   std::string robotFile;
+  bool idealBase = false;
   app.add_option("scenarios", files, "Scenario files")->required()->check(CLI::ExistingFile);
   app.add_option("--budgets", fractions, "Shares of the 100 ms cycle to plan for")
       ->check(CLI::Range(0.01, 1.0));
   app.add_option("--seeds", seeds, "Seeds per scenario and budget")->check(CLI::Range(1, 10000));
   app.add_option("--robot", robotFile,
                  "Robot file (default: robot.yaml next to the scenario, else the paper's)");
+  app.add_flag("--ideal-base", idealBase, "No delay, lag or odometry drift (default: a real base's)");
   CLI11_PARSE(app, argc, argv);
   constexpr double kCycle = 0.1;
   std::printf("%-12s %7s %6s %10s %10s %10s %8s %8s %10s\n", "scenario", "budget", "n", "arrived",
@@ -107,7 +104,7 @@ int main(int argc, char** argv) {
       std::vector<double> travel, cpu;
       int arrived = 0, collisions = 0;
       for (int seed = 0; seed < seeds; ++seed) {
-        const Run r = mission(*loaded, limits, f, static_cast<std::uint64_t>(seed) + 1, field, kCycle);
+        const Run r = mission(*loaded, limits, f, static_cast<std::uint64_t>(seed) + 1, kCycle, idealBase);
         if (r.arrived) {
           ++arrived;
           travel.push_back(r.travel);

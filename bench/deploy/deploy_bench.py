@@ -46,6 +46,7 @@ def run_loopback(dds):
         sim = ns.start("sim", "sim_node", ["--world", world, "--robot", cases.ROBOT, "--start-x",
                                            str(sc["start"]["x"]), "--start-y", str(sc["start"]["y"]),
                                            "--summary-file", os.path.join(ns.log_dir, "sim.json")])
+        ns.start("controller", "controller_node", ["--robot", cases.ROBOT])
         ns.start("localization", "localization", ["--noise-rate-hz", "20"])
         ns.start("mapping", "mapping", ["--map", sc["map"]])
         planner = ns.start("planner", "planner_node", ["--robot", cases.ROBOT])
@@ -127,7 +128,7 @@ def run_containers(dds, cuts):
                 time.sleep(3.0)
                 h.nft("delete", "table", "bridge", table)
                 restored = time.time()
-                lines = [(t, x) for t, x in run.log_lines("sim") if t >= cut_at]
+                lines = [(t, x) for t, x in run.log_lines("controller") if t >= cut_at]
                 braking = next(((t, x) for t, x in lines if "mode: braking" in x), None)
                 stopped = next(((t, x) for t, x in lines if "mode: stopped" in x), None)
                 if braking and stopped:
@@ -137,7 +138,8 @@ def run_containers(dds, cuts):
                 m = None
                 deadline = time.time() + 20
                 while time.time() < deadline and not m:
-                    m = next((t for t, x in run.log_lines("sim") if t >= restored and "mode: tracking" in x), None)
+                    m = next((t for t, x in run.log_lines("controller") if t >= restored and "mode: tracking" in x),
+                             None)
                     time.sleep(0.2)
                 if m:
                     back.append(m - restored)

@@ -82,12 +82,14 @@ class Rig:
     def start(self):
         ns, sc = self.ns, self.sc
         world = write_world(ns.log_dir, sc["map"])
-        self.sim = ns.start("sim", "sim_node", ["--world", world, "--robot", self.robot,
-                                                "--start-x", str(sc["start"]["x"]), "--start-y",
-                                                str(sc["start"]["y"])], dds=self.robot_dds)
+        sim = ns.start("sim", "sim_node", ["--world", world, "--robot", self.robot,
+                                           "--start-x", str(sc["start"]["x"]), "--start-y",
+                                           str(sc["start"]["y"])], dds=self.robot_dds)
+        # The robot side: its controller is what brakes, and its log says when and why.
+        self.sim = ns.start("controller", "controller_node", ["--robot", self.robot], dds=self.robot_dds)
         mapping = ns.start("mapping", "mapping", ["--map", sc["map"]], dds=self.robot_dds)
         loc = ns.start("localization", "localization", [], dds=self.robot_dds)
-        for p in (self.sim, mapping, loc):
+        for p in (sim, self.sim, mapping, loc):
             assert p.wait_for("ready", 30), f"{p.name} did not become ready"
         self.start_planner()
         self.next_mission()
@@ -182,7 +184,7 @@ class ContainerRig:
         row = {"kill": killed_at, "restart_s": time.time() - killed_at}
         time.sleep(max(0.0, killed_at + self.args.settle_s - time.time()))
         text = "\n".join(f"[{time.strftime('%H:%M:%S', time.localtime(t))}.{int(1000 * (t % 1)):03d}] {line}"
-                         for t, line in self.run.log_lines("sim"))
+                         for t, line in self.run.log_lines("controller"))
         row.update(brakes_after(text, killed_at))
         return row
 

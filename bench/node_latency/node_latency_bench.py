@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Node-set benchmark: latency from a pose update to the next trajectory, and the simulator's control-loop jitter.
 
-Runs the real processes (sim_node, mapping, localization, planner_node, mission) on loopback DDS for one mission
+Runs the real processes (sim_node, controller_node, mapping, localization, planner_node, mission) on loopback DDS for one mission
 per run on a scenario, then prints p50/p99 of both figures as the nodes report them on exit (the planner measures
 from a pose's arrival to the next trajectory it sends; the simulator measures how late each 100 Hz tick wakes).
 
@@ -47,6 +47,7 @@ def main():
             start = sc["start"]
             sim = ns.start("sim", "sim_node", ["--world", world, "--start-x", str(start["x"]), "--start-y",
                                                str(start["y"]), "--start-theta", str(start["theta"])] + robot_args)
+            ns.start("controller", "controller_node", robot_args)
             ns.start("mapping", "mapping", ["--map", sc["map"]])
             ns.start("localization", "localization", ["--noise-rate-hz", "20"])
             planner = ns.start("planner", "planner_node", robot_args)

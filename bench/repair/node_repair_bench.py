@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Node-set repair benchmark: from a map update arriving at the planner node to the repaired trajectory sent.
 
-Runs the real processes (sim_node, mapping, localization, planner_node, mission) on loopback DDS. While the
+Runs the real processes (sim_node, controller_node, mapping, localization, planner_node, mission) on loopback DDS. While the
 robot drives, the simulator drops an obstacle on its way (SIGUSR1, --drop-obstacle-distance ahead); mapping
 sees it in the scans and publishes map_updates; the planner node repairs its trees at once (it wakes on the
 update) and sends a new trajectory. Its summary gives p50/p95 of update arrival -> trajectory sent; this
@@ -30,6 +30,7 @@ def one_run(sc, robot_args, dds, domain, drops, distance, planner_args=()):
         sim = ns.start("sim", "sim_node", ["--world", world, "--start-x", str(start["x"]), "--start-y",
                                            str(start["y"]), "--start-theta", str(start["theta"]),
                                            "--drop-obstacle-distance", str(distance)] + robot_args)
+        ns.start("controller", "controller_node", robot_args)
         ns.start("mapping", "mapping", ["--map", sc["map"]])
         ns.start("localization", "localization", ["--noise-rate-hz", "20"])
         planner = ns.start("planner", "planner_node", robot_args + list(planner_args))

@@ -23,7 +23,7 @@ sys.path.insert(0, os.path.join(SOURCE, "tests", "integration"))
 import harness  # noqa: E402  (the integration tests' process handling: process groups, logs, stop on exit)
 from harness import NodeSet, last_json_line, read_scenario, write_world  # noqa: E402
 
-NODES = ("sim", "mapping", "localization", "planner", "bridge")
+NODES = ("sim", "controller", "mapping", "localization", "planner", "bridge")
 
 
 def parse_args():
@@ -166,6 +166,8 @@ def main():
                                                 "--start-y", str(start["y"]),
                                                 "--start-theta", str(start.get("theta", 0.0)),
                                                 "--summary-file", os.path.join(ns.log_dir, "sim.json")]),
+            "controller": ns.start("controller", "controller_node",
+                                   ["--robot", a.robot, "--summary-file", os.path.join(ns.log_dir, "controller.json")]),
             "mapping": ns.start("mapping", "mapping", ["--map", map_yaml]),
             "localization": ns.start("localization", "localization", []),
             "planner": ns.start("planner", "planner_node", ["--robot", a.robot]),
@@ -216,10 +218,12 @@ def main():
         alive_at_end = {n: p.alive() for n, p in procs.items()}
         logs = {n: procs[n].output() for n in procs}
         procs["sim"].stop()
+        procs["controller"].stop()
         sim = json.load(open(os.path.join(ns.log_dir, "sim.json")))
+        controller = json.load(open(os.path.join(ns.log_dir, "controller.json")))
         minutes = (time.monotonic() - began) / 60
 
-    deadline_misses = sum(len(re.findall(r"deadline missed", logs[n])) for n in ("sim", "planner"))
+    deadline_misses = sum(len(re.findall(r"deadline missed", logs[n])) for n in ("controller", "planner"))
     figures = {
         "minutes": round(minutes, 1),
         "missions": missions,
@@ -227,8 +231,8 @@ def main():
                     for n in procs},
         "deadline_misses": deadline_misses,
         "collisions": sim.get("collisions"),
-        "refused_trajectories": sim.get("refused_trajectories"),
-        "protective_stops": sim.get("protective_stops"),
+        "refused_trajectories": controller.get("refused_trajectories"),
+        "protective_stops": controller.get("protective_stops"),
         "failed_goals": failed,
         "processes_died": sum(1 for v in alive_at_end.values() if not v),
         "travel_ratio_median": sorted(travel_ratios)[len(travel_ratios) // 2] if travel_ratios else None,

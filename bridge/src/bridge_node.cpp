@@ -162,6 +162,13 @@ Expected<void> BridgeNode::connect(const transport::TransportOptions& transport)
                     send(Channel::kSimStatus, m.header.stamp, simStatusJson(m));
                   })),
               subscriptions_, "sim_status");
+  err += keep(p.createSubscriber<dtrrt_msgs::ControllerStatus>(
+                  "controller_status", QosProfile::kSensor,
+                  std::function<void(const dtrrt_msgs::ControllerStatus&)>(
+                      [this](const dtrrt_msgs::ControllerStatus& m) {
+                        send(Channel::kControllerStatus, m.header.stamp, controllerStatusJson(m));
+                      })),
+              subscriptions_, "controller_status");
   return failIfAny(err);
 }
 

@@ -46,9 +46,16 @@ const char* kPlannerStatusSchema = R"({"type":"object","properties":{
 "last_refusal":{"type":"string"},"refused_goal_reason":{"type":"string"}}})";
 
 const char* kSimStatusSchema = R"({"type":"object","properties":{
-"mode":{"type":"string"},"reason":{"type":"string"},"collisions":{"type":"integer"},
-"protective_stop":{"type":"boolean"},"v":{"type":"number"},"omega":{"type":"number"},
-"min_clearance":{"type":"number"},"refused_trajectories":{"type":"integer"}}})";
+"collisions":{"type":"integer"},"v":{"type":"number"},"omega":{"type":"number"},
+"min_clearance":{"type":"number"},"odom_error_m":{"type":"number"},"timed_out":{"type":"boolean"},
+"commands":{"type":"integer"}}})";
+
+const char* kControllerStatusSchema = R"({"type":"object","properties":{
+"mode":{"type":"string"},"reason":{"type":"string"},"protective_stop":{"type":"boolean"},
+"protective_stops":{"type":"integer"},"base_fault":{"type":"boolean"},"cmd_v":{"type":"number"},
+"cmd_omega":{"type":"number"},"cross_track_error":{"type":"number"},"along_track_error":{"type":"number"},
+"clock_offset_s":{"type":"number"},"clock_skewed":{"type":"boolean"},"refused_trajectories":{"type":"integer"},
+"last_refusal":{"type":"string"}}})";
 
 }  // namespace
 
@@ -64,6 +71,8 @@ const std::vector<ChannelSpec>& channelSpecs() {
       jsonChannel(Channel::kPlannerStatus, "/planner_status", "dtrrt_msgs/PlannerStatus",
                   kPlannerStatusSchema),
       jsonChannel(Channel::kSimStatus, "/sim_status", "dtrrt_msgs/SimStatus", kSimStatusSchema),
+      jsonChannel(Channel::kControllerStatus, "/controller_status", "dtrrt_msgs/ControllerStatus",
+                  kControllerStatusSchema),
   };
   return specs;
 }

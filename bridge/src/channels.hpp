@@ -18,8 +18,9 @@ enum class Channel : std::uint32_t {
   kScan,
   kPlannerStatus,
   kSimStatus,
+  kControllerStatus,
 };
-inline constexpr std::uint32_t kChannelCount = 9;
+inline constexpr std::uint32_t kChannelCount = 10;
 
 struct ChannelSpec {
   std::uint32_t id = 0;

@@ -362,15 +362,33 @@ std::string plannerStatusJson(const msgs::dtrrt_msgs::PlannerStatus& s) {
 }
 
 std::string simStatusJson(const msgs::dtrrt_msgs::SimStatus& s) {
+  auto finite = [](double v, double otherwise) { return std::isfinite(v) ? v : otherwise; };
+  return json{{"collisions", s.collisions},
+              {"v", finite(s.v, 0.0)},
+              {"omega", finite(s.omega, 0.0)},
+              {"min_clearance", finite(s.min_clearance, -1.0)},
+              {"odom_error_m", finite(s.odom_error_m, -1.0)},
+              {"timed_out", s.timed_out},
+              {"commands", s.commands}}
+      .dump(-1, ' ', false, json::error_handler_t::replace);
+}
+
+std::string controllerStatusJson(const msgs::dtrrt_msgs::ControllerStatus& s) {
   static const char* kModes[] = {"idle", "tracking", "braking", "stopped"};
+  auto finite = [](double v) { return std::isfinite(v) ? v : 0.0; };
   return json{{"mode", s.mode < std::size(kModes) ? kModes[s.mode] : "unknown"},
               {"reason", s.reason},
-              {"collisions", s.collisions},
               {"protective_stop", s.protective_stop},
-              {"v", std::isfinite(s.v) ? s.v : 0.0},
-              {"omega", std::isfinite(s.omega) ? s.omega : 0.0},
-              {"min_clearance", std::isfinite(s.min_clearance) ? s.min_clearance : -1.0},
-              {"refused_trajectories", s.refused_trajectories}}
+              {"protective_stops", s.protective_stops},
+              {"base_fault", s.base_fault},
+              {"cmd_v", finite(s.cmd_v)},
+              {"cmd_omega", finite(s.cmd_omega)},
+              {"cross_track_error", finite(s.cross_track_error)},
+              {"along_track_error", finite(s.along_track_error)},
+              {"clock_offset_s", finite(s.clock_offset_s)},
+              {"clock_skewed", s.clock_skewed},
+              {"refused_trajectories", s.refused_trajectories},
+              {"last_refusal", s.last_refusal}}
       .dump(-1, ' ', false, json::error_handler_t::replace);
 }
 

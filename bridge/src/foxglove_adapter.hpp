@@ -47,6 +47,7 @@ std::string laserScanMessage(const msgs::sensor_msgs::LaserScan& scan, const std
                              const msgs::geometry_msgs::Transform& mount);
 std::string plannerStatusJson(const msgs::dtrrt_msgs::PlannerStatus& status);
 std::string simStatusJson(const msgs::dtrrt_msgs::SimStatus& status);
+std::string controllerStatusJson(const msgs::dtrrt_msgs::ControllerStatus& status);
 
 // A client's goal (foxglove.PoseInFrame in json or protobuf, or geometry_msgs/msg/PoseStamped in json) as the
 // goal_pose message. Refused, with the field named: not decodable, not finite, not a unit quaternion, another

@@ -24,6 +24,7 @@
     "/scan",
     "/planner_status",
     "/sim_status",
+    "/controller_status",
   ];
   // The one channel this client publishes on; advertised once per connection, before the first goal.
   const GOAL_CHANNEL = { id: 1, topic: "/goal_pose", encoding: "json", schemaName: "foxglove.PoseInFrame" };
@@ -82,7 +83,8 @@
     counts: {}, // messages received per topic
     errors: {}, // decode errors per topic
     planner: null, // the last /planner_status object
-    sim: null, // the last /sim_status object
+    sim: null, // the last /sim_status object (the simulator's truth)
+    controller: null, // the last /controller_status object
     tf: {}, // child frame -> {parent, x, y, theta}
     plan: null, // {frameId, poses: [{x, y, theta}]}
     trajectory: null, // same
@@ -250,6 +252,10 @@
     },
     "/sim_status": (p) => {
       state.sim = decodeJson(p);
+      renderPanel();
+    },
+    "/controller_status": (p) => {
+      state.controller = decodeJson(p);
       renderPanel();
     },
   };
@@ -861,12 +867,15 @@
       setField("planner.replans", orDash(p.replans));
       setField("planner.refused", orDash(p.refused_goal_reason || p.last_refusal));
     }
+    const c = state.controller;
+    if (c) {
+      setField("sim.mode", named(c.mode, SIM_MODE_NAMES));
+      setField("sim.reason", orDash(c.reason));
+      setField("sim.protective_stop", c.protective_stop ? "yes" : "no");
+    }
     const s = state.sim;
     if (s) {
-      setField("sim.mode", named(s.mode, SIM_MODE_NAMES));
-      setField("sim.reason", orDash(s.reason));
       setField("sim.collisions", orDash(s.collisions));
-      setField("sim.protective_stop", s.protective_stop ? "yes" : "no");
       const speed = typeof s.v === "number" ? s.v.toFixed(2) + " m/s" : "\u2014";
       const turn = typeof s.omega === "number" ? s.omega.toFixed(2) + " rad/s" : "\u2014";
       setField("sim.speed", speed + ", " + turn);

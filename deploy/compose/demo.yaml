@@ -16,10 +16,10 @@ x-node: &node
     DTRRT_DDS_INTERFACE: eth0
     DTRRT_CYCLONEDDS_XML:  # no value: the caller's, when set (expert override, libs/transport/README.md)
     # The long-running nodes; mission is found when it announces itself to them.
-    DTRRT_DDS_PEER: sim,mapping,localization,planner
+    DTRRT_DDS_PEER: sim,controller,mapping,localization,planner
 
 services:
-  # The robot's nodes (sim, localization) run Cyclone DDS: Debian's Fast DDS 2.9.1 lacks the 2024-25 fixes of
+  # The robot's nodes (sim, controller, localization) run Cyclone DDS: Debian's Fast DDS 2.9.1 lacks the 2024-25 fixes of
   # remote crashes by one malformed packet, before any authentication (CVE-2025-64438 and others,
   # SECURITY.md). DTRRT_ONBOARD_DDS picks another vendor for them.
   sim:
@@ -29,6 +29,13 @@ services:
       DTRRT_DDS: ${DTRRT_ONBOARD_DDS:-cyclonedds}
     command: [sim_node, --world, /dtrrt/deploy/worlds/demo.world.yaml, --robot, /dtrrt/deploy/config/robot.yaml,
               --start-x, "1.5", --start-y, "2.0", --summary-file, /out/sim_summary.json]
+  controller:
+    <<: *node
+    environment:
+      <<: *env
+      DTRRT_DDS: ${DTRRT_ONBOARD_DDS:-cyclonedds}  # onboard: see sim
+    command: [controller_node, --robot, /dtrrt/deploy/config/robot.yaml, --summary-file,
+              /out/controller_summary.json]
   mapping:
     <<: *node
     command: [mapping, --map, /dtrrt/deploy/maps/demo.map.yaml]
@@ -45,7 +52,7 @@ services:
   mission:
     <<: *node
     restart: "no"
-    depends_on: [sim, mapping, localization, planner]
+    depends_on: [sim, controller, mapping, localization, planner]
     command: [mission, --goal-x, "14.5", --goal-y, "8.5", --robot, /dtrrt/deploy/config/robot.yaml,
               --svg, /out/demo.svg, --summary, /out/summary.json, --timeout-s, "150"]
 

@@ -1,5 +1,5 @@
-# Offboard/onboard: the planner, mapping and mission run on the offboard computer; sim_node (the robot with its
-# wheel controller) and localization on the robot. Run it with deploy/run.sh split (deploy/README.md).
+# Offboard/onboard: the planner, mapping and mission run on the offboard computer; the robot's controller_node
+# (trajectory in, cmd_vel out), its base (sim_node) and localization on the robot. Run it with deploy/run.sh split (deploy/README.md).
 # Each container stands for a computer's network stack, and the only network any of them has is `link`
 # (internal: no route out), so everything between the groups crosses it. DDS is bound to the container's eth0
 # (and loopback); discovery works with or without multicast on the link, through unicast peers named by service.
@@ -17,7 +17,7 @@ x-node: &node
     DTRRT_DDS_INTERFACE: eth0
     DTRRT_CYCLONEDDS_XML:  # no value: the caller's, when set (expert override, libs/transport/README.md)
     # The long-running nodes; mission is found when it announces itself to them.
-    DTRRT_DDS_PEER: sim,localization,mapping,planner
+    DTRRT_DDS_PEER: sim,controller,localization,mapping,planner
 
 services:
   # The offboard computer.
@@ -33,7 +33,7 @@ services:
     <<: *node
     labels: {dtrrt.group: offboard}
     restart: "no"
-    depends_on: [sim, localization, mapping, planner]
+    depends_on: [sim, controller, localization, mapping, planner]
     command: [mission, --goal-x, "${DTRRT_GOAL_X:-14.5}", --goal-y, "${DTRRT_GOAL_Y:-8.5}",
               --robot, "${DTRRT_ROBOT:-/dtrrt/deploy/config/robot.yaml}", --timeout-s, "${DTRRT_TIMEOUT_S:-150}",
               --svg, /out/split.svg, --summary, /out/summary.json]
@@ -50,6 +50,14 @@ services:
               --robot, "${DTRRT_ROBOT:-/dtrrt/deploy/config/robot.yaml}", --start-x, "${DTRRT_START_X:-1.5}",
               --start-y, "${DTRRT_START_Y:-2.0}", --start-theta, "${DTRRT_START_THETA:-0}",
               --summary-file, /out/sim_summary.json]
+  controller:
+    <<: *node
+    labels: {dtrrt.group: onboard}
+    environment:
+      <<: *env
+      DTRRT_DDS: ${DTRRT_ONBOARD_DDS:-cyclonedds}  # onboard: see sim
+    command: [controller_node, --robot, "${DTRRT_ROBOT:-/dtrrt/deploy/config/robot.yaml}", --summary-file,
+              /out/controller_summary.json]
   localization:
     <<: *node
     labels: {dtrrt.group: onboard}

@@ -5,6 +5,7 @@ if(TARGET dtrrt::transport)
   find_package(spdlog REQUIRED)
   find_package(CLI11 REQUIRED)
   add_library(dtrrt_runtime
+    src/frame_msgs.cpp
     src/grid_msgs.cpp
     src/node_main.cpp
     src/node_runtime.cpp

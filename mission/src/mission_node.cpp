@@ -64,30 +64,35 @@ Expected<void> MissionNode::connect(const transport::TransportOptions& transport
     };
   };
   using namespace msgs;
-  subscriptions_.push_back(keep(
-      p.createSubscriber<nav_msgs::Odometry>("odom", QosProfile::kSensor,
-                                             [this](const nav_msgs::Odometry& msg) {
-                                               const auto& pose = msg.pose.pose;
-                                               const auto yaw = runtime::unitYaw(pose.orientation);
-                                               std::string bad = yaw.error();
-                                               std::lock_guard<std::mutex> lock(mutex_);
-                                               if (yaw) {
-                                                 const auto gate =
-                                                     odomGate_.check(pose.position.x, pose.position.y, *yaw,
-                                                                     runtime::toSeconds(msg.header.stamp));
-                                                 if (!gate.accepted()) bad = gate.reason;
-                                               }
-                                               if (!bad.empty()) {
-                                                 refusals_.warn("odom", "odometry ignored: " + bad);
-                                                 return;
-                                               }
-                                               inbox_.odom = msg;
-                                             }),
-      err, "odom"));
+  subscriptions_.push_back(keep(p.createSubscriber<nav_msgs::Odometry>(
+                                    params_.robot_topic, QosProfile::kSensor,
+                                    [this](const nav_msgs::Odometry& msg) {
+                                      const auto& pose = msg.pose.pose;
+                                      const auto yaw = runtime::unitYaw(pose.orientation);
+                                      std::string bad = yaw.error();
+                                      std::lock_guard<std::mutex> lock(mutex_);
+                                      if (yaw) {
+                                        const auto gate =
+                                            odomGate_.check(pose.position.x, pose.position.y, *yaw,
+                                                            runtime::toSeconds(msg.header.stamp));
+                                        if (!gate.accepted()) bad = gate.reason;
+                                      }
+                                      if (!bad.empty()) {
+                                        refusals_.warn("robot", params_.robot_topic + " ignored: " + bad);
+                                        return;
+                                      }
+                                      inbox_.odom = msg;
+                                    }),
+                                err, "odom"));
   subscriptions_.push_back(keep(p.createSubscriber<dtrrt_msgs::SimStatus>(
                                     "sim_status", QosProfile::kSensor,
                                     std::function<void(const dtrrt_msgs::SimStatus&)>(into(&Latest::sim))),
                                 err, "sim_status"));
+  subscriptions_.push_back(
+      keep(p.createSubscriber<dtrrt_msgs::ControllerStatus>(
+               "controller_status", QosProfile::kSensor,
+               std::function<void(const dtrrt_msgs::ControllerStatus&)>(into(&Latest::controller))),
+           err, "controller_status"));
   subscriptions_.push_back(
       keep(p.createSubscriber<dtrrt_msgs::PlannerStatus>(
                "planner_status", QosProfile::kCommand,
@@ -138,6 +143,7 @@ void MissionNode::absorb(double now) {
     if (grid_) (void)applyUpdate(*grid_, u);
   }
   if (in.sim) latest_.sim = in.sim;
+  if (in.controller) latest_.controller = in.controller;
   if (in.planner) {
     latest_.planner = in.planner;
     plannerCpuMax_ = std::max(plannerCpuMax_, in.planner->cpu_percent);
@@ -160,7 +166,7 @@ void MissionNode::absorb(double now) {
 }
 
 void MissionNode::printProgress(double now) const {
-  std::string robot = "no odometry yet";
+  std::string robot = "no robot pose yet";
   if (latest_.odom) {
     const auto& o = *latest_.odom;
     const double d = std::hypot(o.pose.pose.position.x - goal_.x, o.pose.pose.position.y - goal_.y);
@@ -176,7 +182,7 @@ void MissionNode::printProgress(double now) const {
                     s.workspace_nodes, s.state_nodes);
   }
   std::string sim;
-  if (latest_.sim) sim = fmt::format(" | robot {}", latest_.sim->reason);
+  if (latest_.controller) sim = fmt::format(" | robot {}", latest_.controller->reason);
   spdlog::info("[{:6.1f} s] {} | {}{}", now - startTime_, robot, planner, sim);
 }
 
@@ -249,7 +255,7 @@ int MissionNode::run() {
   startTime_ = wallSeconds();
   // The goal goes out once the robot is heard, so that the start pose, the lower bound and the travel time
   // are measured from where the robot really starts.
-  spdlog::info("mission ready: goal ({:.2f}, {:.2f}) radius {:.2f}; waiting for odometry", goal_.x, goal_.y,
+  spdlog::info("mission ready: goal ({:.2f}, {:.2f}) radius {:.2f}; waiting for the robot", goal_.x, goal_.y,
                goal_.radius);
   auto goalMsg = goalToMsg(params_.goal_x, params_.goal_y, params_.goal_theta, params_.frame_id);
   // Planners read goal_pose volatile (so that rviz2's volatile writer matches), so a planner that the writer
@@ -263,7 +269,7 @@ int MissionNode::run() {
     waitedForMatch = waitedForMatch || !matched;
     runtime::sleepUntil(Clock::now() + std::chrono::milliseconds(20));
   }
-  if (!latest_.odom) spdlog::warn("no odometry after 15 s: sending the goal anyway");
+  if (!latest_.odom) spdlog::warn("no {} after 15 s: sending the goal anyway", params_.robot_topic);
   if (goalPub_->matchedCount() < wanted) {
     spdlog::warn("{} of {} goal_pose readers matched after 15 s: sending the goal anyway",
                  goalPub_->matchedCount(), wanted);

@@ -32,6 +32,7 @@ class MissionNode {
   struct Latest {
     std::optional<msgs::nav_msgs::Odometry> odom;
     std::optional<msgs::dtrrt_msgs::SimStatus> sim;
+    std::optional<msgs::dtrrt_msgs::ControllerStatus> controller;
     std::optional<msgs::dtrrt_msgs::PlannerStatus> planner;
     std::optional<msgs::dtrrt_msgs::PlannerTrees> trees;
     std::optional<msgs::dtrrt_msgs::Trajectory> trajectory;

@@ -19,6 +19,8 @@ void bindParams(runtime::ParamBinder& b, MissionParams& p) {
   b.add("svg_file", p.svg_file, "Write the executed path over the final trees here", "--svg");
   b.add("summary_file", p.summary_file, "Write the JSON summary here", "--summary");
   b.add("frame_id", p.frame_id, "Map frame id");
+  b.add("robot_topic", p.robot_topic,
+        "nav_msgs/Odometry of the robot in the map frame, to judge arrival (the simulator's ground_truth)");
   b.add("log_level", p.log_level, "trace, debug, info, warn or error");
 }
 

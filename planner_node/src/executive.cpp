@@ -370,7 +370,17 @@ std::optional<core::Trajectory> Executive::cycle(double now, const std::optional
     if (robot) {
       takePendingGoal(now, *robot);
     } else {
-      status_.reason = "waiting for odometry";
+      // A goal that no start could make good is refused at once, placed robot or not.
+      std::string message;
+      const core::PlanStatus check =
+          core::checkGoal(pendingGoal_, planner_->checker()->field(), limits_, message);
+      if (check != core::PlanStatus::Accepted) {
+        goalPending_ = false;
+        refuseGoal(message, pendingRequest_);
+        if (!hasGoal_) status_.code = codeFor(check);
+      } else {
+        status_.reason = noRobotReason_;
+      }
     }
   }
   if (phase_ == Phase::WaitingForRest && hasGoal_ && robot && atRest(robot->state, exec_.at_rest_v) &&

@@ -107,6 +107,8 @@ class Executive {
   /// A goal that could not even be read (NaN, not a unit quaternion, wrong frame): reported in the status;
   /// the goal in force, if any, stays in force.
   void refuseGoal(const std::string& reason, std::uint64_t requestId);
+  /// Why the next cycle has no robot feedback (no odometry, stale, no map -> odom): a pending goal says so.
+  void noRobot(const std::string& why) { noRobotReason_ = why; }
 
   /// One control cycle: returns the trajectory to publish, if any (absolute times). While the robot drives it
   /// only branches and extracts (so that the trajectory goes out at once); from rest it plans until `stop`.
@@ -172,6 +174,7 @@ class Executive {
   bool turnedOnTheSpot_ = false;  // the one look around of this goal is done (or under way)
   double planningSince_ = 0.0;    // when the tree was last set up from rest
   ExecutiveStatus status_;
+  std::string noRobotReason_ = "waiting for odometry";
 };
 
 }  // namespace dtrrt::planner

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "dtrrt/runtime/frame_msgs.hpp"
 #include "dtrrt/runtime/node_runtime.hpp"
 
 namespace dtrrt::planner {
@@ -17,17 +18,9 @@ Expected<core::Goal> goalFromMsg(const msgs::geometry_msgs::PoseStamped& msg, do
 }
 
 Expected<RobotFeedback> feedbackFromMsg(const msgs::nav_msgs::Odometry& msg) {
-  using R = Expected<RobotFeedback>;
-  const auto& tw = msg.twist.twist;
-  if (!isFinite(msg.pose.pose) || !std::isfinite(tw.linear.x) || !std::isfinite(tw.angular.z)) {
-    return R::failure("odometry holds a NaN or infinite value");
-  }
-  const auto yaw = runtime::unitYaw(msg.pose.pose.orientation);
-  if (!yaw) return R::failure("odometry " + yaw.error());
-  RobotFeedback f;
-  f.state = {msg.pose.pose.position.x, msg.pose.pose.position.y, *yaw, tw.linear.x, tw.angular.z};
-  f.stamp = toSeconds(msg.header.stamp);
-  return f;
+  auto r = runtime::odometryFromMsg(msg);
+  if (!r) return Expected<RobotFeedback>::failure(r.error());
+  return RobotFeedback{r->state, r->stamp};
 }
 
 Expected<PoseEstimate> poseFromMsg(const msgs::geometry_msgs::PoseWithCovarianceStamped& msg) {

@@ -50,7 +50,9 @@ Expected<std::unique_ptr<PlannerNode>> PlannerNode::create(const PlannerNodePara
 
 PlannerNode::PlannerNode(PlannerNodeParams params, core::RobotLimits limits,
                          core::PlannerParams plannerParams)
-    : params_(std::move(params)), exec_(limits, plannerParams, params_.exec, params_.seed) {
+    : params_(std::move(params)),
+      exec_(limits, plannerParams, params_.exec, params_.seed),
+      frames_(params_.frame_id == params_.odom_frame) {
   // The robot's own limits, with room for odometry noise and localization corrections.
   runtime::MotionGate::Limits gate;
   gate.max_speed = 1.5 * limits.maxV;
@@ -115,10 +117,18 @@ Expected<void> PlannerNode::connect(const transport::TransportOptions& transport
       created(p.createSubscriber<msgs::nav_msgs::Odometry>(
                   "odom", QosProfile::kSensor,
                   [this](const msgs::nav_msgs::Odometry& msg) {
-                    auto f = feedbackFromMsg(msg);
+                    auto f = runtime::odometryFromMsg(msg);
                     std::lock_guard<std::mutex> lock(inboxMutex_);
                     if (!f) {
                       inbox_.refusals.push_back("odom: " + f.error());
+                      return;
+                    }
+                    if (f->frame != params_.odom_frame) {
+                      inbox_.refusals.push_back("odom: in frame '" + f->frame +
+                                                "', which the planner cannot place "
+                                                "(odom_frame is '" +
+                                                params_.odom_frame + "')");
+                      odomFrameHeard_ = f->frame;
                       return;
                     }
                     // Odometry already too old on arrival: the robot's clock is behind ours. (One ahead
@@ -132,9 +142,26 @@ Expected<void> PlannerNode::connect(const transport::TransportOptions& transport
                     }
                     const auto gate = odomGate_.check(f->state.x, f->state.y, f->state.theta, f->stamp);
                     if (!gate.reason.empty()) inbox_.refusals.push_back("odom: " + gate.reason);
-                    if (gate.accepted()) inbox_.feedback = *f;
+                    if (gate.accepted()) inbox_.odom = *f;
                   }),
               odomSub_, "odom");
+  // map -> odom, from this stack's localization or AMCL: with odometry it places the robot at 50 Hz, also
+  // while AMCL publishes no pose (it does not while the robot stands still).
+  if (params_.frame_id != params_.odom_frame) {
+    err += created(p.createSubscriber<msgs::tf2_msgs::TFMessage>(
+                       "tf", QosProfile::kSensor,
+                       [this](const msgs::tf2_msgs::TFMessage& msg) {
+                         auto t = runtime::findTransform(msg, params_.frame_id, params_.odom_frame);
+                         if (!t) return;
+                         std::lock_guard<std::mutex> lock(inboxMutex_);
+                         if (!*t) {
+                           inbox_.refusals.push_back("tf: " + t->error());
+                         } else {
+                           inbox_.mapToOdom = **t;
+                         }
+                       }),
+                   tfSub_, "tf");
+  }
   using PoseMsg = msgs::geometry_msgs::PoseWithCovarianceStamped;
   if (!params_.pose_topic.empty()) {
     err += created(p.createSubscriber<PoseMsg>(params_.pose_topic, QosProfile::kSensor,
@@ -192,7 +219,8 @@ void PlannerNode::drainInbox(double now) {
     std::swap(in, inbox_);
     updatePending_ = false;
   }
-  if (in.feedback) feedback_ = in.feedback;
+  if (in.odom) frames_.addOdometry(in.odom->stamp, in.odom->state);
+  if (in.mapToOdom) frames_.setMapToOdom(in.mapToOdom->pose, in.mapToOdom->stamp);
   if (in.firstPoseArrival >= 0.0 && pendingPoseArrival_ < 0.0) pendingPoseArrival_ = in.firstPoseArrival;
   if (in.firstUpdateArrival >= 0.0 && pendingUpdateArrival_ < 0.0 && exec_.hasMap())
     pendingUpdateArrival_ = in.firstUpdateArrival;
@@ -271,13 +299,38 @@ void PlannerNode::publish(double now, const std::optional<core::Trajectory>& tra
   }
 }
 
+Expected<RobotFeedback> PlannerNode::robotNow(double now) const {
+  using R = Expected<RobotFeedback>;
+  if (!frames_.hasOdometry()) {
+    std::lock_guard<std::mutex> lock(inboxMutex_);
+    if (!odomFrameHeard_.empty()) {
+      return R::failure("odometry is in frame '" + odomFrameHeard_ +
+                        "', which the planner cannot place (odom_frame '" + params_.odom_frame + "')");
+    }
+    return R::failure("no odometry yet (on " + odomSub_->topic() + ")");
+  }
+  if (const double age = now - frames_.odometryStamp(); age > params_.max_feedback_age_s) {
+    return R::failure(
+        fmt::format("odometry is stale ({:.2f} s old, limit {:.2f} s)", age, params_.max_feedback_age_s));
+  }
+  const auto s = frames_.latest();
+  if (!s) {
+    return R::failure(
+        "no " + params_.frame_id + " -> " + params_.odom_frame +
+        " transform yet (tf from a localization: this stack's or AMCL): the robot cannot be placed in " +
+        params_.frame_id);
+  }
+  return RobotFeedback{*s, frames_.odometryStamp()};
+}
+
 // Once per goal and cause: a goal that does not plan says why in the log as well as in its status.
 void PlannerNode::logTrouble() {
   using Code = ExecutiveStatus::Code;
   const ExecutiveStatus& st = exec_.status();
-  const bool trouble = st.code == Code::NoPath || st.code == Code::InvalidStart ||
-                       st.reason.rfind("no edge leaves", 0) == 0 ||
-                       st.reason.rfind("an obstacle appeared at", 0) == 0;
+  auto starts = [&st](const std::string& prefix) { return st.reason.rfind(prefix, 0) == 0; };
+  const bool trouble = st.code == Code::NoPath || st.code == Code::InvalidStart || starts("no edge leaves") ||
+                       starts("an obstacle appeared at") || starts("no odometry") || starts("odometry is") ||
+                       starts("no " + params_.frame_id + " -> ");
   if (!trouble) return;
   const std::string key = std::to_string(st.planId) + ":" + st.reason.substr(0, st.reason.find(" ("));
   if (key == loggedTrouble_) return;
@@ -299,8 +352,12 @@ void PlannerNode::planCycle(std::chrono::steady_clock::time_point stopAt, bool i
   using Clock = std::chrono::steady_clock;
   const double now = wallSeconds();
   drainInbox(now);
-  std::optional<RobotFeedback> feedback = feedback_;
-  if (feedback && now - feedback->stamp > params_.max_feedback_age_s) feedback.reset();
+  std::optional<RobotFeedback> feedback;
+  if (auto placed = robotNow(now)) {
+    feedback = *placed;
+  } else {
+    exec_.noRobot(placed.error());
+  }
   const core::StopPredicate stop = [stopAt] { return Clock::now() >= stopAt || runtime::stopRequested(); };
   const auto traj = exec_.cycle(now, feedback, pose_, stop);
   publish(wallSeconds(), traj);

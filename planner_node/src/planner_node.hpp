@@ -10,7 +10,9 @@
 #include <string>
 #include <vector>
 
+#include "dtrrt/core/frames.hpp"
 #include "dtrrt/expected.hpp"
+#include "dtrrt/runtime/frame_msgs.hpp"
 #include "dtrrt/runtime/motion_gate.hpp"
 #include "dtrrt/runtime/refusal_counter.hpp"
 #include "dtrrt/runtime/throttled_log.hpp"
@@ -31,7 +33,8 @@ class PlannerNode {
     std::optional<msgs::nav_msgs::OccupancyGrid> map;
     std::vector<msgs::map_msgs::OccupancyGridUpdate> updates;
     std::vector<msgs::geometry_msgs::PoseStamped> goals;
-    std::optional<RobotFeedback> feedback;
+    std::optional<runtime::OdometryReading> odom;
+    std::optional<runtime::StampedPose> mapToOdom;
     std::optional<PoseEstimate> pose;
     double firstPoseArrival = -1.0;     // steady seconds of the first pose since the last drain
     double firstUpdateArrival = -1.0;   // steady seconds of the first map update since the last drain
@@ -48,12 +51,15 @@ class PlannerNode {
   void noteRefusal(const std::string& input, const std::string& reason);
   void onPose(const msgs::geometry_msgs::PoseWithCovarianceStamped& msg, bool alias);
   void logTrouble();
+  /// The robot in frame_id now, or why it cannot be placed.
+  Expected<RobotFeedback> robotNow(double now) const;
 
   PlannerNodeParams params_;
   Executive exec_;
-  std::mutex inboxMutex_;
+  mutable std::mutex inboxMutex_;
   Inbox inbox_;
-  std::optional<RobotFeedback> feedback_;
+  core::FrameChain frames_;     // odometry and map -> odom: the robot in frame_id
+  std::string odomFrameHeard_;  // the frame of the last odometry refused for it (for the status)
   std::optional<PoseEstimate> pose_;
   std::uint64_t requests_ = 0;  // goal messages received
   std::map<std::uint64_t, msgs::builtin_interfaces::Time> requestStamps_;
@@ -76,6 +82,7 @@ class PlannerNode {
   double cpuSum_ = 0.0, cpuWall_ = 0.0;               // for the mean in the summary
   runtime::ThrottledLog badInput_;
 
+  std::unique_ptr<transport::Subscriber<msgs::tf2_msgs::TFMessage>> tfSub_;
   std::unique_ptr<transport::Participant> participant_;
   std::unique_ptr<transport::Publisher<msgs::dtrrt_msgs::Trajectory>> trajPub_;
   std::unique_ptr<transport::Publisher<msgs::nav_msgs::Path>> pathPub_;

@@ -62,6 +62,8 @@ void bindParams(runtime::ParamBinder& b, PlannerNodeParams& p) {
   b.add("pose_alias_topic", p.pose_alias_topic,
         "Also read this pose topic while pose_topic is silent (Nav2 AMCL's amcl_pose; empty: none)");
   b.add("frame_id", p.frame_id, "Map frame id");
+  b.add("odom_frame", p.odom_frame,
+        "Odometry's frame; tf frame_id -> odom_frame (from a localization) places the robot in frame_id");
   b.add("seed", p.seed, "Random seed of the planner");
   b.add("exec.max_correction_m", p.exec.max_correction_m,
         "A localization correction larger than this is a relocalisation: brake, plan from rest (m)");

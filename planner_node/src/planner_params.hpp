@@ -31,6 +31,9 @@ struct PlannerNodeParams {
   // Also read, when pose_topic is silent: Nav2 AMCL's topic, so that AMCL can stand in for localization.
   std::string pose_alias_topic = "amcl_pose";
   std::string frame_id = "map";
+  // Odometry's frame: the robot is placed in frame_id by tf frame_id -> odom_frame (a localization, AMCL's
+  // included) composed with odometry. When frame_id is odom_frame, odometry alone places it.
+  std::string odom_frame = "odom";
   std::uint64_t seed = 1;
   ExecutiveParams exec;
   std::string log_level = "info";

@@ -21,7 +21,7 @@ add_library(dtrrt_localization_logic
   src/replay_schedule.cpp)
 add_library(dtrrt::localization_logic ALIAS dtrrt_localization_logic)
 target_include_directories(dtrrt_localization_logic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(dtrrt_localization_logic PUBLIC dtrrt::base PRIVATE dtrrt_pose_log_proto dtrrt::warnings)
+target_link_libraries(dtrrt_localization_logic PUBLIC dtrrt::base dtrrt::core PRIVATE dtrrt_pose_log_proto dtrrt::warnings)
 
 # The process needs the transport layer; it joins once that is in the build.
 if(TARGET dtrrt::transport)

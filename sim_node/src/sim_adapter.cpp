@@ -6,15 +6,6 @@
 
 namespace dtrrt::sim {
 
-TimedTrajectory fromMsg(const msgs::dtrrt_msgs::Trajectory& msg) {
-  TimedTrajectory out;
-  out.start = toSeconds(msg.header.stamp);
-  out.id = msg.id;
-  out.trajectory.points.reserve(msg.points.size());
-  for (const auto& p : msg.points) out.trajectory.points.push_back({p.t, p.x, p.y, p.theta, p.v, p.omega});
-  return out;
-}
-
 msgs::nav_msgs::Odometry toOdometry(const core::State& s, double stamp, const std::string& frame,
                                     const std::string& childFrame) {
   msgs::nav_msgs::Odometry odom;

@@ -3,14 +3,12 @@
 #include "dtrrt/core/types.hpp"
 #include "dtrrt/runtime/node_runtime.hpp"
 #include "dtrrt/transport/messages.hpp"
-#include "onboard_controller.hpp"
 
 namespace dtrrt::sim {
 
 using runtime::toSeconds;
 using runtime::toStamp;
 
-TimedTrajectory fromMsg(const msgs::dtrrt_msgs::Trajectory& msg);
 msgs::nav_msgs::Odometry toOdometry(const core::State& s, double stamp, const std::string& frame,
                                     const std::string& childFrame);
 /// One planar transform parent -> child (the child's pose in the parent frame), as tf carries it.

@@ -17,9 +17,7 @@
 namespace dtrrt::sim {
 namespace {
 
-constexpr const char* kDeadlineMissed = "trajectory deadline missed";
 constexpr std::size_t kMaxOtherRobots = 64;  // a bound on what a flood of made-up names can cost
-constexpr double kBodyFreshS = 1.0;
 
 // A summary figure that stays a JSON number for an empty sample.
 double quantile(const std::vector<double>& v, double p) {
@@ -68,20 +66,30 @@ Expected<std::unique_ptr<SimNode>> SimNode::create(const SimParams& params,
   return node;
 }
 
+namespace {
+
+BaseParams baseParams(const SimParams& p, const core::RobotLimits& limits) {
+  BaseParams b;
+  b.limits = limits;
+  b.cmdTimeout = p.cmd_vel_timeout_s;
+  b.delay = p.base_delay_s;
+  b.lag = p.base_lag_s;
+  b.wheelSeparation = p.wheel_separation_m;
+  b.leftScaleError = p.left_wheel_scale_error;
+  b.rightScaleError = p.right_wheel_scale_error;
+  b.encoderNoise = p.encoder_noise;
+  b.seed = static_cast<std::uint64_t>(p.seed);
+  b.ideal = p.ideal_base;
+  return b;
+}
+
+}  // namespace
+
 SimNode::SimNode(SimParams params, core::RobotLimits limits, World world)
     : params_(std::move(params)),
       limits_(limits),
       world_(std::move(world)),
-      controller_(OnboardParams{limits,
-                                {.kx = params_.kx, .ky = params_.ky, .ktheta = params_.ktheta},
-                                params_.stale_period_s,
-                                params_.max_position_jump,
-                                params_.max_clock_skew_s}),
-      // React within a scan's age plus a control cycle.
-      monitor_(CollisionMonitorParams{limits, params_.monitor_margin_m,
-                                      1.0 / params_.scan_rate_hz + 1.0 / params_.rate_hz}),
-      binding_(params_.stale_period_s) {
-  state_ = {params_.start_x, params_.start_y, params_.start_theta, 0.0, 0.0};
+      base_(baseParams(params_, limits_), {params_.start_x, params_.start_y, params_.start_theta, 0.0, 0.0}) {
 }
 
 Expected<void> SimNode::connect(const transport::TransportOptions& transport) {
@@ -110,43 +118,30 @@ Expected<void> SimNode::connect(const transport::TransportOptions& transport) {
   scanPub_ = std::move(scan.value());
   statusPub_ = std::move(status.value());
 
-  transport::QosSettings qos = transport::qos(transport::QosProfile::kTrajectory);
-  qos.deadline = std::chrono::nanoseconds(static_cast<std::int64_t>(params_.stale_period_s * 1e9));
-  qos.liveliness_lease =
-      std::chrono::nanoseconds(static_cast<std::int64_t>(params_.liveliness_lease_s * 1e9));
-  transport::ReaderEvents events;
-  events.on_liveliness_changed = [this](const transport::LivelinessChangedStatus& s) {
-    if (s.alive_count_change >= 0) return;
-    std::lock_guard<std::mutex> lock(inboxMutex_);
-    // The followed planner's loss counts even while another writer is alive: a restarted planner may be
-    // matched before the dead one's lease ran out, and the robot does not follow that one yet.
-    const bool followed = binding_.isBound(s.last_writer);
-    spdlog::info("trajectory writer {} lost its liveliness ({} alive{})", s.last_writer.str(), s.alive_count,
-                 followed ? ", the followed planner" : "");
-    if (followed || s.alive_count == 0) plannerLostReason_ = "planner liveliness lost";
-  };
-  events.on_deadline_missed = [this](const transport::DeadlineMissedStatus&) {
-    std::lock_guard<std::mutex> lock(inboxMutex_);
-    plannerLostReason_ = kDeadlineMissed;
-  };
-  auto sub = participant_->createSubscriber<msgs::dtrrt_msgs::Trajectory>(
-      "trajectory", qos,
-      [this](const msgs::dtrrt_msgs::Trajectory& msg, const transport::SampleInfo& info) {
-        std::lock_guard<std::mutex> lock(inboxMutex_);
-        if (!binding_.admit(info.writer, clock())) {
-          ignoredWriterNotice_ =
-              "ignoring trajectory " + std::to_string(msg.id) + ": the robot follows another planner";
-          ignoredWriter_ = info.writer.str();
-          return;
-        }
-        inbox_ = fromMsg(msg);
-        // Send to arrival; on two computers this includes their clock offset.
-        if (latencyMs_.size() < (1u << 20)) latencyMs_.push_back(1e3 * (clock() - inbox_->start));
-      },
-      events);
-  if (!sub) return Error{"cannot subscribe to trajectory: " + sub.error()};
-  trajSub_ = std::move(sub.value());
+  if (auto err = connectCommands(); !err) return err;
   return params_.fleet_topic.empty() ? Expected<void>{} : connectFleet();
+}
+
+Expected<void> SimNode::connectCommands() {
+  // Best effort reads any writer, reliable or not (a base with SystemDefaultsQoS on Fast DDS does the same).
+  const auto qos = transport::QosProfile::kSensor;
+  auto take = [this](const msgs::geometry_msgs::Twist& t, double stamp) {
+    std::lock_guard<std::mutex> lock(inboxMutex_);
+    if (commands_.size() < 256) commands_.push_back({{t.linear.x, t.angular.z}, clock(), stamp});
+  };
+  if (params_.cmd_vel_stamped) {
+    auto sub = participant_->createSubscriber<msgs::geometry_msgs::TwistStamped>(
+        params_.cmd_vel_topic, qos,
+        [take](const msgs::geometry_msgs::TwistStamped& m) { take(m.twist, toSeconds(m.header.stamp)); });
+    if (!sub) return Error{"cannot subscribe to " + params_.cmd_vel_topic + ": " + sub.error()};
+    twistStampedSub_ = std::move(sub.value());
+  } else {
+    auto sub = participant_->createSubscriber<msgs::geometry_msgs::Twist>(
+        params_.cmd_vel_topic, qos, [take](const msgs::geometry_msgs::Twist& m) { take(m, -1.0); });
+    if (!sub) return Error{"cannot subscribe to " + params_.cmd_vel_topic + ": " + sub.error()};
+    twistSub_ = std::move(sub.value());
+  }
+  return {};
 }
 
 Expected<void> SimNode::connectFleet() {
@@ -185,15 +180,16 @@ Expected<void> SimNode::connectFleet() {
 }
 
 void SimNode::publishBody(double now) {
+  const core::State& truth = base_.truth();
   msgs::dtrrt_msgs::FleetBody b;
   b.header.stamp = toStamp(now);
   b.header.frame_id = params_.frame_id;
   b.robot = robotId_;
-  b.x = state_.x;
-  b.y = state_.y;
-  b.theta = state_.theta;
-  b.v = state_.v;
-  b.omega = state_.omega;
+  b.x = truth.x;
+  b.y = truth.y;
+  b.theta = truth.theta;
+  b.v = truth.v;
+  b.omega = truth.omega;
   b.radius = limits_.radius;
   if (auto st = bodyPub_->publish(b); !st) spdlog::warn("fleet body not sent: {}", st.error());
 }
@@ -204,17 +200,11 @@ void SimNode::takeOtherRobots() {
   std::vector<Shape> others;
   {
     std::lock_guard<std::mutex> lock(inboxMutex_);
-    // Also when nothing new arrived, once a second: a body that went quiet must lose its velocity.
-    if (!otherBodiesChanged_ && clock() - lastBodiesTaken_ < kBodyFreshS) return;
+    if (!otherBodiesChanged_) return;
     lastBodiesTaken_ = clock();
     otherBodiesChanged_ = false;
-    movers_.clear();
     for (const auto& [name, heard] : otherBodies_) {
       const auto& b = heard.body;
-      // A body not heard of for a second is where it was last, at rest: a simulator that stopped leaves its
-      // robot standing, and an old velocity must not be extrapolated for ever.
-      const bool fresh = clock() - heard.arrival < kBodyFreshS;
-      movers_.push_back({{b.x, b.y, b.theta, fresh ? b.v : 0.0, fresh ? b.omega : 0.0}, b.radius});
       Shape s;
       s.kind = Shape::Kind::Circle;
       s.radius = b.radius;
@@ -227,71 +217,26 @@ void SimNode::takeOtherRobots() {
   world_.setOtherRobots(std::move(others));
 }
 
-void SimNode::takeInbox(double now) {
-  std::optional<TimedTrajectory> received;
-  std::string lost;
-  std::string ignored;
-  std::string ignoredWriter;
+void SimNode::takeCommands(double now) {
+  std::vector<Command> in;
   {
     std::lock_guard<std::mutex> lock(inboxMutex_);
-    received.swap(inbox_);
-    lost.swap(plannerLostReason_);
-    ignored.swap(ignoredWriterNotice_);
-    ignoredWriter.swap(ignoredWriter_);
+    in.swap(commands_);
   }
-  if (!ignored.empty()) refusals_.note("trajectory", ignored, "ignored", "writer " + ignoredWriter);
-  if (!lost.empty() && !received) {
-    // At rest and following no trajectory (the last one ended), the robot hears nothing from a planner with
-    // nothing to do: a missed deadline then is no news (a lost liveliness still is).
-    const bool atRestFollowingNothing =
-        controller_.mode() == ControlMode::Stopped && controller_.trajectoryId() == 0;
-    if (atRestFollowingNothing && lost == kDeadlineMissed) {
-      spdlog::debug("{} while at rest, following no trajectory", lost);
-    } else {
-      spdlog::warn("{}: braking to a stop", lost);
-    }
-    controller_.plannerLost(lost);
+  for (const Command& c : in) {
+    if (auto ok = base_.command(c.cmd, c.arrival, c.stamp); !ok)
+      refusals_.note(params_.cmd_vel_topic, ok.error());
   }
-  if (received) {
-    const std::uint64_t id = received->id;
-    if (auto err = controller_.accept(std::move(*received), state_, now); !err) {
-      ++refusedTrajectories_;
-      refusals_.note("trajectory", "trajectory " + std::to_string(id) + ": " + err.error());
-    }
-  }
-}
-
-void SimNode::monitorStopZone(double now) {
-  if (!params_.collision_monitor) return;
-  const std::vector<core::State> path = controller_.intendedPath(now, monitor_.horizon(), 0.02);
-  Intrusion in = monitor_.check(state_, scanPoints_, path);
-  const bool byLaser = in.intruded;
-  // Another robot is checked against where this one would go if it were not stopped, so that a stop for a
-  // robot on a collision course ends only when the course no longer collides, not once this one is at rest.
-  if (!byLaser)
-    in = monitor_.checkMovers(state_, movers_, controller_.pathIfReleased(now, monitor_.horizon(), 0.02));
-  if (in.intruded) {
-    const std::string what = byLaser ? fmt::format("obstacle {:.2f} m away in the stop zone", in.distance)
-                                     : fmt::format("robot {:.2f} m away on a collision course", in.distance);
-    if (!controller_.protectiveStopActive()) {
-      ++protectiveStops_;
-      spdlog::warn("collision monitor: {} ({:.2f} m at v {:.2f}): braking", what, in.zoneLength, state_.v);
-    }
-    lastIntrusion_ = now;
-    controller_.protectiveStop("collision monitor: " + what);
-  } else if (controller_.protectiveStopActive() && now - lastIntrusion_ > 0.5) {
-    // Held a little after the zone clears, so that a flickering beam does not start and stop the robot.
-    spdlog::info("collision monitor: stop zone clear");
-    controller_.clearProtectiveStop();
-  }
+  (void)now;
 }
 
 void SimNode::dropObstacleAhead() {
+  const core::State& truth = base_.truth();
   Shape s;
   s.kind = Shape::Kind::Circle;
   s.radius = params_.drop_obstacle_radius;
   const double d = params_.drop_obstacle_distance + s.radius;
-  s.path = {{state_.x + d * std::cos(state_.theta), state_.y + d * std::sin(state_.theta)}};
+  s.path = {{truth.x + d * std::cos(truth.theta), truth.y + d * std::sin(truth.theta)}};
   s.name = "dropped " + std::to_string(dropsSeen_);
   spdlog::info("dropped a circle of radius {:.2f} m at ({:.2f}, {:.2f}), {:.2f} m ahead of the robot",
                s.radius, s.path[0].x, s.path[0].y, params_.drop_obstacle_distance);
@@ -303,30 +248,29 @@ void SimNode::step(double now, double dt) {
     ++dropsSeen_;
     dropObstacleAhead();
   }
-  takeInbox(now);
+  takeCommands(now);
   takeOtherRobots();
-  monitorStopZone(now);
-  const core::Velocity cmd = controller_.update(state_, now, dt);
-  const core::State before = state_;
-  state_ = core::integrate(state_, cmd, dt);
-  distance_ += std::hypot(state_.x - before.x, state_.y - before.y);
-  const double clearance = world_.clearance({state_.x, state_.y}, now - simStart_) - limits_.radius;
+  const core::State before = base_.truth();
+  base_.step(now, dt);
+  if (!base_.notice.empty()) {
+    spdlog::info("base: {}", base_.notice);
+    base_.notice.clear();
+  }
+  const core::State& truth = base_.truth();
+  distance_ += std::hypot(truth.x - before.x, truth.y - before.y);
+  const double clearance = world_.clearance({truth.x, truth.y}, now - simStart_) - limits_.radius;
   minClearance_ = std::min(minClearance_, clearance);
   const bool colliding = clearance < 0.0;
   if (colliding && !inCollision_) {
     ++collisions_;
-    spdlog::error("COLLISION #{} at ({:.2f}, {:.2f}), penetration {:.3f} m", collisions_, state_.x, state_.y,
+    spdlog::error("COLLISION #{} at ({:.2f}, {:.2f}), penetration {:.3f} m", collisions_, truth.x, truth.y,
                   -clearance);
   }
   inCollision_ = colliding;
-  if (controller_.mode() != lastMode_) {
-    lastMode_ = controller_.mode();
-    spdlog::info("mode: {} ({}) at ({:.2f}, {:.2f}), v {:.2f}", toString(lastMode_), controller_.reason(),
-                 state_.x, state_.y, state_.v);
-  }
 }
 
 void SimNode::publishScan(double now) {
+  const core::State& truth = base_.truth();
   msgs::sensor_msgs::LaserScan scan;
   scan.header.stamp = toStamp(now);
   scan.header.frame_id = params_.laser_frame_id;
@@ -342,45 +286,35 @@ void SimNode::publishScan(double now) {
   scan.ranges.resize(n);
   const double t = now - simStart_;
   for (int k = 0; k < n; ++k) {
-    const double a = state_.theta + scan.angle_min + k * static_cast<double>(scan.angle_increment);
-    const double r = world_.rayCast({state_.x, state_.y}, a, params_.scan_range_max, t);
+    const double a = truth.theta + scan.angle_min + k * static_cast<double>(scan.angle_increment);
+    const double r = world_.rayCast({truth.x, truth.y}, a, params_.scan_range_max, t);
     // A beam that returns nothing reads +inf, as REP 117 asks.
     scan.ranges[k] =
         r >= params_.scan_range_max ? std::numeric_limits<float>::infinity() : static_cast<float>(r);
   }
-  scanPoints_ =
-      scanPoints(state_, scan.angle_min, scan.angle_increment, scan.ranges, scan.range_min, scan.range_max);
   if (auto st = scanPub_->publish(scan); !st) spdlog::warn("scan not sent: {}", st.error());
 }
 
 void SimNode::publishStatus(double now) {
+  const core::State& truth = base_.truth();
   msgs::dtrrt_msgs::SimStatus s;
   s.header.stamp = toStamp(now);
   s.header.frame_id = params_.frame_id;
-  s.mode = static_cast<std::uint8_t>(controller_.mode());
-  s.reason = controller_.reason();
-  s.trajectory_id = controller_.trajectoryId();
   s.collisions = static_cast<std::uint32_t>(collisions_);
   s.in_collision = inCollision_;
   s.min_clearance = minClearance_;
   s.distance_travelled = distance_;
-  s.x = state_.x;
-  s.y = state_.y;
-  s.theta = state_.theta;
-  s.v = state_.v;
-  s.omega = state_.omega;
-  {
-    std::lock_guard<std::mutex> lock(inboxMutex_);
-    s.trajectory_writers = binding_.writersHeard(now);
-    s.ignored_trajectories = binding_.ignored();
-  }
-  s.refused_trajectories = refusedTrajectories_;
-  s.last_refusal = refusals_.last().substr(0, 255);
+  s.x = truth.x;
+  s.y = truth.y;
+  s.theta = truth.theta;
+  s.v = truth.v;
+  s.omega = truth.omega;
+  s.odom_error_m = base_.odometryError();
+  s.commands = base_.commands();
+  s.commands_refused = base_.refused();
+  s.command_timeouts = base_.timeouts();
+  s.timed_out = base_.timedOut();
   s.refusals = refusals_.counts();
-  s.clock_offset_s = controller_.clockOffset().value_or(0.0);
-  s.clock_skewed = controller_.clockSkewed();
-  s.protective_stop = controller_.protectiveStopActive();
-  s.protective_stops = protectiveStops_;
   if (auto st = statusPub_->publish(s); !st) spdlog::warn("status not sent: {}", st.error());
 }
 
@@ -388,14 +322,11 @@ std::string SimNode::summaryJson() const {
   std::lock_guard<std::mutex> lock(inboxMutex_);  // DDS callbacks may still run
   return fmt::format(
       R"({{"collisions": {}, "min_clearance_m": {:.4f}, "distance_m": {:.3f}, "x": {:.3f}, "y": {:.3f}, )"
-      R"("ignored_trajectories": {}, "refused_trajectories": {}, "protective_stops": {}, )"
-      R"("clock_skewed": {}, "clock_offset_s": {:.3f}, "trajectory_latency_p50_ms": {:.2f}, )"
-      R"("trajectory_latency_p99_ms": {:.2f}, )"
+      R"("odom_error_m": {:.4f}, "commands": {}, "commands_refused": {}, "command_timeouts": {}, )"
       R"("ticks": {}, "loop_rate_hz": {:.2f}, "jitter_p50_us": {:.1f}, "jitter_p99_us": {:.1f}, )"
       R"("jitter_max_us": {:.1f}}})",
-      collisions_, minClearance_, distance_, state_.x, state_.y, binding_.ignored(), refusedTrajectories_,
-      protectiveStops_, controller_.clockSkewed(), controller_.clockOffset().value_or(0.0),
-      quantile(latencyMs_, 50), quantile(latencyMs_, 99), jitterUs_.size(),
+      collisions_, minClearance_, distance_, base_.truth().x, base_.truth().y, base_.odometryError(),
+      base_.commands(), base_.refused(), base_.timeouts(), jitterUs_.size(),
       loopSeconds_ > 0.0 ? static_cast<double>(jitterUs_.size()) / loopSeconds_ : 0.0,
       quantile(jitterUs_, 50), quantile(jitterUs_, 99),
       jitterUs_.empty() ? 0.0 : *std::max_element(jitterUs_.begin(), jitterUs_.end()));
@@ -411,10 +342,15 @@ int SimNode::run() {
       std::max(1, static_cast<int>(std::lround(params_.rate_hz / params_.status_rate_hz)));
   const int bodyEvery = std::max(1, static_cast<int>(std::lround(params_.rate_hz / params_.fleet_rate_hz)));
   simStart_ = clock();
-  const double clearance = world_.clearance({state_.x, state_.y}, 0.0) - limits_.radius;
+  const core::State& truth = base_.truth();
+  const double clearance = world_.clearance({truth.x, truth.y}, 0.0) - limits_.radius;
   if (clearance < 0.0) spdlog::warn("the robot starts in collision (clearance {:.3f} m)", clearance);
-  spdlog::info("sim ready: robot at ({:.2f}, {:.2f}, {:.2f}), {} Hz, {} obstacles in the world", state_.x,
-               state_.y, state_.theta, params_.rate_hz, world_.shapes().size());
+  spdlog::info(
+      "sim ready: robot at ({:.2f}, {:.2f}, {:.2f}), {} Hz, {} obstacles in the world; the base reads {} "
+      "on {} ({})",
+      truth.x, truth.y, truth.theta, params_.rate_hz, world_.shapes().size(),
+      params_.cmd_vel_stamped ? "geometry_msgs/TwistStamped" : "geometry_msgs/Twist", params_.cmd_vel_topic,
+      params_.ideal_base ? "an ideal base" : "delay, lag and drifting wheel odometry");
   jitterUs_.reserve(1 << 16);
   msgs::tf2_msgs::TFMessage fixed;
   fixed.transforms.push_back(toTransform({}, simStart_, params_.child_frame_id, params_.laser_frame_id));
@@ -429,12 +365,12 @@ int SimNode::run() {
     const double now = clock();
     step(now, dt);
     if (tick % odomEvery == 0) {
-      // The simulated odometry does not drift: odom and the world frame coincide, ground truth is in the
-      // latter.
-      (void)odomPub_->publish(toOdometry(state_, now, params_.odom_frame_id, params_.child_frame_id));
-      (void)truthPub_->publish(toOdometry(state_, now, params_.frame_id, params_.child_frame_id));
+      // The base's wheel odometry in its own frame (it drifts), and the truth in the world's, for judging.
+      const core::State& odom = base_.odometry();
+      (void)odomPub_->publish(toOdometry(odom, now, params_.odom_frame_id, params_.child_frame_id));
+      (void)truthPub_->publish(toOdometry(base_.truth(), now, params_.frame_id, params_.child_frame_id));
       msgs::tf2_msgs::TFMessage tf;
-      tf.transforms.push_back(toTransform(state_, now, params_.odom_frame_id, params_.child_frame_id));
+      tf.transforms.push_back(toTransform(odom, now, params_.odom_frame_id, params_.child_frame_id));
       (void)tfPub_->publish(tf);
     }
     if (tick % scanEvery == 0) publishScan(now);

@@ -21,21 +21,23 @@ void bindParams(runtime::ParamBinder& b, SimParams& p) {
   b.add("scan_fov_deg", p.scan_fov_deg, "Laser field of view (deg)");
   b.add("scan_range_max", p.scan_range_max, "Laser maximum range (m)");
   b.add("scan_range_min", p.scan_range_min, "Laser minimum range (m)");
-  b.add("stale_period_s", p.stale_period_s, "Brake when no trajectory arrived for this long (s)");
-  b.add("liveliness_lease_s", p.liveliness_lease_s, "Planner liveliness lease (s)");
-  b.add("max_position_jump", p.max_position_jump, "Refuse trajectories starting this far away (m)");
-  b.add("max_clock_skew_s", p.max_clock_skew_s,
-        "Refuse trajectories whose stamps are further than this from the robot's clock (s)");
+  b.add("cmd_vel_topic", p.cmd_vel_topic, "Velocity command topic the base reads");
+  b.add("cmd_vel_stamped", p.cmd_vel_stamped, "Read geometry_msgs/TwistStamped instead of Twist");
+  b.add("cmd_vel_timeout_s", p.cmd_vel_timeout_s, "Brake when no command came for this long (s)");
+  b.add("base_delay_s", p.base_delay_s, "Delay from a command's arrival to its effect (s)");
+  b.add("base_lag_s", p.base_lag_s, "First-order time constant of the wheel speeds (s)");
+  b.add("wheel_separation_m", p.wheel_separation_m, "Distance between the wheels (m)");
+  b.add("left_wheel_scale_error", p.left_wheel_scale_error,
+        "Left encoder scale error (0.01: reads 1 % long)");
+  b.add("right_wheel_scale_error", p.right_wheel_scale_error, "Right encoder scale error");
+  b.add("encoder_noise", p.encoder_noise, "Std dev of each wheel increment, as a fraction of it");
+  b.add("seed", p.seed, "Seed of the encoder noise");
+  b.add("ideal_base", p.ideal_base, "No delay, no lag, exact odometry (the paper's benchmarks)");
   b.add("clock_offset_s", p.clock_offset_s,
         "Offset this robot's clock by this much (s), as an unsynchronised robot");
-  b.add("collision_monitor", p.collision_monitor, "Brake when the laser sees something in the stop zone");
-  b.add("monitor_margin_m", p.monitor_margin_m, "Collision monitor margin around the robot (m)");
   b.add("drop_obstacle_distance", p.drop_obstacle_distance,
         "On SIGUSR1 drop a circle this far ahead of the robot (m, centre to edge)");
   b.add("drop_obstacle_radius", p.drop_obstacle_radius, "Radius of the circle dropped on SIGUSR1 (m)");
-  b.add("kx", p.kx, "Kanayama gain kx");
-  b.add("ky", p.ky, "Kanayama gain ky");
-  b.add("ktheta", p.ktheta, "Kanayama gain ktheta");
   b.add("frame_id", p.frame_id, "World frame id");
   b.add("child_frame_id", p.child_frame_id, "Robot frame id");
   b.add("odom_frame_id", p.odom_frame_id, "Odometry frame id (tf: odom -> robot)");
@@ -54,8 +56,7 @@ Expected<void> validate(const SimParams& p) {
     if (!ok) out += std::string(out.empty() ? "" : "; ") + what;
   };
   need(!p.robot_file.empty(),
-       "robot_file is required (--robot FILE, robot.yaml format): the simulated robot and its onboard "
-       "controller use its limits");
+       "robot_file is required (--robot FILE, robot.yaml format): the simulated base limits itself to it");
   need(!p.world_file.empty(), "world_file is required (--world)");
   need(p.rate_hz >= 10.0 && p.rate_hz <= 2000.0, "rate_hz must be in [10, 2000]");
   need(p.odom_rate_hz > 0.0 && p.odom_rate_hz <= p.rate_hz, "odom_rate_hz must be in (0, rate_hz]");
@@ -69,13 +70,16 @@ Expected<void> validate(const SimParams& p) {
   need(p.scan_beams >= 1 && p.scan_beams <= 16384, "scan_beams must be in [1, 16384]");
   need(p.scan_fov_deg > 0.0 && p.scan_fov_deg <= 360.0, "scan_fov_deg must be in (0, 360]");
   need(p.scan_range_max > p.scan_range_min && p.scan_range_min >= 0.0, "scan ranges must be 0 <= min < max");
-  need(p.stale_period_s > 0.0, "stale_period_s must be > 0");
-  need(p.liveliness_lease_s > 0.0, "liveliness_lease_s must be > 0");
-  need(p.max_position_jump > 0.0, "max_position_jump must be > 0");
-  need(p.max_clock_skew_s > 0.0 && p.max_clock_skew_s <= 10.0, "max_clock_skew_s must be in (0, 10]");
+  need(!p.cmd_vel_topic.empty(), "cmd_vel_topic must not be empty");
+  need(p.cmd_vel_timeout_s > 0.0, "cmd_vel_timeout_s must be > 0");
+  need(p.base_delay_s >= 0.0 && p.base_delay_s <= 1.0, "base_delay_s must be in [0, 1]");
+  need(p.base_lag_s > 0.0 && p.base_lag_s <= 2.0, "base_lag_s must be in (0, 2]");
+  need(p.wheel_separation_m > 0.0, "wheel_separation_m must be > 0");
+  need(std::abs(p.left_wheel_scale_error) < 0.5 && std::abs(p.right_wheel_scale_error) < 0.5,
+       "wheel scale errors must be within +-0.5");
+  need(p.encoder_noise >= 0.0 && p.encoder_noise < 0.5, "encoder_noise must be in [0, 0.5)");
   need(std::isfinite(p.clock_offset_s) && std::abs(p.clock_offset_s) <= 3600.0,
        "clock_offset_s must be within +-3600 s");
-  need(p.monitor_margin_m >= 0.0 && p.monitor_margin_m <= 1.0, "monitor_margin_m must be in [0, 1]");
   need(p.drop_obstacle_distance > 0.0 && p.drop_obstacle_radius > 0.0,
        "drop_obstacle_distance and drop_obstacle_radius must be > 0");
   return failIfAny(out);

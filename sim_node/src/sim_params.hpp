@@ -11,8 +11,8 @@ namespace dtrrt::sim {
 
 struct SimParams {
   std::string world_file;  // world YAML: map, optional extra_map, obstacles (required)
-  std::string robot_file;  // robot limits (robot.yaml format), required
-  double rate_hz = 100.0;  // dynamics and control rate
+  std::string robot_file;  // robot limits (robot.yaml format), required: the base's own limiter
+  double rate_hz = 100.0;  // dynamics rate
   double odom_rate_hz = 50.0;
   double scan_rate_hz = 10.0;
   double status_rate_hz = 10.0;
@@ -23,16 +23,22 @@ struct SimParams {
   double scan_fov_deg = 360.0;
   double scan_range_max = 8.0;
   double scan_range_min = 0.05;
-  double stale_period_s = 1.0;  // brake when no trajectory arrived for this long (also the DDS deadline)
-  double liveliness_lease_s = 0.5;
-  double max_position_jump = 1.0;  // m: refuse a trajectory that starts this far from the robot
-  double max_clock_skew_s = 0.1;   // s: refuse trajectories timed on a clock further than this from ours
-  double clock_offset_s = 0.0;     // s added to this process's clock (a robot whose clock disagrees)
-  bool collision_monitor = true;   // brake when the laser sees something in the stop zone
-  double monitor_margin_m = 0.05;
+  // The base: cmd_vel as a ros2_control or TurtleBot base takes it, and a real base's imperfections.
+  std::string cmd_vel_topic = "cmd_vel";
+  bool cmd_vel_stamped = false;  // read geometry_msgs/TwistStamped instead of Twist
+  double cmd_vel_timeout_s =
+      0.5;                     // brake when no command came for this long (diff_drive_controller's default)
+  double base_delay_s = 0.02;  // command to effect
+  double base_lag_s = 0.05;    // first-order time constant of the wheel speeds
+  double wheel_separation_m = 0.4;
+  double left_wheel_scale_error = 0.01;  // encoder scale errors: odometry drifts
+  double right_wheel_scale_error = -0.005;
+  double encoder_noise = 0.005;  // std dev of each wheel increment, as a fraction of it
+  int seed = 1;
+  bool ideal_base = false;              // no delay, no lag, exact odometry (the paper's benchmarks)
+  double clock_offset_s = 0.0;          // s added to this process's clock (a robot whose clock disagrees)
   double drop_obstacle_distance = 1.5;  // m ahead of the robot (centre to the obstacle's edge), on SIGUSR1
   double drop_obstacle_radius = 0.3;
-  double kx = 1.0, ky = 1.5, ktheta = 2.0;
   std::string frame_id = "map";
   std::string child_frame_id = "base_link";
   std::string odom_frame_id = "odom";    // odometry's frame, the parent of base_link in tf

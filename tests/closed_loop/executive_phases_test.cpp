@@ -141,8 +141,12 @@ TEST(ExecutivePhases, ARobotStoppedWhereNothingGrowsPlansAgainFromRest) {
   rig.iterationsPerCycle = 0;
   ASSERT_TRUE(rig.runUntil([&] { return rig.cycleStatus.find("beyond the root") != std::string::npos; }, 5.0))
       << "something lies beyond the root: " << rig.cycleStatus;
-  ASSERT_TRUE(
-      rig.runUntil([&] { return rig.state.v == 0.0 && rig.now > rig.exec().committedUntil() + 0.5; }, 10.0));
+  // It plans again from where the robot came to rest (moving it clear first, where the walls are close).
+  ASSERT_TRUE(rig.runUntil(
+      [&] { return rig.exec().phase() == dtrrt::planner::Phase::Planning && std::abs(rig.state.v) < 1e-3; },
+      20.0))
+      << "the executive did not plan again from rest: phase " << dtrrt::planner::toString(rig.exec().phase())
+      << ", v " << rig.state.v << ": " << rig.lastStatus;
   // 5 cm into the robot's disc, on its left, where the side wall is.
   ASSERT_TRUE(patchBox(rig, rig.state.x - 0.05, rig.state.y + rig.limits().radius - 0.05, rig.state.x + 0.05,
                        root.y + side)

@@ -1,6 +1,6 @@
-// The planner node's logic and the robot's onboard controller in one loop on simulated time, without DDS:
-// the executive plans at the control cycle with a fixed iteration budget (results do not depend on the
-// machine's speed), the simulated robot tracks what it publishes, and the world is checked at every step.
+// The closed loop (dtrrt/closed_loop) for the tests: the executive plans at the control cycle with a fixed
+// iteration budget (results do not depend on the machine's speed), the controller tracks what it publishes
+// on the imperfect base's odometry, and the world and every published trajectory are checked at each step.
 #pragma once
 
 #include <gtest/gtest.h>
@@ -9,59 +9,77 @@
 #include <cmath>
 #include <string>
 
+#include "dtrrt/closed_loop/closed_loop.hpp"
 #include "dtrrt/core/scenario.hpp"
 #include "dtrrt/eval/lower_bound.hpp"
-#include "executive.hpp"
-#include "onboard_controller.hpp"
 #include "world.hpp"
 
 namespace dtrrt::testing {
 
+/// The defaults of the tests: the base with its imperfections (delay, lag, 1 % encoder error), no collision
+/// monitor (the executive is what is tested).
+inline closed_loop::LoopOptions rigOptions(planner::ExecutiveParams exec, bool idealBase = false) {
+  closed_loop::LoopOptions o;
+  o.exec = exec;
+  o.idealBase = idealBase;
+  o.controller.collisionMonitor = false;
+  return o;
+}
+
 class LoopRig {
  public:
   LoopRig(const std::string& scenarioFile, const std::vector<sim::Shape>& unknown,
-          planner::ExecutiveParams execParams = {})
-      : loaded_(core::loadScenarioWithMap(scenarioFile)),
-        exec_(limits_, core::PlannerParams{}, execParams, 7),
-        robot_({limits_, {}, 1.0, 1.0}) {
+          planner::ExecutiveParams execParams = {}, bool idealBase = false)
+      : loaded_(core::loadScenarioWithMap(scenarioFile)) {
     EXPECT_TRUE(loaded_.ok()) << loaded_.error();
     const auto& sc = loaded_->scenario;
-    EXPECT_TRUE(exec_.setMap(loaded_->grid).ok());
-    field_ = std::make_shared<core::DistanceField>(loaded_->grid);
-    world_ = std::make_unique<sim::World>(field_, unknown);
-    knownWorld_ = std::make_unique<sim::World>(field_, std::vector<sim::Shape>{});
     state = {sc.start.x, sc.start.y, sc.start.theta, 0.0, 0.0};
+    loop_ = std::make_unique<closed_loop::ClosedLoop>(limits_, loaded_->grid, unknown, state,
+                                                      rigOptions(execParams, idealBase));
+    field_ = std::make_shared<core::DistanceField>(loaded_->grid);
+    knownWorld_ = std::make_unique<sim::World>(field_, std::vector<sim::Shape>{});
     lowerBound = eval::lowerBound(*field_, {sc.start.x, sc.start.y}, sc.goal, limits_.radius, limits_.maxV,
                                   limits_.maxAccel)
                      .time;
+    loop_->setPlannerStop([this] {
+      auto budget = std::make_shared<int>(iterationsPerCycle);
+      return core::StopPredicate([budget] { return --*budget < 0; });
+    });
+    loop_->onTrajectory([this](const core::Trajectory& t) { checkPublished(t); });
   }
 
   const core::Scenario& scenario() const { return loaded_->scenario; }
   const core::OccupancyGrid& grid() const { return loaded_->grid; }
-  planner::Executive& exec() { return exec_; }
+  planner::Executive& exec() { return loop_->exec(); }
+  closed_loop::ClosedLoop& loop() { return *loop_; }
   const core::RobotLimits& limits() const { return limits_; }
 
   /// One 10 ms simulation step; every tenth step is a planner cycle.
   void step() {
-    if (tick_ % 10 == 0) plannerCycle();
-    ++tick_;
-    if (!lastTraj_.points.empty() && now <= lastTraj_.points.back().t) {
-      const auto it = std::find_if(lastTraj_.points.begin(), lastTraj_.points.end(),
-                                   [this](const auto& p) { return p.t >= now; });
+    loop_->setPose(pose);
+    loop_->step();
+    now = loop_->now();
+    state = loop_->truth();
+    cycleStatus = loop_->cycleStatus();
+    lastStatus = exec().status().reason;
+    const auto& traj = loop_->lastTrajectory().points;
+    if (!traj.empty() && now <= traj.back().t) {
+      const auto it = std::find_if(traj.begin(), traj.end(), [this](const auto& p) { return p.t >= now; });
       double err = std::hypot(it->x - state.x, it->y - state.y);
-      if (it != lastTraj_.points.begin())
-        err = std::min(err, std::hypot((it - 1)->x - state.x, (it - 1)->y - state.y));
+      if (it != traj.begin()) err = std::min(err, std::hypot((it - 1)->x - state.x, (it - 1)->y - state.y));
       maxTrackingError = std::max(maxTrackingError, err);
     }
-    const core::Velocity cmd = robot_.update(state, now, kDt);
-    state = core::integrate(state, cmd, kDt);
-    now += kDt;
     if (motionStart < 0.0 && state.v > 0.01) motionStart = now;
-    const double c = world_->clearance({state.x, state.y}, now) - limits_.radius;
+    const double c = loop_->clearance();
     minClearance = std::min(minClearance, c);
     if (c < 0.0 && ++collisions == 1) {
       ADD_FAILURE() << "collision at t=" << now - kT0 << " (" << state.x << ", " << state.y
                     << ") v=" << state.v << " penetration " << -c;
+    }
+    if (loop_->refusals() > refusals_) {
+      refusals_ = loop_->refusals();
+      ADD_FAILURE() << "the controller refused a trajectory: " << loop_->lastRefusal()
+                    << " at t=" << now - kT0;
     }
   }
 
@@ -77,17 +95,17 @@ class LoopRig {
 
   /// From now on the planner is told of the unknown obstacles (the test patched its map): published
   /// trajectories are checked against them too. Until then the planner cannot be blamed for crossing them.
-  void revealUnknown() { known_ = world_.get(); }
+  void revealUnknown() { known_ = &loop_->world(); }
 
   /// The last trajectory the executive published (absolute times).
-  const core::Trajectory& lastTrajectory() const { return lastTraj_; }
+  const core::Trajectory& lastTrajectory() const { return loop_->lastTrajectory(); }
 
+  /// At rest (as the base's truth has it) in the goal region.
   bool atRestIn(const core::Goal& g) const {
-    return state.v == 0.0 && state.omega == 0.0 && g.contains(state.x, state.y);
+    return std::abs(state.v) < 1e-3 && std::abs(state.omega) < 1e-3 && g.contains(state.x, state.y);
   }
 
-  static constexpr double kT0 = 1000.0;
-  static constexpr double kDt = 0.01;
+  static constexpr double kT0 = closed_loop::ClosedLoop::kT0;
   double now = kT0;
   core::State state;
   double lowerBound = 0.0;
@@ -103,47 +121,32 @@ class LoopRig {
   int unfinishedIdlePlans = 0;
 
  private:
-  void plannerCycle() {
-    int budget = iterationsPerCycle;
-    const core::StopPredicate stop = [&budget] { return --budget < 0; };
-    auto traj = exec_.cycle(now, planner::RobotFeedback{state, now}, pose, stop);
-    cycleStatus = exec_.status().reason;
-    exec_.improve(now, stop);
-    lastStatus = exec_.status().reason;
-    if (!traj) return;
-    for (const auto& p : traj->points) {
+  void checkPublished(const core::Trajectory& traj) {
+    const double t0 = loop_->now();
+    for (const auto& p : traj.points) {
       const sim::World& known = known_ != nullptr ? *known_ : *knownWorld_;
-      if (p.t >= now && known.clearance({p.x, p.y}, now) < limits_.radius) {
+      if (p.t >= t0 && known.clearance({p.x, p.y}, t0) < limits_.radius) {
         ADD_FAILURE() << "a published trajectory collides at t=" << p.t - kT0 << " (" << p.x << ", " << p.y
-                      << ") now=" << now - kT0 << " phase " << planner::toString(exec_.phase());
+                      << ") now=" << t0 - kT0 << " phase " << planner::toString(exec().phase());
         break;
       }
     }
-    const auto& last = traj->points.back();
-    if (exec_.phase() != planner::Phase::Executing && (last.v != 0.0 || last.omega != 0.0)) {
+    const auto& last = traj.points.back();
+    if (exec().phase() != planner::Phase::Executing && (last.v != 0.0 || last.omega != 0.0)) {
       ++unfinishedIdlePlans;
       ADD_FAILURE() << "a plan nobody extends ends moving (v=" << last.v << ", omega=" << last.omega
-                    << ") in phase " << planner::toString(exec_.phase()) << " at t=" << now - kT0 << ": "
-                    << lastStatus;
+                    << ") in phase " << planner::toString(exec().phase()) << " at t=" << t0 - kT0 << ": "
+                    << exec().status().reason;
     }
-    lastTraj_ = *traj;
-    // As on the wire: stamped when sent, points relative to the stamp (the robot checks the clocks with it).
-    sim::TimedTrajectory timed{*traj, now, static_cast<std::uint64_t>(tick_)};
-    for (auto& p : timed.trajectory.points) p.t -= now;
-    const auto accepted = robot_.accept(timed, state, now);
-    EXPECT_TRUE(accepted.ok()) << accepted.error() << " at t=" << now - kT0;
   }
 
   core::RobotLimits limits_;
   Expected<core::LoadedScenario> loaded_;
-  planner::Executive exec_;
+  std::unique_ptr<closed_loop::ClosedLoop> loop_;
   std::shared_ptr<core::DistanceField> field_;
-  std::unique_ptr<sim::World> world_;
   std::unique_ptr<sim::World> knownWorld_;  // the map alone: what the planner was told
   const sim::World* known_ = nullptr;
-  sim::OnboardController robot_;
-  core::Trajectory lastTraj_;
-  long tick_ = 0;
+  int refusals_ = 0;
 };
 
 }  // namespace dtrrt::testing

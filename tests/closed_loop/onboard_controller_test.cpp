@@ -18,8 +18,8 @@ core::RobotLimits limits() {
 }
 
 /// A straight trajectory along +x at full speed, one point per 0.1 s, starting at the robot.
-sim::TimedTrajectory straight(double start, double duration) {
-  sim::TimedTrajectory t;
+controller::TimedTrajectory straight(double start, double duration) {
+  controller::TimedTrajectory t;
   t.start = start;
   for (double s = 0.0; s <= duration + 1e-9; s += 0.1)
     t.trajectory.points.push_back({s, s, 0.0, 0.0, 1.0, 0.0});
@@ -32,7 +32,7 @@ struct Robot {
 };
 
 /// Steps until the robot is at rest; returns the time it took and checks every step keeps the limits.
-double brakeToRest(sim::OnboardController& c, Robot& r) {
+double brakeToRest(controller::OnboardController& c, Robot& r) {
   const double dt = 0.01;
   const double t0 = r.now;
   for (int k = 0; k < 1000; ++k) {
@@ -47,7 +47,7 @@ double brakeToRest(sim::OnboardController& c, Robot& r) {
 }
 
 TEST(OnboardController, RefusesMalformedTrajectories) {
-  sim::OnboardController c({limits(), {}, 1.0, 1.0});
+  controller::OnboardController c({limits(), {}, 1.0, 1.0});
   const core::State robot{};
   auto nan = straight(100.0, 1.0);
   nan.trajectory.points[3].x = std::nan("");
@@ -58,28 +58,29 @@ TEST(OnboardController, RefusesMalformedTrajectories) {
   auto fast = straight(100.0, 1.0);
   fast.trajectory.points[2].v = 1.5;
   EXPECT_NE(c.accept(fast, robot, 100.0).error().find("v_max"), std::string::npos);
-  EXPECT_NE(c.accept(sim::TimedTrajectory{}, robot, 100.0).error().find("no points"), std::string::npos);
+  EXPECT_NE(c.accept(controller::TimedTrajectory{}, robot, 100.0).error().find("no points"),
+            std::string::npos);
   EXPECT_NE(c.accept(straight(100.0, 1.0), {5.0, 5.0, 0.0, 0.0, 0.0}, 100.0).error().find("from the robot"),
             std::string::npos);
   EXPECT_NE(c.accept(straight(90.0, 1.0), robot, 100.0).error().find("ended"), std::string::npos);
-  EXPECT_EQ(c.mode(), sim::ControlMode::Idle);
+  EXPECT_EQ(c.mode(), controller::ControlMode::Idle);
   EXPECT_TRUE(c.accept(straight(100.0, 1.0), robot, 100.0).ok());
 }
 
 TEST(OnboardController, BrakesToRestWithinTheLimitsWhenTheTrajectoryEnds) {
-  sim::OnboardController c({limits(), {}, 5.0, 1.0});
+  controller::OnboardController c({limits(), {}, 5.0, 1.0});
   Robot r;
   ASSERT_TRUE(c.accept(straight(r.now, 1.0), r.state, r.now).ok());
   const double t = brakeToRest(c, r);
   c.update(r.state, r.now, 0.01);
   // One second of trajectory, then v_max / a_max of braking (1.67 s), plus a tick of slack.
   EXPECT_LE(t, 1.0 + limits().maxV / limits().maxAccel + 0.05);
-  EXPECT_EQ(c.mode(), sim::ControlMode::Stopped);
+  EXPECT_EQ(c.mode(), controller::ControlMode::Stopped);
   EXPECT_EQ(c.reason(), "trajectory ended");
 }
 
 TEST(OnboardController, BrakesWhenTheTrajectoryGoesStale) {
-  sim::OnboardController c({limits(), {}, 0.5, 1.0});
+  controller::OnboardController c({limits(), {}, 0.5, 1.0});
   Robot r;
   ASSERT_TRUE(c.accept(straight(r.now, 10.0), r.state, r.now).ok());
   const double t = brakeToRest(c, r);
@@ -88,7 +89,7 @@ TEST(OnboardController, BrakesWhenTheTrajectoryGoesStale) {
 }
 
 TEST(OnboardController, BrakesAtOnceWhenThePlannerIsLost) {
-  sim::OnboardController c({limits(), {}, 5.0, 1.0});
+  controller::OnboardController c({limits(), {}, 5.0, 1.0});
   Robot r;
   ASSERT_TRUE(c.accept(straight(r.now, 10.0), r.state, r.now).ok());
   c.plannerLost("planner liveliness lost");
@@ -98,7 +99,7 @@ TEST(OnboardController, BrakesAtOnceWhenThePlannerIsLost) {
   // A new trajectory brings it back.
   EXPECT_TRUE(c.accept(straight(r.now, 2.0), {r.state.x, 0.0, 0.0, 0.0, 0.0}, r.now).ok());
   c.update(r.state, r.now, 0.01);
-  EXPECT_EQ(c.mode(), sim::ControlMode::Tracking);
+  EXPECT_EQ(c.mode(), controller::ControlMode::Tracking);
 }
 
 TEST(World, ClearanceIsExactToTheOccupiedSquares) {

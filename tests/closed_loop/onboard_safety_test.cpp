@@ -12,8 +12,8 @@ namespace {
 
 using namespace dtrrt;
 
-sim::TimedTrajectory straight(double start, double duration) {
-  sim::TimedTrajectory t;
+controller::TimedTrajectory straight(double start, double duration) {
+  controller::TimedTrajectory t;
   t.start = start;
   for (double s = 0.0; s <= duration + 1e-9; s += 0.1)
     t.trajectory.points.push_back({s, s, 0.0, 0.0, 1.0, 0.0});
@@ -21,7 +21,7 @@ sim::TimedTrajectory straight(double start, double duration) {
 }
 
 TEST(ClockSkew, TheLeastOffsetOverTheWindowIsTheEstimate) {
-  sim::ClockSkewMonitor m(0.1, 1.0);
+  controller::ClockSkewMonitor m(0.1, 1.0);
   EXPECT_FALSE(m.offset().has_value());
   m.observe(10.00, 9.99);  // 10 ms latency
   m.observe(10.10, 9.80);  // a retransmit 300 ms late
@@ -31,7 +31,7 @@ TEST(ClockSkew, TheLeastOffsetOverTheWindowIsTheEstimate) {
 }
 
 TEST(ClockSkew, ALateSampleAloneAfterAGapIsForgottenByTheNextPromptOne) {
-  sim::ClockSkewMonitor m(0.1, 1.0);
+  controller::ClockSkewMonitor m(0.1, 1.0);
   m.observe(10.0, 9.99);
   m.observe(14.0, 11.0);  // the last sample before a 3 s cut, delivered when the link came back
   EXPECT_TRUE(m.skewed());
@@ -40,23 +40,23 @@ TEST(ClockSkew, ALateSampleAloneAfterAGapIsForgottenByTheNextPromptOne) {
 }
 
 TEST(ClockSkew, ARobotClockAheadOrBehindIsReportedWithItsSign) {
-  sim::ClockSkewMonitor ahead(0.1, 1.0);
+  controller::ClockSkewMonitor ahead(0.1, 1.0);
   for (double t = 0.0; t < 2.0; t += 0.1) ahead.observe(100.0 + t + 2.0, 100.0 + t);
   EXPECT_TRUE(ahead.skewed());
   EXPECT_NEAR(*ahead.offset(), 2.0, 1e-9);
   EXPECT_NE(ahead.reason().find("2.000 s behind the robot's clock"), std::string::npos) << ahead.reason();
-  sim::ClockSkewMonitor behind(0.1, 1.0);
+  controller::ClockSkewMonitor behind(0.1, 1.0);
   for (double t = 0.0; t < 2.0; t += 0.1) behind.observe(100.0 + t - 0.3, 100.0 + t);
   EXPECT_TRUE(behind.skewed());
   EXPECT_NE(behind.reason().find("ahead of the robot's clock"), std::string::npos) << behind.reason();
 }
 
 TEST(ClockSkew, TheControllerRefusesMistimedTrajectoriesAndStopsFollowingTheOneInForce) {
-  sim::OnboardController c({core::RobotLimits{}, {}, 1.0, 1.0, 0.1});
+  controller::OnboardController c({core::RobotLimits{}, {}, 1.0, 1.0, 0.1});
   core::State robot{};
   ASSERT_TRUE(c.accept(straight(100.0, 5.0), robot, 100.01).ok());
   (void)c.update(robot, 100.02, 0.01);
-  EXPECT_EQ(c.mode(), sim::ControlMode::Tracking);
+  EXPECT_EQ(c.mode(), controller::ControlMode::Tracking);
   // The robot's clock steps 0.5 s ahead: every later trajectory looks 0.5 s old.
   for (int k = 1; k <= 12; ++k) {
     const double stamp = 100.0 + 0.1 * k;
@@ -68,12 +68,12 @@ TEST(ClockSkew, TheControllerRefusesMistimedTrajectoriesAndStopsFollowingTheOneI
   }
   EXPECT_TRUE(c.clockSkewed());
   (void)c.update(robot, 101.8, 0.01);
-  EXPECT_NE(c.mode(), sim::ControlMode::Tracking);
+  EXPECT_NE(c.mode(), controller::ControlMode::Tracking);
   EXPECT_NE(c.reason().find("clock skew"), std::string::npos) << c.reason();
 }
 
 TEST(ClockSkew, AnOffsetWithinTheBoundIsFollowed) {
-  sim::OnboardController c({core::RobotLimits{}, {}, 1.0, 1.0, 0.1});
+  controller::OnboardController c({core::RobotLimits{}, {}, 1.0, 1.0, 0.1});
   for (int k = 0; k < 30; ++k) {
     const double stamp = 100.0 + 0.1 * k;
     const auto r = c.accept(straight(stamp, 5.0), core::State{0.06, 0, 0, 1, 0}, stamp + 0.06);
@@ -83,8 +83,8 @@ TEST(ClockSkew, AnOffsetWithinTheBoundIsFollowed) {
   EXPECT_NEAR(*c.clockOffset(), 0.06, 1e-9);
 }
 
-sim::CollisionMonitor monitor() {
-  return sim::CollisionMonitor({core::RobotLimits{}, 0.05, 0.11});
+controller::CollisionMonitor monitor() {
+  return controller::CollisionMonitor({core::RobotLimits{}, 0.05, 0.11});
 }
 
 TEST(CollisionMonitor, TheStopZoneIsTheBrakingMotionAndGrowsWithSpeed) {
@@ -137,7 +137,7 @@ TEST(CollisionMonitor, WhileTrackingTheZoneFollowsTheTrajectoryNotTheBrakingArc)
 
 TEST(CollisionMonitor, AProtectiveStopBrakesWithinTheLimitsWhateverTheTrajectorySays) {
   const core::RobotLimits lim;
-  sim::OnboardController c({lim, {}, 1.0, 1.0, 0.1});
+  controller::OnboardController c({lim, {}, 1.0, 1.0, 0.1});
   core::State robot{0, 0, 0, 1.0, 0};
   double now = 100.0;
   ASSERT_TRUE(c.accept(straight(now, 10.0), robot, now).ok());
@@ -154,17 +154,17 @@ TEST(CollisionMonitor, AProtectiveStopBrakesWithinTheLimitsWhateverTheTrajectory
   EXPECT_EQ(robot.v, 0.0);
   EXPECT_NEAR(steps * dt, 1.0 / lim.maxAccel, 0.02);
   (void)c.update(robot, now, dt);
-  EXPECT_EQ(c.mode(), sim::ControlMode::Stopped);
+  EXPECT_EQ(c.mode(), controller::ControlMode::Stopped);
   EXPECT_NE(c.reason().find("collision monitor"), std::string::npos);
   c.clearProtectiveStop();
   ASSERT_TRUE(c.accept(straight(now, 10.0), {0, 0, 0, 0, 0}, now).ok());
   (void)c.update(robot, now, dt);
-  EXPECT_EQ(c.mode(), sim::ControlMode::Tracking);
+  EXPECT_EQ(c.mode(), controller::ControlMode::Tracking);
 }
 
 TEST(CollisionMonitor, ScanPointsAreInTheWorldFrame) {
   const auto pts =
-      sim::scanPoints({1.0, 2.0, M_PI / 2, 0, 0}, 0.0, M_PI / 2, {1.0F, INFINITY, 0.01F}, 0.05, 8.0);
+      controller::scanPoints({1.0, 2.0, M_PI / 2, 0, 0}, 0.0, M_PI / 2, {1.0F, INFINITY, 0.01F}, 0.05, 8.0);
   ASSERT_EQ(pts.size(), 1U);
   EXPECT_NEAR(pts[0].x, 1.0, 1e-6);
   EXPECT_NEAR(pts[0].y, 3.0, 1e-6);
@@ -175,7 +175,7 @@ TEST(CollisionMonitor, ScanPointsAreInTheWorldFrame) {
 TEST(CollisionMonitor, AnotherRobotOnACollisionCourseBrakesTheRobot) {
   const core::State robot{0, 0, 0, 1.0, 0};
   auto course = [](double x0, double y0, double theta, double v) {
-    return std::vector<sim::Mover>{{{x0, y0, theta, v, 0.0}, 0.25}};
+    return std::vector<controller::Mover>{{{x0, y0, theta, v, 0.0}, 0.25}};
   };
   // Own straight path at 1 m/s along x, sampled every 20 ms.
   std::vector<core::State> path;

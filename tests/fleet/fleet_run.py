@@ -47,7 +47,8 @@ def run_fleet(robots, domain, dds="fastdds", timeout_s=240, extra_sets=()):
     for k in range(1, robots + 1):
         name = f"robot{k}"
         r = {"name": name}
-        for key, file in (("mission", "summary.json"), ("sim", "sim_summary.json")):
+        for key, file in (("mission", "summary.json"), ("sim", "sim_summary.json"),
+                          ("controller", "controller_summary.json")):
             path = os.path.join(out_dir, name, file)
             r[key] = json.load(open(path)) if os.path.exists(path) else None
         lines = [l for l in text.splitlines()]

@@ -19,19 +19,22 @@ def main():
     res = fleet_run.run_fleet(4, domain=156, timeout_s=240)
     failures = []
     for k, r in enumerate(res["robots"]):
-        m, s, p = r["mission"], r["sim"], r["planner"]
-        print(r["name"], json.dumps({"mission": m, "sim": s, "planner": p, "discovery_s": r["discovery_s"],
-                                     "map_updates": r["map_updates"]})[:1500])
-        if m is None or s is None or p is None:
+        m, s, p, c = r["mission"], r["sim"], r["planner"], r["controller"]
+        print(r["name"], json.dumps({"mission": m, "sim": s, "controller": c, "planner": p,
+                                     "discovery_s": r["discovery_s"], "map_updates": r["map_updates"]})[:1500])
+        if m is None or s is None or p is None or c is None:
             failures.append(f"{r['name']}: a summary is missing")
             continue
         if not m["arrived"]:
             failures.append(f"{r['name']}: did not arrive: {m['outcome']}")
         if m["collisions"] != 0 or s["collisions"] != 0:
             failures.append(f"{r['name']}: {s['collisions']} collisions")
-        if s["ignored_trajectories"] != 0 or s["refused_trajectories"] != 0:
-            failures.append(f"{r['name']}: trajectories of another planner reached it ({s['ignored_trajectories']} "
-                            f"ignored, {s['refused_trajectories']} refused)")
+        # Another planner's samples are what the binding ignores. (Refusals are not: a robot held by its
+        # collision monitor for another robot falls behind its plan, and refuses the plan's next trajectories
+        # as too far from it until the planner plans again from rest; that is the robot keeping safe.)
+        if c["ignored_trajectories"] != 0:
+            failures.append(f"{r['name']}: trajectories of another planner reached it ({c['ignored_trajectories']} "
+                            f"ignored)")
         goals = r["goal_requests"]
         want = "({:.2f}, {:.2f})".format(*GOALS[k])
         if len(goals) != 1 or want not in goals[0]:

@@ -15,20 +15,26 @@ SCENARIOS = os.path.join(harness.SHARED_DIR, "scenarios")
 ROBOT = os.path.join(SCENARIOS, "robot.yaml")
 
 
-def start_robot_side(ns, world, start, dds=None, localization=True):
+def start_robot_side(ns, world, start, dds=None, localization=True, controller_args=(), sim_args=()):
+    """The robot: the simulated world and base, its controller (trajectory in, cmd_vel out), mapping and
+    localization. Returns the controller, whose log says how the robot drives and why it brakes."""
     sim = ns.start("sim", "sim_node", ["--world", world, "--robot", ROBOT, "--start-x", str(start["x"]),
                                        "--start-y", str(start["y"]), "--start-theta", str(start.get("theta", 0.0)),
-                                       "--summary-file", os.path.join(ns.log_dir, "sim.json")], dds=dds)
+                                       "--summary-file", os.path.join(ns.log_dir, "sim.json")] + list(sim_args),
+                   dds=dds)
+    controller = ns.start("controller", "controller_node",
+                          ["--robot", ROBOT, "--summary-file", os.path.join(ns.log_dir, "controller.json")]
+                          + list(controller_args), dds=dds)
     mapping_map = open(world).read().split("map:")[1].split()[0]
     mapping = ns.start("mapping", "mapping", ["--map", mapping_map], dds=dds)
-    procs = [sim, mapping]
+    procs = [sim, controller, mapping]
     if localization:
         procs.append(ns.start("localization", "localization",
                               ["--noise-sigma-xy", "0.005", "--noise-sigma-theta", "0.002",
                                "--noise-rate-hz", "20"], dds=dds))
     for p in procs:
         assert p.wait_for("ready", 30), f"{p.name} did not become ready"
-    return sim
+    return controller
 
 
 def start_planner(ns, dds=None, name="planner"):
@@ -175,7 +181,7 @@ def case_kill_planner():
               f"{rest[0] - killed_at:.2f} s after it")
         assert braking[1] in PLANNER_LOST, f"the robot braked for '{braking[1]}', not for the lost planner"
         assert rest[0] - killed_at <= deadline_s + braking_s + 0.5, f"at rest only {rest[0] - killed_at:.2f} s after the kill"
-        assert "COLLISION" not in sim.output()
+        assert "COLLISION" not in ns.procs["sim"].output()
         start_planner(ns, name="planner-restarted")
         check_arrival(mission, max_ratio=10.0)
 
@@ -238,7 +244,7 @@ def probe(ns, name, args, dds):
 
 def case_tf(dds):
     """rviz2 places the robot and its scan: tf has map -> odom (localization) and odom -> base_link (the
-    robot), tf_static has base_link -> laser, heard with tf2's listener QoS by a late joiner."""
+    base), tf_static has base_link -> laser, heard with tf2's listener QoS by a late joiner."""
     sc = read_scenario(OPEN)
     with NodeSet(98 if dds == "fastdds" else 99, dds=dds) as ns:
         world = write_world(ns.log_dir, sc["map"])
@@ -253,10 +259,12 @@ def case_tf(dds):
         print("heard:", sorted(edges))
         for edge in [("tf", "map", "odom"), ("tf", "odom", "base_link"), ("tf_static", "base_link", "laser")]:
             assert edge in edges, f"{edge[1]} -> {edge[2]} not heard on {edge[0]}: {out}"
+        # A base's odometry starts at its own origin (0, 0); map -> odom places that origin where it started.
         x, y = edges[("tf", "odom", "base_link")][:2]
-        assert abs(x - sc["start"]["x"]) < 0.05 and abs(y - sc["start"]["y"]) < 0.05, "odom -> base_link is not the robot"
+        assert abs(x) < 0.05 and abs(y) < 0.05, f"odom -> base_link ({x}, {y}) does not start at odom's origin"
         mx, my = edges[("tf", "map", "odom")][:2]
-        assert abs(mx) < 0.1 and abs(my) < 0.1, f"map -> odom ({mx}, {my}) is more than localization noise"
+        assert abs(mx - sc["start"]["x"]) < 0.1 and abs(my - sc["start"]["y"]) < 0.1, \
+            f"map -> odom ({mx}, {my}) is not the start ({sc['start']['x']}, {sc['start']['y']})"
 
 
 def open_node_set(ns, dds, planners=1):
@@ -277,6 +285,11 @@ def wait_for_speed(mission):
 def sim_summary(ns):
     ns.procs["sim"].stop()
     return json.load(open(os.path.join(ns.log_dir, "sim.json")))
+
+
+def controller_summary(ns):
+    ns.procs["controller"].stop()
+    return json.load(open(os.path.join(ns.log_dir, "controller.json")))
 
 
 def rviz_goal(dds):
@@ -329,11 +342,11 @@ def two_planners(dds):
         check_arrival(run_mission(ns, sc["goal"], dds=dds, extra=["--goal-subscribers", "2"]))
         assert "goal request 1" in ns.procs["planner2"].output(), "the second planner never heard the goal"
 
-        assert "the robot follows another planner" in sim.output(), "the simulator did not report the second writer"
-        s = sim_summary(ns)
-        print("sim summary:", json.dumps(s))
+        assert "the robot follows another planner" in sim.output(), "the controller did not report the second writer"
+        s = controller_summary(ns)
+        print("controller summary:", json.dumps(s))
         assert s["ignored_trajectories"] > 0
-        assert s["collisions"] == 0
+        assert sim_summary(ns)["collisions"] == 0
 
 
 def planner_failover(robot_dds):
@@ -372,7 +385,7 @@ def planner_failover(robot_dds):
         if robot_dds == "cyclonedds":
             assert "1 alive, the followed planner" in sim.output(), "the other planner was not alive at the loss"
         check_arrival(mission, max_ratio=10.0)
-        assert "COLLISION" not in sim.output()
+        assert "COLLISION" not in ns.procs["sim"].output()
 
 
 def odom_jump(dds):
@@ -381,10 +394,10 @@ def odom_jump(dds):
         sc, _ = open_node_set(ns, dds)
         mission = run_mission(ns, sc["goal"], dds=dds)
         wait_for_speed(mission)
-        # Four nodes read odom here: planner, mapping, localization and the mission.
+        # Four nodes read odom here: planner, controller, mapping and localization.
         probe(ns, "jumper", ["odom-jump", "--dx", "100", "--readers", "4"], dds)
         check_arrival(mission)
-        for name in ("planner", "mapping", "mission"):
+        for name in ("planner", "controller", "mapping"):
             assert "jump of 100" in ns.procs[name].output(), f"{name} took the 100 m jump silently"
         assert sim_summary(ns)["collisions"] == 0
 

@@ -53,9 +53,9 @@ if(TARGET dtrrt::mapping_node AND TARGET dtrrt::localization_node)
 endif()
 
 # What the nodes refuse before it reaches the planner or the wheels: bad orientations, jumps, foreign writers.
-if(TARGET dtrrt::planner_adapter AND TARGET dtrrt::sim_logic)
+if(TARGET dtrrt::planner_adapter AND TARGET dtrrt::controller)
   add_executable(test_input_checks test_input_checks.cpp test_refusal_counter.cpp)
-  target_link_libraries(test_input_checks PRIVATE dtrrt::planner_adapter dtrrt::sim_logic dtrrt::warnings
+  target_link_libraries(test_input_checks PRIVATE dtrrt::planner_adapter dtrrt::controller dtrrt::warnings
     GTest::gtest_main)
   gtest_discover_tests(test_input_checks PROPERTIES LABELS nodes DISCOVERY_TIMEOUT 30)
 endif()

@@ -99,7 +99,7 @@ TEST(MotionGate, AConsistentNewPlaceIsTakenAsRelocalisationAndSaidSo) {
 }
 
 TEST(WriterBinding, TheRobotFollowsTheFirstWriterAndCountsTheOthers) {
-  sim::WriterBinding<int> binding(1.0);
+  controller::WriterBinding<int> binding(1.0);
   EXPECT_TRUE(binding.admit(1, 0.0));
   EXPECT_FALSE(binding.admit(2, 0.02));
   EXPECT_TRUE(binding.admit(1, 0.1));
@@ -109,7 +109,7 @@ TEST(WriterBinding, TheRobotFollowsTheFirstWriterAndCountsTheOthers) {
 }
 
 TEST(WriterBinding, AnotherWriterTakesOverOnlyAfterTheFollowedOneFellSilent) {
-  sim::WriterBinding<int> binding(1.0);
+  controller::WriterBinding<int> binding(1.0);
   EXPECT_TRUE(binding.admit(1, 0.0));
   EXPECT_FALSE(binding.admit(2, 0.9));
   EXPECT_TRUE(binding.admit(2, 1.2)) << "writer 1 has been silent for longer than the stale period";

@@ -70,13 +70,29 @@ msgs::sensor_msgs::LaserScan scan() {
   return s;
 }
 
+// The base's odometry starts at its own origin: odom is map shifted by kOdomX, kOdomY (tf map -> odom).
+constexpr double kOdomX = 1.5, kOdomY = -0.5;
+
+/// Odometry of a robot at (x, y) in the map, in the odom frame.
 msgs::nav_msgs::Odometry odom(double x, double y) {
   msgs::nav_msgs::Odometry o;
-  o.header.frame_id = "map";
-  o.pose.pose.position.x = x;
-  o.pose.pose.position.y = y;
+  o.header.frame_id = "odom";
+  o.pose.pose.position.x = x - kOdomX;
+  o.pose.pose.position.y = y - kOdomY;
   o.pose.pose.orientation = runtime::quaternionFromYaw(0.0);
   return o;
+}
+
+msgs::tf2_msgs::TFMessage mapToOdom() {
+  msgs::tf2_msgs::TFMessage m;
+  msgs::geometry_msgs::TransformStamped t;
+  t.header.frame_id = "map";
+  t.child_frame_id = "odom";
+  t.transform.translation.x = kOdomX;
+  t.transform.translation.y = kOdomY;
+  t.transform.rotation = runtime::quaternionFromYaw(0.0);
+  m.transforms.push_back(t);
+  return m;
 }
 
 template <typename T>
@@ -181,7 +197,8 @@ TEST_F(MappingNodeTest, LateSubscriberGetsMapAndNewObstacleArrivesAsUpdateWithou
   auto updates_sub = subscriber<Update>("map_updates", tp::qos(tp::QosProfile::kCommand), updates);
   auto odom_pub = publisher<msgs::nav_msgs::Odometry>("odom");
   auto scan_pub = publisher<msgs::sensor_msgs::LaserScan>("scan");
-  ASSERT_TRUE(odom_pub && scan_pub);
+  auto tf_pub = publisher<msgs::tf2_msgs::TFMessage>("tf");
+  ASSERT_TRUE(odom_pub && scan_pub && tf_pub);
   const auto give_up = std::chrono::steady_clock::now() + 10s;
   while ((scan_pub->matchedCount() < 1 || odom_pub->matchedCount() < 1 || updates_sub->matchedCount() < 1) &&
          std::chrono::steady_clock::now() < give_up) {
@@ -196,11 +213,12 @@ TEST_F(MappingNodeTest, LateSubscriberGetsMapAndNewObstacleArrivesAsUpdateWithou
   short_scan.ranges.resize(10);
   ASSERT_TRUE(scan_pub->publish(bad));  // no pose yet, then malformed
   ASSERT_TRUE(odom_pub->publish(odom(std::numeric_limits<double>::quiet_NaN(), 1.0)));
-  ASSERT_TRUE(odom_pub->publish(odom(-50.0, 1.0)));  // outside the map
+  ASSERT_TRUE(odom_pub->publish(odom(-50.0, 1.0)));  // outside the map (with map -> odom, once it comes)
   ASSERT_TRUE(scan_pub->publish(scan()));
   ASSERT_TRUE(scan_pub->publish(short_scan));
 
   for (int i = 0; i < 20; ++i) {
+    ASSERT_TRUE(tf_pub->publish(mapToOdom()));
     ASSERT_TRUE(odom_pub->publish(odom(kRobotX, kRobotY)));
     ASSERT_TRUE(scan_pub->publish(i % 5 == 4 ? bad : scan()));
     std::this_thread::sleep_for(50ms);

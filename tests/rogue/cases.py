@@ -23,10 +23,14 @@ DOMAINS = {"fastdds": 150, "cyclonedds": 151}
 # (case, node whose status must count it, input that node names). Trajectory cases run before any planner
 # is up, so that the robot is bound to no planner and checks the sample itself.
 BEFORE_PLANNER = [
-    ("trajectory_non_increasing", "sim", "trajectory"),
-    ("trajectory_nan", "sim", "trajectory"),
-    ("trajectory_overspeed", "sim", "trajectory"),
-    ("trajectory_far", "sim", "trajectory"),
+    ("trajectory_non_increasing", "controller", "trajectory"),
+    ("trajectory_nan", "controller", "trajectory"),
+    ("trajectory_overspeed", "controller", "trajectory"),
+    ("trajectory_far", "controller", "trajectory"),
+    ("trajectory_other_frame", "controller", "trajectory"),
+    ("cmd_vel_nan", "sim", "cmd_vel"),
+    ("odom_nan", "controller", "odom"),
+    ("odom_jump", "controller", "odom"),
     ("scan_nan", "mapping", "scan"),
     ("scan_huge", "mapping", "scan"),
     ("odom_nan", "localization", "odom"),
@@ -48,7 +52,7 @@ WITH_PLANNER = [
     ("pose_jump", "planner", "pose"),
 ]
 # Sent while the robot follows the real planner to a goal.
-WHILE_MOVING = [("trajectory_second_planner", "sim", "trajectory")]
+WHILE_MOVING = [("trajectory_second_planner", "controller", "trajectory")]
 
 
 class Statuses:
@@ -105,7 +109,7 @@ def run_cases(ns, st, cases, at, tag, table):
         table.append((case, node, topic, after - before, "; ".join(grown)))
         print(f"{case:28s} {node:12s} +{after - before:3d}  {grown}", flush=True)
         for name, proc in ns.procs.items():
-            if name in ("sim", "mapping", "localization", "planner"):
+            if name in ("sim", "controller", "mapping", "localization", "planner"):
                 assert proc.alive(), f"{case}: {name} died:\n{proc.output()[-3000:]}"
         sim = status.get("sim")
         assert sim and sim["collisions"] == 0, f"{case}: the robot collided: {sim}"
@@ -128,9 +132,10 @@ def main(vendor):
                                            "--start-y", str(start["y"]), "--start-theta",
                                            str(start.get("theta", 0.0)), "--summary-file",
                                            os.path.join(ns.log_dir, "sim.json")])
+        controller = ns.start("controller", "controller_node", ["--robot", ROBOT])
         mapping = ns.start("mapping", "mapping", ["--map", sc["map"]])
         localization = ns.start("localization", "localization", ["--noise-rate-hz", "20"])
-        for p in (sim, mapping, localization):
+        for p in (sim, controller, mapping, localization):
             assert p.wait_for("ready", 30), f"{p.name} did not become ready"
         st = Statuses(ns)
         run_cases(ns, st, BEFORE_PLANNER, start, "a", table)
@@ -154,7 +159,8 @@ def main(vendor):
         assert code == 0 and summary and summary["arrived"], f"the goal was not reached: {summary}"
         assert summary["collisions"] == 0, f"collisions: {summary}"
         check_named(planner, ["map refused", "map_updates refused", "goal_pose refused", "odom refused"])
-        check_named(sim, ["trajectory refused", "trajectory ignored"])
+        check_named(controller, ["trajectory refused", "trajectory ignored", "odom refused"])
+        check_named(sim, ["cmd_vel refused"])
         check_named(mapping, ["scan ignored"])
     print("case | node | input | counted | reason (numbers as #)")
     for row in table:

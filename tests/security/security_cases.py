@@ -92,18 +92,27 @@ def sim_summary(ns, name="sim"):
 
 
 def start_sim(ns, dds, name="sim"):
+    """The robot: the world and base, its controller and localization, each with its own identity. Returns the
+    scenario and the controller, whose log says whether it tracked a trajectory."""
     sc = read_scenario(OPEN)
     world = write_world(ns.log_dir, sc["map"])
     start = sc["start"]
     sim = ns.start(name, "sim_node", ["--world", world, "--robot", it.ROBOT, "--start-x", str(start["x"]),
                                       "--start-y", str(start["y"]), "--start-theta", str(start["theta"]),
-                                      "--summary-file", os.path.join(ns.log_dir, f"{name}.json")], dds=dds)
-    assert sim.wait_for("sim ready", 30), f"{name} did not become ready"
-    return sc, sim
+                                      "--summary-file", os.path.join(ns.log_dir, f"{name}.json"), "--cmd-vel-topic",
+                                      f"{name}/cmd_vel"], dds=dds, secure=(ns.pki, "sim_node"))
+    controller = ns.start(f"{name}-controller", "controller_node", ["--robot", it.ROBOT, "--cmd-vel-topic",
+                                                                    f"{name}/cmd_vel"],
+                          dds=dds, secure=(ns.pki, "controller"))
+    loc = ns.start(f"{name}-localization", "localization", ["--noise-rate-hz", "20"], dds=dds,
+                   secure=(ns.pki, "localization"))
+    for p in (sim, controller, loc):
+        assert p.wait_for("ready", 30), f"{p.name} did not become ready"
+    return sc, controller
 
 
 def case_trajectory(dds, domain):
-    """Rogues send a trajectory the robot could follow: the secure simulator follows none; then the tester
+    """Rogues send a trajectory the robot could follow: the secure controller follows none; then the tester
     identity, allowed to write it, sends the same and the robot drives (the rogues' samples would have moved it)."""
     with SecureNodeSet(domain, dds) as ns:
         sc, sim = start_sim(ns, dds)
@@ -111,7 +120,9 @@ def case_trajectory(dds, domain):
         run_rogues(ns, dds, ["trajectory", "--x", str(s0["x"]), "--y", str(s0["y"]), "--theta", str(s0["theta"])])
         s = sim_summary(ns)
         assert s["distance_m"] < 0.05, f"the robot moved {s['distance_m']:.2f} m on a rogue's trajectory"
-        assert "tracking" not in sim.output(), "the simulator tracked a rogue's trajectory"
+        assert "tracking" not in sim.output(), "the controller tracked a rogue's trajectory"
+        for name in ("sim-controller", "sim-localization"):  # the control robot's odometry and tf are its own
+            ns.procs[name].stop()
         _, control = start_sim(ns, dds, name="sim-control")
         tester = ns.start("tester", "secure_rogue", ["trajectory", "--x", str(s0["x"]), "--y", str(s0["y"]),
                                                      "--theta", str(s0["theta"]), "--for-s", "6"], dds=dds,
@@ -242,7 +253,7 @@ def case_pki():
     work = tempfile.mkdtemp(prefix="dtrrt-sec-pki-")
     try:
         pki = make_pki(os.path.join(work, "pki"))
-        ids = ["planner", "sim_node", "mapping", "localization", "mission", "bridge", "tester", "rogue"]
+        ids = ["planner", "controller", "sim_node", "mapping", "localization", "mission", "bridge", "tester", "rogue"]
         for name in ids:
             subprocess.run(["openssl", "verify", "-CAfile", os.path.join(pki, "identity_ca.pem"),
                             os.path.join(pki, name + ".pem")], check=True, capture_output=True)

@@ -142,6 +142,14 @@ msgs::dtrrt_msgs::Trajectory trajectory(const Where& at, double v, std::uint64_t
   if (shape == "far") {
     for (auto& p : t.points) p.y += 5.0;
   }
+  if (shape == "other_frame") t.header.frame_id = "odom";
+  return t;
+}
+
+msgs::geometry_msgs::Twist twist(double v, double omega) {
+  msgs::geometry_msgs::Twist t;
+  t.linear.x = v;
+  t.angular.z = omega;
   return t;
 }
 
@@ -185,6 +193,12 @@ int listenToStatuses(tr::Participant& p, double seconds) {
                         ", \"x\": " + std::to_string(s.x) + ", \"y\": " + std::to_string(s.y) +
                         ", \"refusals\": " + refusalsJson(s.refusals) + "}");
       });
+  auto controller = p.createSubscriber<msgs::dtrrt_msgs::ControllerStatus>(
+      "controller_status", tr::QosProfile::kSensor, [&](const msgs::dtrrt_msgs::ControllerStatus& s) {
+        keep("controller", "{\"node\": \"controller\", \"mode\": " + std::to_string(s.mode) +
+                               ", \"cmd_v\": " + std::to_string(s.cmd_v) +
+                               ", \"refusals\": " + refusalsJson(s.refusals) + "}");
+      });
   auto node = [&](const msgs::dtrrt_msgs::NodeStatus& s) {
     keep(s.node, "{\"node\": " + json(s.node) + ", \"refused_inputs\": " + std::to_string(s.refused_inputs) +
                      ", \"refusals\": " + refusalsJson(s.refusals) + "}");
@@ -195,7 +209,8 @@ int listenToStatuses(tr::Participant& p, double seconds) {
   auto localization = p.createSubscriber<msgs::dtrrt_msgs::NodeStatus>(
       "localization_status", tr::QosProfile::kSensor,
       std::function<void(const msgs::dtrrt_msgs::NodeStatus&)>(node));
-  if (!planner || !sim || !mapping || !localization) return std::printf("FAIL cannot subscribe\n"), 2;
+  if (!planner || !sim || !controller || !mapping || !localization)
+    return std::printf("FAIL cannot subscribe\n"), 2;
   // Every half second, the latest of each, until the time is up or a stop is requested.
   const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
   while (std::chrono::steady_clock::now() < end && !dtrrt::runtime::stopRequested()) {
@@ -249,6 +264,7 @@ int main(int argc, char** argv) {
   using Pose = msgs::geometry_msgs::PoseWithCovarianceStamped;
   using Scan = msgs::sensor_msgs::LaserScan;
   using Traj = msgs::dtrrt_msgs::Trajectory;
+  using Twist = msgs::geometry_msgs::Twist;
   const std::map<std::string, Send> cases{
       {"map_nan_resolution", on.operator()<Grid>("map", Q::kMap, [](int) { return map(NAN, 10, 10, 100); })},
       {"map_zero_resolution",
@@ -282,6 +298,10 @@ int main(int argc, char** argv) {
       {"trajectory_far",
        on.operator()<Traj>("trajectory", Q::kTrajectory,
                            [at](int k) { return trajectory(at, 0.5, 4000000 + k, "far"); })},
+      {"trajectory_other_frame",
+       on.operator()<Traj>("trajectory", Q::kTrajectory,
+                           [at](int k) { return trajectory(at, 0.5, 6000000 + k, "other_frame"); })},
+      {"cmd_vel_nan", on.operator()<Twist>("cmd_vel", Q::kCommand, [](int) { return twist(kNaN, 0.0); })},
       {"trajectory_second_planner",
        on.operator()<Traj>("trajectory", Q::kTrajectory,
                            [at](int k) { return trajectory(at, 0.3, 5000000 + k, ""); })},

@@ -44,6 +44,32 @@ bool insideMap(const OccupancyGrid& g, double x, double y) {
 
 }  // namespace
 
+PlanStatus checkGoal(const Goal& goal, const DistanceField& field, const RobotLimits& limits,
+                     std::string& message) {
+  if (!std::isfinite(goal.x) || !std::isfinite(goal.y) || !std::isfinite(goal.radius)) {
+    message = "goal holds a NaN or infinite value";
+    return PlanStatus::InvalidInput;
+  }
+  if (goal.radius <= 0.0) {
+    message = "goal radius must be > 0";
+    return PlanStatus::InvalidInput;
+  }
+  if (field.empty()) {
+    message = "no map";
+    return PlanStatus::NoMap;
+  }
+  if (!insideMap(field.grid(), goal.x, goal.y)) {
+    message = "goal lies outside the map";
+    return PlanStatus::GoalOutsideMap;
+  }
+  Point2 p;
+  if (!findGoalTarget(goal, field, limits, p)) {
+    message = "no point of the goal region is free for the robot disc";
+    return PlanStatus::GoalInCollision;
+  }
+  return PlanStatus::Accepted;
+}
+
 PlanStatus checkRequest(const PlanRequest& r, const DistanceField& field, const RobotLimits& limits,
                         std::string& message) {
   const State& s = r.start;

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "dtrrt/core/map_loader.hpp"
+#include "dtrrt/runtime/frame_msgs.hpp"
 #include "dtrrt/runtime/node_runtime.hpp"
 #include "mapping_adapter.hpp"
 
@@ -56,8 +57,8 @@ Expected<void> MappingNode::createEndpoints() {
     return Error{"cannot create map_updates publisher: " + updates_pub.error()};
   }
   updates_pub_ = std::move(updates_pub.value());
-  auto status_pub =
-      participant_->createPublisher<msgs::dtrrt_msgs::NodeStatus>("mapping_status", transport::QosProfile::kSensor);
+  auto status_pub = participant_->createPublisher<msgs::dtrrt_msgs::NodeStatus>(
+      "mapping_status", transport::QosProfile::kSensor);
   if (!status_pub) return Error{"cannot create mapping_status publisher: " + status_pub.error()};
   status_pub_ = std::move(status_pub.value());
 
@@ -67,7 +68,40 @@ Expected<void> MappingNode::createEndpoints() {
     return Error{"cannot create scan subscriber: " + scan_sub.error()};
   }
   scan_sub_ = std::move(scan_sub.value());
-  if (params_.pose_source == "odom") {
+  if (params_.pose_source == "tf") {
+    auto sub = participant_->createSubscriber<msgs::nav_msgs::Odometry>(
+        params_.odom_topic, transport::QosProfile::kSensor, [this](const msgs::nav_msgs::Odometry& msg) {
+          auto r = runtime::odometryFromMsg(msg);
+          if (!r) {
+            refusals_.note("odom", r.error(), "ignored");
+            return;
+          }
+          if (r->frame != params_.odom_frame) {
+            refusals_.note("odom", "in frame '" + r->frame + "', expected '" + params_.odom_frame + "'",
+                           "ignored");
+            return;
+          }
+          std::lock_guard<std::mutex> lock(mutex_);
+          const auto gate = gate_.check(r->state.x, r->state.y, r->state.theta, r->stamp);
+          if (!gate.reason.empty()) refusals_.note("odom", gate.reason, "ignored");
+          if (gate.accepted()) frames_.addOdometry(r->stamp, r->state);
+        });
+    if (!sub) return Error{"cannot create odom subscriber: " + sub.error()};
+    odom_sub_ = std::move(sub.value());
+    auto tf = participant_->createSubscriber<msgs::tf2_msgs::TFMessage>(
+        "tf", transport::QosProfile::kSensor, [this](const msgs::tf2_msgs::TFMessage& msg) {
+          auto t = runtime::findTransform(msg, params_.frame_id, params_.odom_frame);
+          if (!t) return;
+          if (!*t) {
+            refusals_.note("tf", t->error(), "ignored");
+            return;
+          }
+          std::lock_guard<std::mutex> lock(mutex_);
+          frames_.setMapToOdom((*t)->pose, (*t)->stamp);
+        });
+    if (!tf) return Error{"cannot create tf subscriber: " + tf.error()};
+    tf_sub_ = std::move(tf.value());
+  } else if (params_.pose_source == "odom") {
     auto sub = participant_->createSubscriber<msgs::nav_msgs::Odometry>(
         params_.odom_topic, transport::QosProfile::kSensor,
         [this](const auto& msg) { onRobotPose(msg.pose.pose, runtime::toSeconds(msg.header.stamp)); });
@@ -116,6 +150,22 @@ void MappingNode::onRobotPose(const msgs::geometry_msgs::Pose& pose, double stam
 
 void MappingNode::onScan(const msgs::sensor_msgs::LaserScan& msg) {
   std::lock_guard<std::mutex> lock(mutex_);
+  if (params_.pose_source == "tf") {
+    // Where the robot was when the scan was taken: odometry then, placed by the latest map -> odom.
+    const auto at = frames_.at(runtime::toSeconds(msg.header.stamp), params_.max_pose_age_s);
+    if (!at) {
+      ++scans_rejected_;
+      refusals_.note("scan",
+                     !frames_.mapToOdom() ? "no " + params_.frame_id + " -> " + params_.odom_frame +
+                                                " transform yet (tf from a localization)"
+                                          : "no odometry within " + std::to_string(params_.max_pose_age_s) +
+                                                " s of the scan's stamp",
+                     "ignored");
+      return;
+    }
+    robot_pose_ = *at;
+    robot_pose_time_ = Clock::now();
+  }
   if (!robot_pose_ || Clock::now() - robot_pose_time_ > seconds(params_.max_pose_age_s)) {
     ++scans_rejected_;
     refusals_.note("scan",
@@ -132,10 +182,12 @@ void MappingNode::onScan(const msgs::sensor_msgs::LaserScan& msg) {
     return;
   }
   // NaN is an invalid measurement (REP 117); +inf, no return, is not. The beam is skipped either way.
-  const auto nans = std::count_if(msg.ranges.begin(), msg.ranges.end(), [](float r) { return std::isnan(r); });
+  const auto nans =
+      std::count_if(msg.ranges.begin(), msg.ranges.end(), [](float r) { return std::isnan(r); });
   if (nans > 0) {
-    refusals_.note("scan", "ranges: " + std::to_string(nans) + " of " + std::to_string(msg.ranges.size()) +
-                               " readings are NaN (those beams are skipped)",
+    refusals_.note("scan",
+                   "ranges: " + std::to_string(nans) + " of " + std::to_string(msg.ranges.size()) +
+                       " readings are NaN (those beams are skipped)",
                    "partly ignored");
   }
   ++scans_used_;

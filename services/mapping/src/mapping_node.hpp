@@ -8,6 +8,7 @@
 #include <optional>
 #include <string>
 
+#include "dtrrt/core/frames.hpp"
 #include "dtrrt/core/types.hpp"
 #include "dtrrt/expected.hpp"
 #include "dtrrt/mapping/obstacle_layer.hpp"
@@ -47,6 +48,7 @@ class MappingNode {
   std::mutex mutex_;  // guards everything below: DDS callbacks and the main loop both use it
   ObstacleLayer layer_;
   std::optional<core::Pose2> robot_pose_;
+  core::FrameChain frames_;  // pose_source tf: odometry and map -> odom
   runtime::MotionGate gate_;
   Clock::time_point robot_pose_time_;
   bool map_dirty_ = false;  // changed since the whole map was last published
@@ -61,6 +63,7 @@ class MappingNode {
   std::unique_ptr<transport::Subscriber<msgs::sensor_msgs::LaserScan>> scan_sub_;
   std::unique_ptr<transport::Subscriber<msgs::nav_msgs::Odometry>> odom_sub_;
   std::unique_ptr<transport::Subscriber<msgs::geometry_msgs::PoseWithCovarianceStamped>> pose_sub_;
+  std::unique_ptr<transport::Subscriber<msgs::tf2_msgs::TFMessage>> tf_sub_;
 };
 
 }  // namespace dtrrt::mapping

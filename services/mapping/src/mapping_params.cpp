@@ -8,7 +8,11 @@ namespace dtrrt::mapping {
 void bindParams(runtime::ParamBinder& b, MappingParams& p) {
   b.add("map", p.map_yaml, "map_server map YAML file", "--map");
   b.add("frame_id", p.frame_id, "frame of the published map");
-  b.add("pose_source", p.pose_source, "robot pose from 'odom' (nav_msgs/Odometry) or 'pose' (the estimate)");
+  b.add("pose_source", p.pose_source,
+        "robot pose from 'tf' (odometry composed with tf frame_id -> odom_frame), 'odom' (odometry alone, in "
+        "the "
+        "map's frame) or 'pose' (the estimate)");
+  b.add("odom_frame", p.odom_frame, "Odometry's frame (pose_source tf)");
   b.add("topics.odom", p.odom_topic, "odometry topic");
   b.add("topics.pose", p.pose_topic, "pose estimate topic");
   b.add("topics.scan", p.scan_topic, "laser scan topic");
@@ -40,8 +44,8 @@ Expected<void> validate(const MappingParams& p) {
   if (p.map_yaml.empty()) {
     os << "map is required (--map FILE); ";
   }
-  if (p.pose_source != "odom" && p.pose_source != "pose") {
-    os << "pose_source must be 'odom' or 'pose'; ";
+  if (p.pose_source != "tf" && p.pose_source != "odom" && p.pose_source != "pose") {
+    os << "pose_source must be 'tf', 'odom' or 'pose'; ";
   }
   if (!positive(p.update_period_s)) {
     os << "update_period_s must be > 0; ";

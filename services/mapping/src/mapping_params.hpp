@@ -12,7 +12,10 @@ namespace dtrrt::mapping {
 struct MappingParams {
   std::string map_yaml;  // map_server YAML (required)
   std::string frame_id = "map";
-  std::string pose_source = "odom";  // "odom" (nav_msgs/Odometry) or "pose" (PoseWithCovarianceStamped)
+  // "tf": odometry at the scan's stamp composed with tf frame_id -> odom_frame (a localization, REP 105);
+  // "odom": odometry alone, its frame taken as the map's; "pose": PoseWithCovarianceStamped (an estimate).
+  std::string pose_source = "tf";
+  std::string odom_frame = "odom";
   std::string odom_topic = "odom";
   std::string pose_topic = "pose";
   std::string scan_topic = "scan";

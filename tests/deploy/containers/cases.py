@@ -19,7 +19,7 @@ from harness import last_json_line, read_scenario  # noqa: E402  (the integratio
 
 SCENARIOS = os.path.join(os.environ.get("DTRRT_SHARED_DIR") or os.path.join(h.SOURCE_DIR, "../shared"),
                          "scenarios")
-LONG_RUNNING = ("sim", "localization", "mapping", "planner")
+LONG_RUNNING = ("sim", "controller", "localization", "mapping", "planner")
 DEADLINE_S, BRAKING_S = 1.0, 1.0 / 0.6  # the trajectory's deadline; v_max / a_max of the scenario robot
 
 
@@ -90,7 +90,7 @@ def split_case(case, vendor, domain, multicast):
 
 
 def stops_after(run, t):
-    """(time, reason) of every `mode: stopped` the simulator logged after wall time t."""
+    """(time, reason) of every `mode: stopped` the controller logged after wall time t."""
     return modes_after(run, "stopped", t)
 
 
@@ -101,7 +101,8 @@ AT_REST = r"stopped \(([^)]*)\)|tracking \(([^)]*)\) at \([^)]*\), v 0\.0[0-4]"
 
 def modes_after(run, mode, t):
     pattern = AT_REST if mode == "rest" else rf"{mode} \(([^)]*)\)"
-    return [(lt, next(g for g in m.groups() if g is not None)) for lt, text in run.log_lines("sim") if lt >= t
+    return [(lt, next(g for g in m.groups() if g is not None)) for lt, text in run.log_lines("controller")
+            if lt >= t
             for m in [re.search(rf"mode: (?:{pattern})", text)] if m]
 
 
@@ -149,6 +150,8 @@ def kill_case(service, domain):
         print("stops after the kill:", [(round(t - killed_at, 2), why) for t, why in stops])
         assert all(why.strip() for _, why in stops), "a stop without its reason"
         assert "COLLISION" not in run.logs("sim")
+        # The controller commands the base throughout, zeros while braking: the base never has to time out.
+        assert "cmd_vel timed out" not in run.logs("sim"), "the base timed out: the controller stopped sending cmd_vel"
 
 
 CASES = {

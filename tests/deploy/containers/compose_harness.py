@@ -231,7 +231,7 @@ class ComposeRun:
         remove_project(self.project)
 
     def dump(self):
-        for service in ("sim", "mapping", "localization", "planner", "mission"):
+        for service in ("sim", "controller", "mapping", "localization", "planner", "mission"):
             try:
                 sys.stderr.write(f"----- {service}\n{self.logs(service)[-15000:]}\n")
             except Exception as e:  # noqa: BLE001

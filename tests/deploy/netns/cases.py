@@ -1,7 +1,8 @@
 """The planner on one computer, the robot on another: two network namespaces joined by a veth pair, and the
 link between them failing. Run one case: python3 cases.py CASE. ctest label `deploy`.
 
-Offboard: planner, mapping, mission. Onboard: sim_node (the robot and its wheel controller), localization.
+Offboard: planner, mapping, mission. Onboard: controller_node (trajectory in, cmd_vel out), sim_node (the world
+and the base), localization.
 """
 import json
 import os
@@ -15,22 +16,27 @@ from netns import Link, SplitSet, harness
 SCENARIOS = os.path.join(harness.SHARED_DIR, "scenarios")
 ROBOT = os.path.join(SCENARIOS, "robot.yaml")
 OPEN = os.path.join(SCENARIOS, "open.scenario.yaml")
-DEADLINE_S = 1.0          # the trajectory's DDS deadline and the onboard stale period (sim_node defaults)
+DEADLINE_S = 1.0          # the trajectory's DDS deadline and the onboard stale period (controller defaults)
 A_MAX = 0.6               # m/s^2, robot.yaml
 V_MAX = 1.0
 SCHEDULING_SLACK_S = 0.3  # a 100 Hz loop and log stamps to the millisecond on two shared cores
 
 
-def start_onboard(ns, world, start, extra=()):
+def start_onboard(ns, world, start, extra=(), sim_extra=()):
+    """The robot's nodes in its namespace; returns the controller, whose log says how it drives and brakes.
+    `extra` goes to the controller, `sim_extra` to the simulated base."""
     sim = ns.start_in("on", "sim", "sim_node",
                       ["--world", world, "--robot", ROBOT, "--start-x", str(start["x"]), "--start-y",
                        str(start["y"]), "--start-theta", str(start.get("theta", 0.0)),
-                       "--summary-file", os.path.join(ns.log_dir, "sim.json")] + list(extra))
+                       "--summary-file", os.path.join(ns.log_dir, "sim.json")] + list(sim_extra))
+    controller = ns.start_in("on", "controller", "controller_node",
+                             ["--robot", ROBOT, "--summary-file", os.path.join(ns.log_dir, "controller.json")]
+                             + list(extra))
     loc = ns.start_in("on", "localization", "localization",
                       ["--noise-sigma-xy", "0.005", "--noise-sigma-theta", "0.002", "--noise-rate-hz", "20"])
-    for p in (sim, loc):
+    for p in (sim, controller, loc):
         assert p.wait_for("ready", 30), f"{p.name} did not become ready"
-    return sim
+    return controller
 
 
 def start_offboard(ns, map_path, goal, timeout_s=120.0):
@@ -60,6 +66,11 @@ def sim_summary(ns):
     return json.load(open(os.path.join(ns.log_dir, "sim.json")))
 
 
+def controller_summary(ns):
+    ns.procs["controller"].stop()
+    return json.load(open(os.path.join(ns.log_dir, "controller.json")))
+
+
 def check_external_quiet(link, veth_before):
     moved = link.external_moved()
     veth = {k: v - veth_before[k] for k, v in link.veth_counters().items()}
@@ -85,7 +96,7 @@ def first_line_after(text, pattern, after):
 
 
 def rest_after_cut(sim_text, cut_at):
-    """(seconds from the cut to rest, speed when braking began, the braking line) from the simulator's log,
+    """(seconds from the cut to rest, speed when braking began, the braking line) from the controller's log,
     or None when it did not brake to rest after `cut_at`."""
     braking = first_line_after(sim_text, r"mode: braking", cut_at)
     stopped = first_line_after(sim_text, r"mode: stopped", cut_at)
@@ -116,10 +127,13 @@ def case_split(dds, multicast, late_link=False):
                 link.robot_link(False)
                 sim = ns.start_in("on", "sim", "sim_node", ["--world", world, "--robot", ROBOT, "--start-x",
                                                            str(sc["start"]["x"]), "--start-y", str(sc["start"]["y"])])
-                assert sim.wait_for("waiting for network interface", 10), "the robot did not wait for its network"
+                controller = ns.start_in("on", "controller", "controller_node", ["--robot", ROBOT])
+                for p in (sim, controller):
+                    assert p.wait_for("waiting for network interface", 10), f"{p.name} did not wait for its network"
                 time.sleep(2.0)
                 link.robot_link(True)
-                assert sim.wait_for("ready", 30), "sim did not become ready once its network was up"
+                for p in (sim, controller):
+                    assert p.wait_for("ready", 30), f"{p.name} did not become ready once its network was up"
                 ns.start_in("on", "localization", "localization", ["--noise-rate-hz", "20"])
             else:
                 start_onboard(ns, world, sc["start"])
@@ -135,7 +149,7 @@ def case_link_cut():
     sc = scenario()
     with Link("cut", 3) as link, SplitSet(link, 103) as ns:
         world = harness.write_world(ns.log_dir, sc["map"])
-        sim = start_onboard(ns, world, sc["start"])
+        controller = start_onboard(ns, world, sc["start"])
         planner, mission = start_offboard(ns, sc["map"], sc["goal"])
         wait_at_speed(mission)
         cut_at = time.time()
@@ -143,7 +157,7 @@ def case_link_cut():
         time.sleep(3.0)
         link.restore()
         restored_at = time.time()
-        rest = rest_after_cut(sim.output(), cut_at)
+        rest = rest_after_cut(controller.output(), cut_at)
         assert rest, "the robot did not brake to rest while the link was cut"
         rest_s, v, braking = rest
         bound = DEADLINE_S + v / A_MAX + SCHEDULING_SLACK_S
@@ -153,7 +167,7 @@ def case_link_cut():
         assert rest_s <= bound, f"at rest {rest_s:.2f} s after the cut, bound {bound:.2f} s"
         assert cut_at + rest_s <= restored_at, "the robot was still moving when the link came back"
         s = arrival(mission)
-        resumed = first_line_after(sim.output(), r"mode: tracking", restored_at)
+        resumed = first_line_after(controller.output(), r"mode: tracking", restored_at)
         assert resumed, "the robot never tracked a trajectory again"
         print(f"first trajectory tracked {wall_time(resumed) - restored_at:.2f} s after the link came back")
         assert sim_summary(ns)["collisions"] == 0
@@ -180,11 +194,13 @@ def case_clock_skew(offset):
     net = {2.0: 5, -0.3: 6, -2.0: 12}[offset]
     with Link(f"skew{net}", net) as link, SplitSet(link, 100 + net) as ns:
         world = harness.write_world(ns.log_dir, sc["map"])
-        sim = start_onboard(ns, world, sc["start"], extra=["--clock-offset-s", str(offset)])
+        skew = ["--clock-offset-s", str(offset)]  # every onboard process keeps the robot's clock
+        controller = start_onboard(ns, world, sc["start"], extra=skew, sim_extra=skew)
         planner, mission = start_offboard(ns, sc["map"], sc["goal"], timeout_s=12.0)
         assert mission.popen.wait(timeout=40) != 0, "the mission succeeded with mistimed trajectories"
+        c = controller_summary(ns)
         s = sim_summary(ns)
-        print("sim summary:", json.dumps(s))
+        print("sim summary:", json.dumps(s), "controller summary:", json.dumps(c))
         assert s["distance_m"] < 0.05, f"the robot moved {s['distance_m']:.2f} m on mistimed trajectories"
         assert s["collisions"] == 0
         if offset < -0.5:
@@ -192,11 +208,11 @@ def case_clock_skew(offset):
             assert said, "the planner did not say why it ignores the odometry"
             print("planner:", said.group(1))
             return
-        refusal = re.search(r"trajectory refused: trajectory \d+: (clock skew[^\n]*)", sim.output())
+        refusal = re.search(r"trajectory refused: trajectory \d+: (clock skew[^\n]*)", controller.output())
         assert refusal, "the robot did not say why it refused the trajectories"
         print("robot:", refusal.group(1))
-        assert s["clock_skewed"] is True
-        assert abs(s["clock_offset_s"] - offset) < 0.05, f"estimated offset {s['clock_offset_s']}"
+        assert c["clock_skewed"] is True
+        assert abs(c["clock_offset_s"] - offset) < 0.05, f"estimated offset {c['clock_offset_s']}"
 
 
 def case_monitor_while_cut(distance, monitor=True):
@@ -208,8 +224,10 @@ def case_monitor_while_cut(distance, monitor=True):
     net = {1.5: 7, 1.3: 10}[distance] + (0 if monitor else 1)
     with Link(f"mon{net}", net) as link, SplitSet(link, 100 + net) as ns:
         world = harness.write_world(ns.log_dir, sc["map"])
-        extra = ["--drop-obstacle-distance", str(distance), "--collision-monitor", "true" if monitor else "false"]
-        sim = start_onboard(ns, world, sc["start"], extra=extra)
+        controller = start_onboard(ns, world, sc["start"],
+                                   extra=["--collision-monitor", "true" if monitor else "false"],
+                                   sim_extra=["--drop-obstacle-distance", str(distance)])
+        sim = ns.procs["sim"]
         _, mission = start_offboard(ns, sc["map"], sc["goal"])
         wait_at_speed(mission)
         link.cut()
@@ -221,14 +239,15 @@ def case_monitor_while_cut(distance, monitor=True):
             print("sim summary:", json.dumps(summary))
             assert summary["collisions"] >= 1, "no collision without the monitor: the monitor cases prove nothing"
             return
-        assert sim.wait_for(r"collision monitor: obstacle", 5), "the collision monitor did not brake"
+        assert controller.wait_for(r"collision monitor: obstacle", 5), "the collision monitor did not brake"
         time.sleep(3.0)
         link.restore()
         arrival(mission)
+        c = controller_summary(ns)
         summary = sim_summary(ns)
-        print("sim summary:", json.dumps(summary))
+        print("sim summary:", json.dumps(summary), "controller summary:", json.dumps(c))
         assert summary["collisions"] == 0
-        assert summary["protective_stops"] >= 1
+        assert c["protective_stops"] >= 1
 
 
 CASES = {

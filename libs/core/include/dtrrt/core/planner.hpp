@@ -106,6 +106,10 @@ std::unique_ptr<Planner> makePlanner(PlannerKind kind, const RobotLimits& limits
                                      std::uint64_t seed);
 
 /// Checks a request against a field; Accepted means "fine".
+/// The goal's part of checkRequest alone: finite, radius > 0, inside the map, a free point for the disc. A
+/// goal can be refused before the robot is placed.
+PlanStatus checkGoal(const Goal& goal, const DistanceField& field, const RobotLimits& limits,
+                     std::string& message);
 PlanStatus checkRequest(const PlanRequest& request, const DistanceField& field, const RobotLimits& limits,
                         std::string& message);
 /// A point of the goal disc where the robot disc is free (the centre when possible). False if none.

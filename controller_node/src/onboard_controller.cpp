@@ -3,8 +3,12 @@
 #include <algorithm>
 #include <cmath>
 
-namespace dtrrt::sim {
+namespace dtrrt::controller {
 namespace {
+
+constexpr double kRestV = 0.01;      // m/s
+constexpr double kRestOmega = 0.01;  // rad/s
+constexpr double kRampSlack = 0.05;  // m/s (rad/s) of a base's lag and noise around the command
 
 bool finitePoint(const core::TrajectoryPoint& p) {
   return std::isfinite(p.t) && std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.theta) &&
@@ -130,8 +134,11 @@ core::Velocity OnboardController::update(const core::State& robot, double now, d
     brake("trajectory ended");
   }
   core::Velocity desired{0.0, 0.0};
+  // At rest: commanding nothing, and the base says it stands still (odometry is never exactly zero
+  // everywhere, but it is below these).
+  const bool atRest = command_.v == 0.0 && command_.omega == 0.0 && std::abs(robot.v) < kRestV &&
+                      std::abs(robot.omega) < kRestOmega;
   if (!protective_.empty()) {
-    const bool atRest = robot.v == 0.0 && robot.omega == 0.0;
     mode_ = atRest ? ControlMode::Stopped : ControlMode::Braking;
     reason_ = protective_;
   } else if (active_) {
@@ -139,10 +146,20 @@ core::Velocity OnboardController::update(const core::State& robot, double now, d
     reason_ = "tracking";
     desired = core::trackReference(robot, referenceAt(now), params_.gains);
   } else if (mode_ != ControlMode::Idle) {
-    const bool atRest = robot.v == 0.0 && robot.omega == 0.0;
     mode_ = atRest ? ControlMode::Stopped : ControlMode::Braking;
   }
-  return core::limitVelocity(robot, desired, params_.limits, dt);
+  // The ramp starts at the last command: the base follows it with a lag, and its odometry is biased and
+  // noisy. A controller that has commanded nothing yet (started under a moving robot) starts at the robot's
+  // own speed, so that braking ramps down from it within the limits instead of stepping to zero.
+  const bool fresh = command_.v == 0.0 && command_.omega == 0.0 &&
+                     (std::abs(robot.v) > kRampSlack || std::abs(robot.omega) > kRampSlack);
+  core::State from = robot;
+  if (!fresh) {
+    from.v = command_.v;
+    from.omega = command_.omega;
+  }
+  command_ = core::limitVelocity(from, desired, params_.limits, dt);
+  return command_;
 }
 
-}  // namespace dtrrt::sim
+}  // namespace dtrrt::controller

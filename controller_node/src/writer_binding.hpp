@@ -7,7 +7,7 @@
 #include <map>
 #include <optional>
 
-namespace dtrrt::sim {
+namespace dtrrt::controller {
 
 template <class WriterKey>
 class WriterBinding {
@@ -52,4 +52,4 @@ class WriterBinding {
   bool switchedOver_ = false;
 };
 
-}  // namespace dtrrt::sim
+}  // namespace dtrrt::controller

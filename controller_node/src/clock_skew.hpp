@@ -8,7 +8,7 @@
 #include <optional>
 #include <string>
 
-namespace dtrrt::sim {
+namespace dtrrt::controller {
 
 class ClockSkewMonitor {
  public:
@@ -34,4 +34,4 @@ class ClockSkewMonitor {
   std::deque<Sample> samples_;
 };
 
-}  // namespace dtrrt::sim
+}  // namespace dtrrt::controller

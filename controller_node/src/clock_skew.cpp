@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace dtrrt::sim {
+namespace dtrrt::controller {
 
 void ClockSkewMonitor::observe(double arrival, double stamp) {
   if (!std::isfinite(arrival) || !std::isfinite(stamp)) return;
@@ -36,4 +36,4 @@ std::string ClockSkewMonitor::reason() const {
       std::abs(o), o > 0.0 ? "behind" : "ahead of", bound_);
 }
 
-}  // namespace dtrrt::sim
+}  // namespace dtrrt::controller

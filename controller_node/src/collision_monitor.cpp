@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace dtrrt::sim {
+namespace dtrrt::controller {
 
 std::vector<core::State> CollisionMonitor::stopZone(const core::State& robot,
                                                     const std::vector<core::State>& intended) const {
@@ -131,4 +131,4 @@ std::vector<core::Point2> scanPoints(const core::State& pose, double angleMin, d
   return out;
 }
 
-}  // namespace dtrrt::sim
+}  // namespace dtrrt::controller

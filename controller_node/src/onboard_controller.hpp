@@ -1,7 +1,9 @@
 #pragma once
-// The robot's onboard controller: tracks the last received trajectory with the Kanayama controller, and
-// brakes within the limits to a stop when there is nothing valid to track. It is the part that stays on the
-// robot when the planner runs offboard, so it trusts nothing it receives, its clock included.
+// The trajectory tracker of the onboard controller: tracks the last received trajectory with the Kanayama
+// controller, and brakes within the limits to a stop when there is nothing valid to track. It stays on the
+// robot when the planner runs offboard, so it trusts nothing it receives, its clock included. Its commands
+// ramp from the last command within the limits (the base follows them with a lag, so the measured velocity
+// is not where the next command starts).
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -12,7 +14,7 @@
 #include "dtrrt/core/types.hpp"
 #include "dtrrt/expected.hpp"
 
-namespace dtrrt::sim {
+namespace dtrrt::controller {
 
 enum class ControlMode : std::uint8_t { Idle, Tracking, Braking, Stopped };
 const char* toString(ControlMode mode);
@@ -56,8 +58,16 @@ class OnboardController {
   /// The same path as if a protective stop were released now: whether releasing it would be safe.
   std::vector<core::State> pathIfReleased(double now, double horizon, double step) const;
 
-  /// The velocities to command this cycle (already within the acceleration and velocity limits).
+  /// The velocities to command this cycle (within the acceleration and velocity limits of the last command).
+  /// `robot`: the pose and the measured velocities.
   core::Velocity update(const core::State& robot, double now, double dt);
+  /// Brake to rest and follow nothing until a new trajectory is accepted; `reason` says why.
+  void stop(const std::string& reason) { plannerLost(reason); }
+  const core::Velocity& lastCommand() const { return command_; }
+  /// The reference of the trajectory in force at `now`, if one is tracked.
+  std::optional<core::TrajectoryPoint> reference(double now) const {
+    return active_ ? std::optional<core::TrajectoryPoint>(referenceAt(now)) : std::nullopt;
+  }
 
   ControlMode mode() const { return mode_; }
   const std::string& reason() const { return reason_; }
@@ -77,8 +87,9 @@ class OnboardController {
   TimedTrajectory current_;
   bool active_ = false;
   double lastReceived_ = -1.0;
+  core::Velocity command_;
   ControlMode mode_ = ControlMode::Idle;
   std::string reason_ = "no trajectory yet";
 };
 
-}  // namespace dtrrt::sim
+}  // namespace dtrrt::controller

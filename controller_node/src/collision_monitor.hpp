@@ -14,7 +14,7 @@
 #include "dtrrt/core/dynamics.hpp"
 #include "dtrrt/core/types.hpp"
 
-namespace dtrrt::sim {
+namespace dtrrt::controller {
 
 struct CollisionMonitorParams {
   core::RobotLimits limits;
@@ -50,8 +50,9 @@ class CollisionMonitor {
   /// Checks other robots, each predicted at its reported velocities, against the robot's own motion (along
   /// `intended`, sampled every `step` s from now, or its braking motion): an intrusion when the two discs
   /// (plus the margin) would touch within the robot's stopping time plus a reaction time and half a second
-  /// (at least 1.5 s), and the robots are closing. A laser point is where another robot is; this is where it is going, which
-  /// for two robots closing at twice the top speed is the difference between stopping and contact.
+  /// (at least 1.5 s), and the robots are closing. A laser point is where another robot is; this is where it
+  /// is going, which for two robots closing at twice the top speed is the difference between stopping and
+  /// contact.
   Intrusion checkMovers(const core::State& robot, const std::vector<Mover>& movers,
                         const std::vector<core::State>& intended = {}) const;
   /// Seconds of trajectory that `intended` must cover to hold the stopping distance at any speed.
@@ -67,4 +68,4 @@ class CollisionMonitor {
 std::vector<core::Point2> scanPoints(const core::State& pose, double angleMin, double angleIncrement,
                                      const std::vector<float>& ranges, double rangeMin, double rangeMax);
 
-}  // namespace dtrrt::sim
+}  // namespace dtrrt::controller
