@@ -67,7 +67,8 @@ void ClosedLoop::plannerCycle() {
     auto budget = std::make_shared<int>(300);
     stop = [budget] { return --*budget < 0; };
   }
-  auto traj = exec_.cycle(now_, planner::RobotFeedback{robot, now_}, pose_, stop);
+  auto traj = exec_.cycle(now_, planner::RobotFeedback{robot, now_}, correction_, stop);
+  correction_.reset();
   cycleStatus_ = exec_.status().reason;
   exec_.improve(now_, stop);
   if (!traj) return;

@@ -86,10 +86,14 @@ void Controller::onScan(ScanSample scan) {
 }
 
 void Controller::monitor(const core::State& robot, double now) {
-  std::string stale;
   if (!scan_) {
-    stale = "no scan yet";
-  } else if (now - scan_->stamp > params_.scanTimeout) {
+    // Not a stop for something seen: the robot has not moved yet, and does not until the laser is heard.
+    tracker_.protectiveStop("collision monitor: no scan yet (on the scan topic)");
+    lastIntrusion_ = now;
+    return;
+  }
+  std::string stale;
+  if (now - scan_->stamp > params_.scanTimeout) {
     stale = fmt::format("the scan is stale ({:.2f} s old)", now - scan_->stamp);
   }
   if (scan_ && !scanPlaced_) {

@@ -151,14 +151,14 @@ core::Velocity OnboardController::update(const core::State& robot, double now, d
   // The ramp starts at the last command: the base follows it with a lag, and its odometry is biased and
   // noisy. A controller that has commanded nothing yet (started under a moving robot) starts at the robot's
   // own speed, so that braking ramps down from it within the limits instead of stepping to zero.
-  const bool fresh = command_.v == 0.0 && command_.omega == 0.0 &&
-                     (std::abs(robot.v) > kRampSlack || std::abs(robot.omega) > kRampSlack);
+  const bool fresh = !commanded_ && (std::abs(robot.v) > kRampSlack || std::abs(robot.omega) > kRampSlack);
   core::State from = robot;
   if (!fresh) {
     from.v = command_.v;
     from.omega = command_.omega;
   }
   command_ = core::limitVelocity(from, desired, params_.limits, dt);
+  commanded_ = true;
   return command_;
 }
 

@@ -88,6 +88,7 @@ class OnboardController {
   bool active_ = false;
   double lastReceived_ = -1.0;
   core::Velocity command_;
+  bool commanded_ = false;  // a command went out: the ramp starts from the last one
   ControlMode mode_ = ControlMode::Idle;
   std::string reason_ = "no trajectory yet";
 };

@@ -4,6 +4,8 @@
 #include <chrono>
 #include <cmath>
 
+#include "dtrrt/core/frames.hpp"
+
 namespace dtrrt::planner {
 namespace {
 
@@ -167,6 +169,7 @@ void Executive::startFromRest(double now, const RobotFeedback& robot) {
   }
   rootState_ = start;
   plan_.points.clear();
+  pendingCorrection_.reset();  // the trees start where the robot is placed now
   phase_ = Phase::Planning;
   planningSince_ = now;
   if (goalTime_ <= 0.0) goalTime_ = now;
@@ -274,26 +277,25 @@ void Executive::adoptBest() {
   if (best.trajectory.points.size() >= 2) splice(plan_, rootTime_, best.trajectory);
 }
 
-void Executive::branch(double now, const std::optional<PoseEstimate>& pose) {
+void Executive::branch(double now) {
   core::State current = rootState_;
-  if (pose && !plan_.empty() && pose->stamp >= plan_.points.front().t &&
-      pose->stamp <= plan_.points.back().t) {
-    // The localization correction: how far the robot is from where the plan had it at the pose's stamp.
-    const core::State planned = stateAt(pose->stamp);
-    const double ex = pose->pose.x - planned.x;
-    const double ey = pose->pose.y - planned.y;
-    const double eth = core::wrapAngle(pose->pose.theta - planned.theta);
-    if (std::hypot(ex, ey) > exec_.max_correction_m || std::abs(eth) > exec_.max_correction_rad) {
+  if (pendingCorrection_) {
+    // TranslateTree: the localization moved the robot, so the trees planned around the old placement move
+    // with it.
+    const core::Pose2 moved = core::compose(*pendingCorrection_, core::poseOf(rootState_));
+    const double shift = std::hypot(moved.x - rootState_.x, moved.y - rootState_.y);
+    const double turn = std::abs(core::wrapAngle(moved.theta - rootState_.theta));
+    if (shift > exec_.max_correction_m || turn > exec_.max_correction_rad) {
       // Not a correction but a relocalisation: the trees are not moved that far; plan again from rest.
-      brakeNow(now, "localization puts the robot " + std::to_string(std::hypot(ex, ey)) +
-                        " m from its plan: braking, to plan again from rest");
+      pendingCorrection_.reset();
+      brakeNow(now, "the localization moved the robot by " + std::to_string(shift) +
+                        " m (a relocalisation): braking, to plan again from rest");
       return;
     }
-    if (std::hypot(ex, ey) > exec_.translate_threshold_m || std::abs(eth) > 0.05) {
-      current.x += ex;
-      current.y += ey;
-      current.theta = core::wrapAngle(current.theta + eth);
-    }
+    current.x = moved.x;
+    current.y = moved.y;
+    current.theta = moved.theta;
+    pendingCorrection_.reset();
   }
   const core::TargetUpdate u = planner_->updateTargetTrajectory(current);
   if (u.status == core::PlanStatus::NoSolution || u.trajectory.points.size() < 2 || u.committedUntil <= 0.0) {
@@ -334,8 +336,7 @@ void Executive::noteStuck(double now) {
   status_.reason = "boxed in: no edge leaves the start (" + why + ")";
 }
 
-void Executive::execute(double now, const std::optional<RobotFeedback>& robot,
-                        const std::optional<PoseEstimate>& pose) {
+void Executive::execute(double now, const std::optional<RobotFeedback>& robot) {
   if (!committedPartIsFree(now)) {
     brakeNow(now, "an obstacle appeared on the committed trajectory: braking");
     return;
@@ -352,15 +353,25 @@ void Executive::execute(double now, const std::optional<RobotFeedback>& robot,
   }
   // Root segments can be shorter than a cycle: branch until the commitment is ahead of the robot again, so
   // that the robot never tracks the part of the plan that may still change.
-  branch(now, pose);
+  branch(now);
   for (int k = 0; k < 50 && phase_ == Phase::Executing && now >= rootTime_ - exec_.lookahead_s; ++k) {
-    branch(now, std::nullopt);
+    branch(now);
   }
 }
 
 std::optional<core::Trajectory> Executive::cycle(double now, const std::optional<RobotFeedback>& robot,
-                                                 const std::optional<PoseEstimate>& pose,
+                                                 const std::optional<Correction>& correction,
                                                  const core::StopPredicate& stop) {
+  if (correction && phase_ == Phase::Executing && robot) {
+    const core::Pose2 here = core::poseOf(robot->state);
+    const core::Pose2 moved = core::compose(correction->transform, here);
+    const bool jump = std::hypot(moved.x - here.x, moved.y - here.y) > exec_.translate_threshold_m ||
+                      std::abs(core::wrapAngle(moved.theta - here.theta)) > exec_.translate_threshold_rad;
+    if (jump) {
+      pendingCorrection_ = pendingCorrection_ ? core::compose(correction->transform, *pendingCorrection_)
+                                              : correction->transform;
+    }
+  }
   if (!hasMap_) {
     status_.code = Code::NoMap;
     status_.reason = "waiting for the map";
@@ -390,7 +401,7 @@ std::optional<core::Trajectory> Executive::cycle(double now, const std::optional
   if (phase_ == Phase::Planning) {
     planFromRest(now, stop);
   } else if (phase_ == Phase::Executing) {
-    execute(now, robot, pose);
+    execute(now, robot);
   } else if (phase_ == Phase::Arrived || phase_ == Phase::WaitingForRest) {
     if (!escaping_ && !restOfPlanIsFree(now)) {
       brakeNow(now, "an obstacle appeared on the braking trajectory: braking now");

@@ -29,7 +29,12 @@ struct ExecutiveParams {
   double start_delay_s = 0.1;     // a first trajectory starts this far in the future (transport latency)
   double initial_budget_s = 1.0;  // from rest, wait this long for a trajectory that reaches the goal
   double no_path_after_s = 10.0;  // report "no path" after this long without one
-  double translate_threshold_m = 0.02;
+  // A localization correction moves the trees (TranslateTree) only when it jumps by this much in one cycle:
+  // the steady corrections that make up for the odometry's drift, and the estimate's own noise, move the
+  // robot's placement smoothly, the tracker follows them, and moving the trees for them would shift every
+  // planned state against the walls it was checked against.
+  double translate_threshold_m = 0.1;
+  double translate_threshold_rad = 0.1;
   // A localization correction larger than this is a relocalisation: brake and plan again from rest.
   double max_correction_m = 0.5;
   double max_correction_rad = 0.5;
@@ -61,9 +66,10 @@ struct RobotFeedback {
   double stamp = 0.0;  // s
 };
 
-struct PoseEstimate {
-  core::Pose2 pose;
-  double stamp = 0.0;
+/// How the localization moved the robot in the map since the last cycle: the rigid transform of the map frame
+/// that takes the old placement to the new one (map -> odom after it, composed with the inverse of before).
+struct Correction {
+  core::Pose2 transform;
 };
 
 /// What the status message reports.
@@ -113,7 +119,7 @@ class Executive {
   /// One control cycle: returns the trajectory to publish, if any (absolute times). While the robot drives it
   /// only branches and extracts (so that the trajectory goes out at once); from rest it plans until `stop`.
   std::optional<core::Trajectory> cycle(double now, const std::optional<RobotFeedback>& robot,
-                                        const std::optional<PoseEstimate>& pose,
+                                        const std::optional<Correction>& correction,
                                         const core::StopPredicate& stop);
   /// The rest of the cycle, after publishing: grows and improves the trees until `stop` (Algorithm I).
   void improve(double now, const core::StopPredicate& stop);
@@ -143,9 +149,9 @@ class Executive {
   std::optional<core::Trajectory> brakingFrom(const core::TrajectoryPoint& p) const;
   bool restOfPlanIsFree(double now) const;
   void planFromRest(double now, const core::StopPredicate& stop);
-  void execute(double now, const std::optional<RobotFeedback>& robot,
-               const std::optional<PoseEstimate>& pose);
-  void branch(double now, const std::optional<PoseEstimate>& pose);
+  void execute(double now, const std::optional<RobotFeedback>& robot);
+  /// Algorithm II at the root, the trees first moved by the corrections gathered since the last branch.
+  void branch(double now);
   void adoptBest();
   bool committedPartIsFree(double now) const;
   void brakeNow(double now, const std::string& reason);
@@ -175,6 +181,7 @@ class Executive {
   double planningSince_ = 0.0;    // when the tree was last set up from rest
   ExecutiveStatus status_;
   std::string noRobotReason_ = "waiting for odometry";
+  std::optional<core::Pose2> pendingCorrection_;  // gathered since the last branch (TranslateTree)
 };
 
 }  // namespace dtrrt::planner

@@ -23,13 +23,13 @@ Expected<RobotFeedback> feedbackFromMsg(const msgs::nav_msgs::Odometry& msg) {
   return RobotFeedback{r->state, r->stamp};
 }
 
-Expected<PoseEstimate> poseFromMsg(const msgs::geometry_msgs::PoseWithCovarianceStamped& msg) {
-  using R = Expected<PoseEstimate>;
+Expected<runtime::StampedPose> poseFromMsg(const msgs::geometry_msgs::PoseWithCovarianceStamped& msg) {
+  using R = Expected<runtime::StampedPose>;
   if (!isFinite(msg.pose.pose)) return R::failure("pose holds a NaN or infinite value");
   const auto yaw = runtime::unitYaw(msg.pose.pose.orientation);
   if (!yaw) return R::failure("pose " + yaw.error());
-  return PoseEstimate{{msg.pose.pose.position.x, msg.pose.pose.position.y, *yaw},
-                      toSeconds(msg.header.stamp)};
+  return runtime::StampedPose{{msg.pose.pose.position.x, msg.pose.pose.position.y, *yaw},
+                              toSeconds(msg.header.stamp)};
 }
 
 msgs::dtrrt_msgs::Trajectory trajectoryToMsg(const core::Trajectory& traj, std::uint64_t id,

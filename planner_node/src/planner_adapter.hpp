@@ -6,6 +6,7 @@
 #include "dtrrt/core/occupancy_grid.hpp"
 #include "dtrrt/core/planner.hpp"
 #include "dtrrt/expected.hpp"
+#include "dtrrt/runtime/frame_msgs.hpp"
 #include "dtrrt/runtime/grid_msgs.hpp"
 #include "dtrrt/runtime/node_runtime.hpp"
 #include "dtrrt/transport/messages.hpp"
@@ -24,7 +25,7 @@ using runtime::gridFromMsg;
 Expected<core::Goal> goalFromMsg(const msgs::geometry_msgs::PoseStamped& msg, double radius,
                                  const std::string& frame);
 Expected<RobotFeedback> feedbackFromMsg(const msgs::nav_msgs::Odometry& msg);
-Expected<PoseEstimate> poseFromMsg(const msgs::geometry_msgs::PoseWithCovarianceStamped& msg);
+Expected<runtime::StampedPose> poseFromMsg(const msgs::geometry_msgs::PoseWithCovarianceStamped& msg);
 
 /// Absolute-time trajectory -> message stamped with its time of publication `sentAt` (the planner's clock),
 /// points relative to it (the committed past has t < 0). The robot compares the stamp with its own clock to

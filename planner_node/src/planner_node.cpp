@@ -14,6 +14,9 @@
 namespace dtrrt::planner {
 namespace {
 
+// A pose estimate places the robot only while no map -> odom has come on tf for this long.
+constexpr double kTfSilentS = 1.0;
+
 // A summary figure that stays a JSON number for an empty sample.
 double quantile(const std::vector<double>& v, double p) {
   return v.empty() ? -1.0 : eval::percentile(v, p);
@@ -224,7 +227,13 @@ void PlannerNode::drainInbox(double now) {
   if (in.firstPoseArrival >= 0.0 && pendingPoseArrival_ < 0.0) pendingPoseArrival_ = in.firstPoseArrival;
   if (in.firstUpdateArrival >= 0.0 && pendingUpdateArrival_ < 0.0 && exec_.hasMap())
     pendingUpdateArrival_ = in.firstUpdateArrival;
-  if (in.pose) pose_ = in.pose;
+  if (in.mapToOdom) lastTfMapToOdom_ = steadySeconds();
+  if (in.pose && steadySeconds() - lastTfMapToOdom_ > kTfSilentS) {
+    // No localization on tf: the pose estimate places the robot, composed with odometry at its stamp.
+    if (const auto odom = frames_.odometryAt(in.pose->stamp, params_.max_feedback_age_s)) {
+      frames_.setMapToOdom(core::mapToOdom(in.pose->pose, *odom), in.pose->stamp);
+    }
+  }
   if (in.map) {
     auto grid = gridFromMsg(*in.map);
     if (!grid) {
@@ -358,8 +367,20 @@ void PlannerNode::planCycle(std::chrono::steady_clock::time_point stopAt, bool i
   } else {
     exec_.noRobot(placed.error());
   }
+  // How the localization moved the robot since the last cycle (TranslateTree in the executive): the change of
+  // where the odometry's latest pose is placed. map -> odom also changes as it makes up for the odometry's
+  // drift, and that moves no placement; only the change at the robot does.
+  std::optional<Correction> correction;
+  if (const auto& t = frames_.mapToOdom(); t && frames_.odometry()) {
+    if (appliedMapToOdom_) {
+      const core::Pose2 odom = core::poseOf(*frames_.odometry());
+      const core::Pose2 before = core::compose(*appliedMapToOdom_, odom), after = core::compose(*t, odom);
+      correction = Correction{core::compose(after, core::inverse(before))};
+    }
+    appliedMapToOdom_ = *t;
+  }
   const core::StopPredicate stop = [stopAt] { return Clock::now() >= stopAt || runtime::stopRequested(); };
-  const auto traj = exec_.cycle(now, feedback, pose_, stop);
+  const auto traj = exec_.cycle(now, feedback, correction, stop);
   publish(wallSeconds(), traj);
   // Growth gives way to a map update: the repair cycle in run() sends the repaired trajectory at once.
   const core::StopPredicate growUntil = [this, &stop] { return stop() || updatePending_.load(); };

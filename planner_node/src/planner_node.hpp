@@ -35,7 +35,7 @@ class PlannerNode {
     std::vector<msgs::geometry_msgs::PoseStamped> goals;
     std::optional<runtime::OdometryReading> odom;
     std::optional<runtime::StampedPose> mapToOdom;
-    std::optional<PoseEstimate> pose;
+    std::optional<runtime::StampedPose> pose;
     double firstPoseArrival = -1.0;     // steady seconds of the first pose since the last drain
     double firstUpdateArrival = -1.0;   // steady seconds of the first map update since the last drain
     std::vector<std::string> refusals;  // "input: reason" of every sample refused since the last drain
@@ -58,9 +58,11 @@ class PlannerNode {
   Executive exec_;
   mutable std::mutex inboxMutex_;
   Inbox inbox_;
-  core::FrameChain frames_;     // odometry and map -> odom: the robot in frame_id
-  std::string odomFrameHeard_;  // the frame of the last odometry refused for it (for the status)
-  std::optional<PoseEstimate> pose_;
+  core::FrameChain frames_;        // odometry and map -> odom: the robot in frame_id
+  std::string odomFrameHeard_;     // the frame of the last odometry refused for it (for the status)
+  double lastTfMapToOdom_ = -1e9;  // steady s of the last map -> odom heard on tf
+  std::optional<core::Pose2>
+      appliedMapToOdom_;        // map -> odom as of the last cycle: the next correction's origin
   std::uint64_t requests_ = 0;  // goal messages received
   std::map<std::uint64_t, msgs::builtin_interfaces::Time> requestStamps_;
   std::uint64_t loggedRefusal_ = 0;

@@ -75,7 +75,8 @@ void bindParams(runtime::ParamBinder& b, PlannerNodeParams& p) {
         "From rest, wait this long for a full solution (s)");
   b.add("exec.no_path_after_s", p.exec.no_path_after_s, "Report no path after this long (s)");
   b.add("exec.translate_threshold_m", p.exec.translate_threshold_m,
-        "Localization error that moves the trees (m)");
+        "A localization correction that jumps this far in one cycle moves the trees (m)");
+  b.add("exec.translate_threshold_rad", p.exec.translate_threshold_rad, "The same for the heading (rad)");
   b.add("exec.at_rest_v", p.exec.at_rest_v, "Speed under which the robot counts as at rest");
   b.add("exec.goal_radius", p.exec.goal_radius, "Goal region radius (m)", "--goal-radius");
   b.add("exec.turn_margin", p.exec.turn_margin,

@@ -66,6 +66,12 @@ void BaseModel::step(double now, double dt) {
   truth_ = core::integrate(truth_, actual, dt);
   truth_.v = actual.v;
   truth_.omega = actual.omega;
+  if (timedOut_ && timeouts_ > 0 && !restAfterTimeout_ && truth_.v == 0.0 && truth_.omega == 0.0) {
+    restAfterTimeout_ = true;
+    notice =
+        "at rest, braked on its own " + std::to_string(now + dt - lastHeard_) + " s after the last command";
+  }
+  if (!timedOut_) restAfterTimeout_ = false;
   if (params_.ideal) {
     const core::Pose2 p = core::compose(core::inverse(core::poseOf(start_)), core::poseOf(truth_));
     odom_ = {p.x, p.y, p.theta, truth_.v, truth_.omega};

@@ -70,6 +70,7 @@ class BaseModel {
   core::Velocity setpoint_;  // after the limiter
   double lastHeard_ = -1e9;  // arrival (or stamp) of the command in effect
   bool timedOut_ = true;     // no command yet
+  bool restAfterTimeout_ = false;
   std::uint64_t commands_ = 0;
   std::uint64_t refused_ = 0;
   std::uint32_t timeouts_ = 0;

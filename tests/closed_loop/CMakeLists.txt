@@ -6,7 +6,7 @@ add_executable(closed_loop_tests closed_loop_test.cpp goal_handling_test.cpp exe
 target_link_libraries(closed_loop_tests PRIVATE dtrrt::closed_loop dtrrt::eval dtrrt::core
   GTest::gtest_main dtrrt::warnings)
 target_compile_definitions(closed_loop_tests PRIVATE DTRRT_SCENARIOS_DIR="${DTRRT_SHARED_DIR}/scenarios")
-add_executable(onboard_tests onboard_controller_test.cpp onboard_safety_test.cpp)
+add_executable(onboard_tests onboard_controller_test.cpp onboard_safety_test.cpp controller_test.cpp)
 target_link_libraries(onboard_tests PRIVATE dtrrt::controller dtrrt::sim_logic dtrrt::core GTest::gtest_main
   dtrrt::warnings)
 include(GoogleTest)

@@ -79,16 +79,15 @@ TEST(ExecutivePhases, ALocalizationJumpIsARelocalisationNotATreeTranslation) {
   const Goal goal = rig.scenario().goal;
   rig.exec().setGoal(goal, 1, rig.now);
   ASSERT_TRUE(rig.runUntil([&] { return rig.state.v > 0.9; }, 30.0)) << rig.lastStatus;
-  // A pose estimate 3 m to the side of where the plan has the robot, during the next branching.
+  // The localization moves the robot 3 m to the side: a relocalisation, not a correction of the trees.
+  rig.loop().correct({0.0, 3.0, 0.0});
   bool relocalised = false;
   rig.runUntil(
       [&] {
-        rig.pose = dtrrt::planner::PoseEstimate{{rig.state.x, rig.state.y + 3.0, rig.state.theta}, rig.now};
-        relocalised = rig.lastStatus.find("localization puts the robot") != std::string::npos;
+        relocalised = rig.lastStatus.find("a relocalisation") != std::string::npos;
         return relocalised;
       },
       3.0);
-  rig.pose.reset();
   EXPECT_TRUE(relocalised) << rig.lastStatus;
   expectCleanArrival(rig, goal, 60.0);
 }

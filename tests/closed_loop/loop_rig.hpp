@@ -56,7 +56,6 @@ class LoopRig {
 
   /// One 10 ms simulation step; every tenth step is a planner cycle.
   void step() {
-    loop_->setPose(pose);
     loop_->step();
     now = loop_->now();
     state = loop_->truth();
@@ -114,7 +113,6 @@ class LoopRig {
   double maxTrackingError = 0.0;
   int collisions = 0;
   int iterationsPerCycle = 300;
-  std::optional<planner::PoseEstimate> pose;  // handed to every planner cycle when set
   std::string lastStatus;
   std::string cycleStatus;  // the status as the node publishes it: after the cycle, before growth
   // Published while the executive was not extending them, yet not ending at rest.

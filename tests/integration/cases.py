@@ -4,6 +4,7 @@ Run one case: python3 cases.py CASE_NAME. ctest runs each case as its own test (
 """
 import json
 import os
+import re
 import signal
 import sys
 import time
@@ -402,11 +403,130 @@ def odom_jump(dds):
         assert sim_summary(ns)["collisions"] == 0
 
 
+def case_kill_controller():
+    """kill -9 of the onboard controller mid-run: the base's own watchdog (cmd_vel_timeout 0.5 s) brakes the
+    robot to rest within the timeout plus its braking time; a restarted controller drives it on to the goal."""
+    sc = read_scenario(OPEN)
+    with NodeSet(172) as ns:
+        controller = start_robot_side(ns, write_world(ns.log_dir, sc["map"]), sc["start"])
+        sim = ns.procs["sim"]
+        start_planner(ns)
+        mission = run_mission(ns, sc["goal"])
+        wait_for_speed(mission)
+        killed_at = time.time()
+        os.kill(controller.popen.pid, signal.SIGKILL)
+        controller.popen.wait(timeout=5)
+        timeout_s, braking_s, settle_s = 0.5, 1.0 / 0.6, 6 * 0.05  # watchdog, v_max / a_max, the motor lag
+        assert sim.wait_for(r"base: at rest", timeout_s + braking_s + 10), "the base did not come to rest"
+        timed_out = [l for l in sim.output().splitlines() if "base: cmd_vel timed out" in l]
+        rest = [l for l in sim.output().splitlines() if "base: at rest" in l]
+        t_out, t_rest = log_wall_time(timed_out[-1]) - killed_at, log_wall_time(rest[-1]) - killed_at
+        print(f"the base timed out {t_out:.2f} s after the kill and was at rest {t_rest:.2f} s after it")
+        assert t_out <= timeout_s + 0.3, f"the watchdog fired {t_out:.2f} s after the last command"
+        assert t_rest <= timeout_s + braking_s + settle_s + 0.3, f"at rest only {t_rest:.2f} s after the kill"
+        restarted = ns.start("controller-restarted", "controller_node", ["--robot", ROBOT])
+        assert restarted.wait_for("controller ready", 30)
+        check_arrival(mission, max_ratio=10.0)
+        assert "COLLISION" not in sim.output()
+
+
+def cmd_vel_outsider(dds, stamped):
+    """A ROS 2 base's reader of cmd_vel (default QoS) hears the controller: Twist or TwistStamped by a
+    setting, at the control rate, within the limits, TwistStamped stamped with the send time in base_link.
+    The simulated base reads the same type, with its imperfections on, and the robot arrives."""
+    sc = read_scenario(OPEN)
+    flag = ["--cmd-vel-stamped", "true" if stamped else "false"]
+    with NodeSet(174 + VENDOR_DOMAIN[dds], dds=dds) as ns:
+        start_robot_side(ns, write_world(ns.log_dir, sc["map"]), sc["start"], dds=dds, controller_args=flag,
+                         sim_args=flag)
+        start_planner(ns, dds=dds)
+        mission = run_mission(ns, sc["goal"], dds=dds)
+        wait_for_speed(mission)
+        probe_args = ["cmd-vel", "--timeout", "3"] + (["--stamped"] if stamped else [])
+        out = probe(ns, "ros2-base", probe_args, dds).output()
+        m = re.search(r"CMD_VEL (\d+) commands in ([0-9.]+) s \(([0-9.]+) Hz\), max \|v\| ([0-9.]+) m/s, "
+                      r"max age ([0-9.]+) s, frame '([^']*)'", out)
+        assert m, f"the probe heard no cmd_vel: {out}"
+        print(m.group(0))
+        n, hz, vmax, age, frame = int(m.group(1)), float(m.group(3)), float(m.group(4)), float(m.group(5)), m.group(6)
+        assert hz >= 40.0, f"cmd_vel at {hz} Hz, the controller runs at 50"
+        assert 0.2 < vmax <= 1.0 + 1e-6, f"max |v| {vmax} m/s"
+        if stamped:
+            assert frame == "base_link", f"TwistStamped in frame '{frame}'"
+            assert age < 0.1, f"a TwistStamped {age:.3f} s old on arrival: not stamped with the send time"
+        check_arrival(mission)
+        assert sim_summary(ns)["collisions"] == 0
+
+
+def case_planner_says_why():
+    """A goal that does not plan says why, in the planner's status and once in its log: no odometry yet, no
+    map -> odom yet, odometry in a frame the planner cannot place, odometry gone stale."""
+    sc = read_scenario(OPEN)
+    with NodeSet(176) as ns:
+        ns.start("mapping", "mapping", ["--map", sc["map"]])
+        planner = start_planner(ns)
+        other = ns.start("planner-wheels", "planner_node", ["--robot", ROBOT, "--odom-frame", "wheels"])
+        assert other.wait_for("planner ready", 30)
+        mission = run_mission(ns, sc["goal"], timeout_s=60.0, extra=["--goal-subscribers", "2"])
+
+        def said(proc, words, timeout_s=10):
+            assert proc.wait_for(rf"goal \d+: [^\n]*{words}", timeout_s), f"{proc.name} never said '{words}'"
+            return len(re.findall(rf"goal \d+: [^\n]*{words}", proc.output()))
+
+        assert said(planner, "no odometry yet", timeout_s=30) == 1  # the mission waits 15 s for the robot first
+        world = write_world(ns.log_dir, sc["map"])
+        sim = ns.start("sim", "sim_node", ["--world", world, "--robot", ROBOT, "--start-x", str(sc["start"]["x"]),
+                                           "--start-y", str(sc["start"]["y"])])
+        assert sim.wait_for("sim ready", 30)
+        assert said(planner, "no map -> odom transform yet") == 1
+        assert said(other, "odometry is in frame 'odom', which the planner cannot place") == 1
+        time.sleep(2.0)  # said once, not at every cycle
+        assert said(planner, "no map -> odom transform yet") == 1, "said more than once"
+        sim.signal(signal.SIGSTOP)  # the base goes silent
+        try:
+            assert said(planner, "odometry is stale") == 1
+        finally:
+            sim.signal(signal.SIGCONT)
+        mission.stop()
+
+
+def case_ros2_robot_node_set():
+    """deploy/ros2-robot.yaml drives a ROS 2 robot it did not start, with no glue: a base that takes
+    TwistStamped on /diff_drive_controller/cmd_vel and publishes odometry there (ros2_control on Jazzy), an
+    AMCL stand-in publishing amcl_pose and tf map -> odom, no namespace; the goal comes as rviz2 sends it."""
+    sc = read_scenario(OPEN)
+    launcher = os.path.join(harness.BIN_DIR, "dtrrt_launch")
+    node_set = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "deploy", "ros2-robot.yaml")
+    with NodeSet(178, namespace="") as ns:
+        world = write_world(ns.log_dir, sc["map"])
+        sim = ns.start("sim", "sim_node", ["--world", world, "--robot", ROBOT, "--start-x", str(sc["start"]["x"]),
+                                            "--start-y", str(sc["start"]["y"]), "--cmd-vel-topic",
+                                            "diff_drive_controller/cmd_vel", "--cmd-vel-stamped", "true",
+                                            "--summary-file", os.path.join(ns.log_dir, "sim.json")])
+        amcl = ns.start("amcl", "localization", ["--topics-pose", "amcl_pose", "--noise-rate-hz", "20"])
+        for p in (sim, amcl):
+            assert p.wait_for("ready", 30), f"{p.name} did not become ready"
+        stack = ns.start("stack", launcher, [node_set, "--domain", "178", "--set", f"map={sc['map']}", "--set",
+                                             f"robot_file={ROBOT}", "--set", "cmd_vel_topic=diff_drive_controller/cmd_vel",
+                                             "--set", "cmd_vel_stamped=true", "--set", "bridge_port=0"],
+                         transport=False)
+        assert stack.wait_for(r"\[planner[^\]]*\].*planner ready", 60), "the node set did not start"
+        assert stack.wait_for(r"\[controller[^\]]*\].*controller ready", 60), "the controller did not start"
+        g = sc["goal"]
+        mission = run_mission(ns, g, extra=["--send-goal", "false"])
+        assert mission.wait_for("watching for arrival", 20)
+        probe(ns, "rviz2", ["goal", "--x", str(g["x"]), "--y", str(g["y"])], "fastdds")
+        check_arrival(mission, max_ratio=2.0)
+        assert sim_summary(ns)["collisions"] == 0
+
+
 for _vendor in VENDOR_DOMAIN:
     for _case in (rviz_goal, zero_quaternion, refused_goal_keeps, two_planners, odom_jump, planner_failover):
         globals()[f"case_{_case.__name__}_{_vendor}"] = (lambda c, v: (lambda: c(v)))(_case, _vendor)
 
 case_tf_fastdds = lambda: case_tf("fastdds")  # noqa: E731
+case_cmd_vel_twist_fastdds = lambda: cmd_vel_outsider("fastdds", stamped=False)  # noqa: E731
+case_cmd_vel_stamped_cyclonedds = lambda: cmd_vel_outsider("cyclonedds", stamped=True)  # noqa: E731
 case_tf_cyclonedds = lambda: case_tf("cyclonedds")  # noqa: E731
 
 

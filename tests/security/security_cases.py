@@ -120,7 +120,7 @@ def case_trajectory(dds, domain):
         run_rogues(ns, dds, ["trajectory", "--x", str(s0["x"]), "--y", str(s0["y"]), "--theta", str(s0["theta"])])
         s = sim_summary(ns)
         assert s["distance_m"] < 0.05, f"the robot moved {s['distance_m']:.2f} m on a rogue's trajectory"
-        assert "tracking" not in sim.output(), "the controller tracked a rogue's trajectory"
+        assert "mode: tracking" not in sim.output(), "the controller tracked a rogue's trajectory"
         for name in ("sim-controller", "sim-localization"):  # the control robot's odometry and tf are its own
             ns.procs[name].stop()
         _, control = start_sim(ns, dds, name="sim-control")

@@ -2,18 +2,23 @@
 // careless user would, with ROS 2's QoS, and nothing of the node set's own code but the transport.
 //   ros2_probe goal --x X --y Y [--qx --qy --qz --qw] [--frame map]    rviz2's 2D Goal Pose (default QoS)
 //   ros2_probe odom-jump --dx 100 [--readers N]                          odometry 100 m away (3 samples)
+//   ros2_probe cmd-vel [--topic T] [--stamped] [--timeout S]         a base's cmd_vel reader (default QoS)
 //   ros2_probe tf --timeout 10     listens to tf and tf_static as rviz2's tf2 listener does, prints each
 //                                  parent -> child once with its translation, exits 0 after the timeout
 // It waits until a reader has matched (and a little more: matched on the writer is not matched on the
 // reader), publishes, prints "SENT", lingers so that reliable samples are delivered, and exits 0.
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <mutex>
 #include <optional>
 #include <set>
 #include <string>
 #include <thread>
+#include <type_traits>
+#include <vector>
 
 #include "dtrrt/runtime/node_runtime.hpp"
 #include "dtrrt/transport/cli.hpp"
@@ -57,6 +62,41 @@ int sendGoal(tr::Participant& p, double x, double y, double qx, double qy, doubl
   return 0;
 }
 
+// A base's cmd_vel reader: ros2_control's diff_drive_controller subscribes with SystemDefaultsQoS, reliable
+// on rmw_cyclonedds and best effort on rmw_fastrtps (ROS2-INTERFACES 1.3); this takes the reliable one, which
+// only a reliable writer matches. Prints each command and a summary; exit 0 when commands came.
+template <class T>
+int listenCmdVel(tr::Participant& p, const std::string& topic, double timeoutS) {
+  std::mutex m;
+  std::vector<std::pair<double, T>> heard;
+  tr::QosSettings qos = tr::ros2::defaultProfile();
+  qos.depth = 1;  // diff_drive_controller's SystemDefaultsQoS and Nav2's QoS(1) keep one
+  auto sub = p.createSubscriber<T>(topic, qos, [&](const T& msg) {
+    std::lock_guard lock(m);
+    heard.emplace_back(dtrrt::runtime::wallSeconds(), msg);
+  });
+  if (!sub) return std::printf("FAIL %s\n", sub.error().c_str()), 1;
+  std::this_thread::sleep_for(std::chrono::duration<double>(timeoutS));
+  std::lock_guard lock(m);
+  double maxV = 0.0, maxAge = 0.0;
+  std::string frame;
+  for (const auto& [t, msg] : heard) {
+    const msgs::geometry_msgs::Twist* tw = nullptr;
+    if constexpr (std::is_same_v<T, msgs::geometry_msgs::TwistStamped>) {
+      tw = &msg.twist;
+      maxAge = std::max(maxAge, t - dtrrt::runtime::toSeconds(msg.header.stamp));
+      frame = msg.header.frame_id;
+    } else {
+      tw = &msg;
+    }
+    maxV = std::max(maxV, std::abs(tw->linear.x));
+  }
+  const double span = heard.size() > 1 ? heard.back().first - heard.front().first : 0.0;
+  std::printf("CMD_VEL %zu commands in %.2f s (%.1f Hz), max |v| %.3f m/s, max age %.4f s, frame '%s'\n",
+              heard.size(), span, span > 0.0 ? (heard.size() - 1) / span : 0.0, maxV, maxAge, frame.c_str());
+  return heard.empty() ? 1 : 0;
+}
+
 int odomJump(tr::Participant& p, double dx, int readers) {
   std::mutex m;
   std::optional<msgs::nav_msgs::Odometry> last;
@@ -69,7 +109,8 @@ int odomJump(tr::Participant& p, double dx, int readers) {
   if (!sub || !pub) return std::printf("FAIL cannot create the odometry endpoints\n"), 1;
   // Our own reader matches our writer too: wait for the nodes' readers beside it.
   if (!pub.value()->waitForMatch(15s, 1 + readers)) {
-    return std::printf("FAIL %d of %d odometry readers matched\n", pub.value()->matchedCount() - 1, readers), 1;
+    return std::printf("FAIL %d of %d odometry readers matched\n", pub.value()->matchedCount() - 1, readers),
+           1;
   }
   if (!matched(*pub.value())) return 1;
   for (int k = 0; k < 100; ++k) {
@@ -150,6 +191,14 @@ int main(int argc, char** argv) {
   auto* jump = app.add_subcommand("odom-jump", "publish one odometry sample far from the robot");
   double tfTimeout = 10.0;
   auto* tf = app.add_subcommand("tf", "listen to tf and tf_static as rviz2 does");
+  auto* cmd = app.add_subcommand("cmd-vel", "read cmd_vel as a ROS 2 base does (default QoS, depth 1)");
+  std::string cmdTopic = "cmd_vel";
+  bool stamped = false;
+  double cmdTimeout = 5.0;
+  cmd->add_option("--topic", cmdTopic);
+  cmd->add_flag("--stamped", stamped, "geometry_msgs/TwistStamped (ros2_control on Jazzy) instead of Twist");
+  cmd->add_option("--timeout", cmdTimeout, "listen this long (s)");
+  cmd->fallthrough();
   tf->add_option("--timeout", tfTimeout);
   tf->fallthrough();
   jump->add_option("--dx", dx);
@@ -162,5 +211,10 @@ int main(int argc, char** argv) {
   if (!participant) return std::printf("FAIL %s\n", participant.error().c_str()), 1;
   if (*goal) return sendGoal(*participant.value(), x, y, qx, qy, qz, qw, frame, repeat);
   if (*tf) return listenTf(*participant.value(), tfTimeout);
+  if (*cmd) {
+    return stamped
+               ? listenCmdVel<msgs::geometry_msgs::TwistStamped>(*participant.value(), cmdTopic, cmdTimeout)
+               : listenCmdVel<msgs::geometry_msgs::Twist>(*participant.value(), cmdTopic, cmdTimeout);
+  }
   return odomJump(*participant.value(), dx, readers);
 }

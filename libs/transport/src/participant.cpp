@@ -58,7 +58,16 @@ Expected<std::unique_ptr<detail::ReaderBase>> Participant::makeReader(const deta
   if (!anyWriter) return Error{anyWriter.error()};
   detail::EndpointSpec historySpec = spec;
   historySpec.qos.durability = Durability::kTransientLocal;
-  auto history = backend_->makeReader(historySpec, std::move(on_sample), {}, once);
+  // A volatile writer (rviz2's goal tool, a ROS 2 driver) is the other half's: that mismatch is expected.
+  ReaderEvents historyEvents;
+  historyEvents.on_incompatible_qos = [topic = spec.topic](int policy) {
+    constexpr int kDurability = 2;  // DURABILITY_QOS_POLICY_ID, the same on both vendors
+    if (policy != kDurability) {
+      spdlog::warn("transport: reader on {} found a writer with incompatible QoS (policy id {})", topic,
+                   policy);
+    }
+  };
+  auto history = backend_->makeReader(historySpec, std::move(on_sample), historyEvents, once);
   if (!history) return Error{history.error()};
   return std::unique_ptr<detail::ReaderBase>(
       new detail::EitherDurabilityReader(std::move(anyWriter.value()), std::move(history.value())));

@@ -29,6 +29,8 @@ void bindParams(runtime::ParamBinder& b, MappingParams& p) {
   b.add("layer.hits_to_mark", p.layer.hits_to_mark, "scans that must see a cell before it is marked");
   b.add("layer.max_evidence", p.layer.max_evidence, "cap of a cell's evidence (scans to clear at most)");
   b.add("layer.static_occupied_min", p.layer.static_occupied_min, "static cell value counted as obstacle");
+  b.add("layer.static_margin_m", p.layer.static_margin_m,
+        "hits this close to a static obstacle are that obstacle (the localization's error), m");
   b.add("layer.max_clear_range", p.layer.max_clear_range, "free space is cleared up to this range, m");
   b.add("layer.max_beams", p.layer.max_beams, "scans with more beams are rejected");
   b.add("regions.tile_cells", p.regions.tile_cells, "tile size for grouping changed cells");

@@ -47,6 +47,7 @@ ObstacleLayer::ObstacleLayer(core::OccupancyGrid static_map, LayerParams params)
   for (std::size_t i = 0; i < cells; ++i) {
     static_obstacle_[i] = grid_.cells[i] >= params_.static_occupied_min ? 1 : 0;
   }
+  markNearStatic();
   evidence_.assign(cells, 0);
   dynamic_.assign(cells, 0);
   merged_ = grid_.cells;
@@ -159,8 +160,8 @@ void ObstacleLayer::applyEvidence(ScanResult& result) {
   const auto hits_to_mark = static_cast<std::uint8_t>(params_.hits_to_mark);
   const auto max_evidence = static_cast<std::uint8_t>(params_.max_evidence);
   for (const int index : scan_hits_) {
-    if (static_obstacle_[index] != 0) {
-      continue;  // already occupied for good
+    if (static_obstacle_[index] != 0 || near_static_[index] != 0) {
+      continue;  // already occupied for good, or that wall seen from a pose a few centimetres off
     }
     evidence_[index] = std::min<std::uint8_t>(evidence_[index] + 1, max_evidence);
     if (evidence_[index] >= hits_to_mark && dynamic_[index] == 0) {
@@ -177,6 +178,24 @@ void ObstacleLayer::applyEvidence(ScanResult& result) {
     }
     if (evidence_[index] == 0 && dynamic_[index] != 0) {
       setDynamic(index, false, result);
+    }
+  }
+}
+
+void ObstacleLayer::markNearStatic() {
+  const int r = static_cast<int>(std::ceil(std::max(0.0, params_.static_margin_m) / grid_.resolution));
+  near_static_.assign(static_obstacle_.size(), 0);
+  if (r <= 0) return;
+  for (int j = 0; j < grid_.height; ++j) {
+    for (int i = 0; i < grid_.width; ++i) {
+      if (static_obstacle_[static_cast<std::size_t>(j) * grid_.width + i] == 0) continue;
+      for (int dj = -r; dj <= r; ++dj) {
+        for (int di = -r; di <= r; ++di) {
+          const int x = i + di, y = j + dj;
+          if (x < 0 || y < 0 || x >= grid_.width || y >= grid_.height || di * di + dj * dj > r * r) continue;
+          near_static_[static_cast<std::size_t>(y) * grid_.width + x] = 1;
+        }
+      }
     }
   }
 }

@@ -44,8 +44,8 @@ class ClosedLoop {
   void setPlannerStop(std::function<core::StopPredicate()> makeStop) { makeStop_ = std::move(makeStop); }
   /// Called with each trajectory the planner publishes (absolute times), before the controller gets it.
   void onTrajectory(std::function<void(const core::Trajectory&)> f) { onTrajectory_ = std::move(f); }
-  /// A pose estimate handed to every planner cycle (a localization the test controls).
-  void setPose(std::optional<planner::PoseEstimate> pose) { pose_ = pose; }
+  /// A localization correction (the map frame moved by `transform`), handed to the next planner cycle.
+  void correct(const core::Pose2& transform) { correction_ = planner::Correction{transform}; }
 
   double now() const { return now_; }
   const core::State& truth() const { return base_.truth(); }
@@ -81,7 +81,7 @@ class ClosedLoop {
   long tick_ = 0;
   std::function<core::StopPredicate()> makeStop_;
   std::function<void(const core::Trajectory&)> onTrajectory_;
-  std::optional<planner::PoseEstimate> pose_;
+  std::optional<planner::Correction> correction_;
   core::Trajectory lastTrajectory_;
   std::string cycleStatus_;
   std::uint64_t trajectoryId_ = 0;

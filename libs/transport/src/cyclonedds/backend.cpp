@@ -214,8 +214,11 @@ class Reader final : public detail::ReaderBase {
     });
     dds_lset_requested_incompatible_qos(
         l, [](dds_entity_t, const dds_requested_incompatible_qos_status_t s, void* arg) {
+          auto* self = static_cast<Reader*>(arg);
+          if (self->events_.on_incompatible_qos)
+            return self->events_.on_incompatible_qos(static_cast<int>(s.last_policy_id));
           spdlog::warn("transport: reader on {} found a writer with incompatible QoS (policy id {})",
-                       static_cast<Reader*>(arg)->topic_, s.last_policy_id);
+                       self->topic_, s.last_policy_id);
         });
     dds_qos_t* qos = makeQos(q, false);
     reader_ = dds_create_reader(participant, topic, qos, l);

@@ -43,7 +43,9 @@ void applyCommon(Q& q, const QosSettings& s) {
   q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
   q.history().depth = s.depth;
   q.resource_limits().max_samples_per_instance = s.depth;
-  q.resource_limits().max_samples = s.depth;
+  // One more than the depth: a reliable keep-last-1 reader with room for exactly one sample never received
+  // a volatile writer's samples here (Fast DDS 2.9.1; a Cyclone reader of the same writer did).
+  q.resource_limits().max_samples = s.depth + 1;
   q.resource_limits().allocated_samples = s.depth;
   if (s.deadline) q.deadline().period = toDuration(*s.deadline);
   q.liveliness().kind = fdds::AUTOMATIC_LIVELINESS_QOS;
@@ -189,6 +191,7 @@ class Reader final : public detail::ReaderBase, public fdds::DataReaderListener 
   }
   void on_requested_incompatible_qos(fdds::DataReader*,
                                      const fdds::RequestedIncompatibleQosStatus& s) override {
+    if (events_.on_incompatible_qos) return events_.on_incompatible_qos(static_cast<int>(s.last_policy_id));
     spdlog::warn("transport: reader on {} found a writer with incompatible QoS (policy id {})", topic_,
                  s.last_policy_id);
   }

@@ -108,6 +108,10 @@ class FrameChain {
     s.theta = p.theta;
     return s;
   }
+  /// Where odometry had the base at `stamp` (in odom), interpolated as at() is.
+  std::optional<Pose2> odometryAt(double stamp, double tolerance) const {
+    return history_.interpolate(nanos(stamp), nanos(tolerance));
+  }
   /// Where the base was at `stamp` in the map frame: odometry interpolated there (the nearest sample within
   /// `tolerance` s outside its span), then the latest map <- odom.
   std::optional<Pose2> at(double stamp, double tolerance) const {

@@ -56,6 +56,9 @@ struct ReaderEvents {
   std::function<void(const MatchedStatus&)> on_matched;                 // subscription matched
   std::function<void(const DeadlineMissedStatus&)> on_deadline_missed;  // requested deadline missed
   std::function<void(const LivelinessChangedStatus&)> on_liveliness_changed;
+  // A writer whose QoS does not match (the DDS policy id: 2 durability, 11 reliability, ...). Unset: a
+  // warning naming the topic and the policy.
+  std::function<void(int policy_id)> on_incompatible_qos;
 };
 
 }  // namespace dtrrt::transport

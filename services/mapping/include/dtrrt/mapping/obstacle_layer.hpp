@@ -39,6 +39,10 @@ struct LayerParams {
   int hits_to_mark = 3;          // consistent scans needed before a cell is marked
   int max_evidence = 5;          // cap of the per-cell evidence counter (>= hits_to_mark)
   int static_occupied_min = 65;  // a static cell with a value >= this is a static obstacle (map_server: 100)
+  // A hit this close to a static obstacle is that obstacle, seen from a pose that the localization places to
+  // within a few centimetres: marking it would thicken every wall by the localization's error, and close
+  // doorways that the robot fits through.
+  double static_margin_m = 0.06;
   double max_clear_range =
       std::numeric_limits<double>::infinity();  // metres; clearing also stops at range_max
   int max_beams = 16384;                        // larger scans are rejected as malformed
@@ -92,11 +96,13 @@ class ObstacleLayer {
   ScanStatus validate(const Scan& scan, const core::Pose2& pose) const;
   void collectBeam(const CellPoint& origin, double angle, double range, const Scan& scan, double clear_limit);
   void applyEvidence(ScanResult& result);
+  void markNearStatic();
   void setDynamic(int index, bool occupied, ScanResult& result);
 
   core::OccupancyGrid grid_;  // its cells are the static map
   LayerParams params_;
   std::vector<std::uint8_t> static_obstacle_;
+  std::vector<std::uint8_t> near_static_;  // within static_margin_m of a static obstacle
   std::vector<std::uint8_t> evidence_;
   std::vector<std::uint8_t> dynamic_;
   std::vector<std::int8_t> merged_;
