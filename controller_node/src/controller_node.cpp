@@ -177,9 +177,9 @@ Expected<void> ControllerNode::connectInputs() {
       "tf_static", transport::readerQos(QosProfile::kMap), [this](const msgs::tf2_msgs::TFMessage& msg) {
         std::lock_guard<std::mutex> lock(inboxMutex_);
         for (const auto& t : msg.transforms) {
-          if (t.header.frame_id != params_.base_frame || t.child_frame_id != laserFrame_) continue;
           auto pose = runtime::planarTransform(t.transform);
-          if (pose) laserMount_ = *pose;
+          if (pose && staticFrames_.size() < 256)
+            staticFrames_[t.child_frame_id] = {t.header.frame_id, *pose};
         }
       });
   if (!tfStatic) return Error{"tf_static: " + tfStatic.error()};
@@ -189,12 +189,7 @@ Expected<void> ControllerNode::connectInputs() {
       params_.scan_topic, QosProfile::kSensor, [this](const msgs::sensor_msgs::LaserScan& msg) {
         std::lock_guard<std::mutex> lock(inboxMutex_);
         // The laser's mounting on the base (tf_static); at the base's centre until it is heard.
-        if (laserFrame_ != msg.header.frame_id) {
-          laserFrame_ = msg.header.frame_id;
-          laserMount_.reset();
-        }
-        const core::Pose2 mount = laserMount_.value_or(core::Pose2{});
-        auto s = scanFromMsg(msg, laserFrame_ == params_.base_frame ? core::Pose2{} : mount);
+        auto s = scanFromMsg(msg, mountOf(msg.header.frame_id).value_or(core::Pose2{}));
         if (!s) {
           inbox_.refusals.push_back("scan: " + s.error());
           return;
@@ -204,6 +199,19 @@ Expected<void> ControllerNode::connectInputs() {
   if (!scan) return Error{"scan: " + scan.error()};
   scanSub_ = std::move(scan.value());
   return {};
+}
+
+std::optional<core::Pose2> ControllerNode::mountOf(const std::string& frame) const {
+  core::Pose2 pose;
+  std::string at = frame;
+  for (int hops = 0; hops < 16; ++hops) {
+    if (at == params_.base_frame) return pose;
+    const auto it = staticFrames_.find(at);
+    if (it == staticFrames_.end()) return std::nullopt;
+    pose = core::compose(it->second.second, pose);
+    at = it->second.first;
+  }
+  return std::nullopt;
 }
 
 Expected<void> ControllerNode::connectFleet() {

@@ -60,9 +60,11 @@ class ControllerNode {
     std::vector<std::string> ignored;   // trajectories of another planner
   } inbox_;
   WriterBinding<transport::WriterId> binding_;
-  runtime::MotionGate odomGate_;           // odometry steps the robot cannot have made are refused
-  std::optional<core::Pose2> laserMount_;  // tf_static base -> laser; identity until heard
-  std::string laserFrame_;
+  runtime::MotionGate odomGate_;  // odometry steps the robot cannot have made are refused
+  // tf_static as heard: each child frame's parent and pose in it. The laser's mounting on the base is the
+  // chain from the base frame to the scan's frame (TurtleBot 3: base_footprint -> base_link -> base_scan).
+  std::map<std::string, std::pair<std::string, core::Pose2>> staticFrames_;
+  std::optional<core::Pose2> mountOf(const std::string& frame) const;
   struct HeardBody {
     msgs::dtrrt_msgs::FleetBody body;
     double arrival = 0.0;

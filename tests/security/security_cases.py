@@ -97,12 +97,12 @@ def start_sim(ns, dds, name="sim"):
     sc = read_scenario(OPEN)
     world = write_world(ns.log_dir, sc["map"])
     start = sc["start"]
+    cmd_vel = name.replace("-", "_") + "/cmd_vel"  # each robot its own
     sim = ns.start(name, "sim_node", ["--world", world, "--robot", it.ROBOT, "--start-x", str(start["x"]),
                                       "--start-y", str(start["y"]), "--start-theta", str(start["theta"]),
                                       "--summary-file", os.path.join(ns.log_dir, f"{name}.json"), "--cmd-vel-topic",
-                                      f"{name}/cmd_vel"], dds=dds, secure=(ns.pki, "sim_node"))
-    controller = ns.start(f"{name}-controller", "controller_node", ["--robot", it.ROBOT, "--cmd-vel-topic",
-                                                                    f"{name}/cmd_vel"],
+                                      cmd_vel], dds=dds, secure=(ns.pki, "sim_node"))
+    controller = ns.start(f"{name}-controller", "controller_node", ["--robot", it.ROBOT, "--cmd-vel-topic", cmd_vel],
                           dds=dds, secure=(ns.pki, "controller"))
     loc = ns.start(f"{name}-localization", "localization", ["--noise-rate-hz", "20"], dds=dds,
                    secure=(ns.pki, "localization"))
