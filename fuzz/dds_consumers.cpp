@@ -6,6 +6,7 @@
 
 #include <cmath>
 
+#include "base_model.hpp"
 #include "controller.hpp"
 #include "controller_adapter.hpp"
 #include "dtrrt/core/occupancy_grid.hpp"
@@ -152,6 +153,25 @@ void consume(const msgs::dtrrt_msgs::PlannerStatus& msg) {
 
 void consume(const msgs::dtrrt_msgs::SimStatus& msg) {
   (void)bridge::simStatusJson(msg);
+}
+
+void consume(const msgs::dtrrt_msgs::ControllerStatus& msg) {
+  (void)bridge::controllerStatusJson(msg);
+}
+
+// The simulated base: a command, then a few steps of its dynamics and odometry.
+void baseTakes(const msgs::geometry_msgs::Twist& t, double stamp) {
+  sim::BaseModel base(sim::BaseParams{}, {});
+  (void)base.command({t.linear.x, t.angular.z}, 10.0, stamp);
+  for (int k = 0; k < 5; ++k) base.step(10.0 + 0.01 * k, 0.01);
+}
+
+void consume(const msgs::geometry_msgs::Twist& msg) {
+  baseTakes(msg, -1.0);
+}
+
+void consume(const msgs::geometry_msgs::TwistStamped& msg) {
+  baseTakes(msg.twist, runtime::toSeconds(msg.header.stamp));
 }
 
 void consume(const msgs::tf2_msgs::TFMessage& msg) {

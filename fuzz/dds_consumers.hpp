@@ -25,7 +25,10 @@ namespace dtrrt::fuzz {
   X(dtrrt_msgs, PlannerTrees)                 \
   X(dtrrt_msgs, PlannerStatus)                \
   X(dtrrt_msgs, SimStatus)                    \
-  X(tf2_msgs, TFMessage)
+  X(tf2_msgs, TFMessage)                      \
+  X(geometry_msgs, Twist)                     \
+  X(geometry_msgs, TwistStamped)              \
+  X(dtrrt_msgs, ControllerStatus)
 
 // The first byte of an input for each type (what the seed generator writes).
 enum class Topic : std::uint8_t {

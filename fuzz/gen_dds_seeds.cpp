@@ -133,11 +133,25 @@ int main(int argc, char** argv) {
 
   m::dtrrt_msgs::SimStatus sim;
   sim.header = header("map");
-  sim.mode = 1;
-  sim.reason = "tracking";
   sim.min_clearance = 0.4;
   sim.v = 0.5;
   write(dir, "sim_status", Topic::dtrrt_msgs_SimStatus, sim);
+
+  m::dtrrt_msgs::ControllerStatus controller;
+  controller.header = header("map");
+  controller.mode = m::dtrrt_msgs::ControllerStatus::kTracking;
+  controller.reason = "tracking";
+  controller.cmd_v = 0.5;
+  write(dir, "controller_status", Topic::dtrrt_msgs_ControllerStatus, controller);
+
+  m::geometry_msgs::Twist twist;
+  twist.linear.x = 0.5;
+  twist.angular.z = 0.2;
+  write(dir, "cmd_vel", Topic::geometry_msgs_Twist, twist);
+  m::geometry_msgs::TwistStamped stamped;
+  stamped.header = header("base_link");
+  stamped.twist = twist;
+  write(dir, "cmd_vel_stamped", Topic::geometry_msgs_TwistStamped, stamped);
 
   m::tf2_msgs::TFMessage tf;
   m::geometry_msgs::TransformStamped mount;

@@ -402,11 +402,8 @@ int ControllerNode::run() {
   sendCommand({0.0, 0.0}, clock());
   const std::string summary = summaryJson();
   spdlog::info("controller summary {}", summary);
-  if (!params_.summary_file.empty()) {
-    std::error_code ec;
-    std::filesystem::create_directories(std::filesystem::path(params_.summary_file).parent_path(), ec);
-    if (auto written = writeFileAtomically(params_.summary_file, summary + "\n"); !written)
-      spdlog::error("summary: {}", written.error());
+  if (auto written = writeSummaryFile(params_.summary_file, summary); !written) {
+    spdlog::error("summary: {}", written.error());
   }
   return 0;
 }

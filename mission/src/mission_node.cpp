@@ -240,12 +240,8 @@ int MissionNode::finish(double now, const std::string& outcome, int code) {
   }
   spdlog::info("SUMMARY-JSON {}", json);
   writePicture();
-  if (!params_.summary_file.empty()) {
-    std::error_code ec;
-    std::filesystem::create_directories(std::filesystem::path(params_.summary_file).parent_path(), ec);
-    // Whole or not at all: scripts and tests parse this file as soon as they see it.
-    if (auto written = writeFileAtomically(params_.summary_file, json + "\n"); !written)
-      spdlog::error("summary: {}", written.error());
+  if (auto written = writeSummaryFile(params_.summary_file, json); !written) {
+    spdlog::error("summary: {}", written.error());
   }
   return code;
 }

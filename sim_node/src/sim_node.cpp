@@ -381,12 +381,8 @@ int SimNode::run() {
   loopSeconds_ = std::chrono::duration<double>(Clock::now() - loopStart).count();
   const std::string summary = summaryJson();
   spdlog::info("sim summary {}", summary);
-  if (!params_.summary_file.empty()) {
-    std::error_code ec;
-    std::filesystem::create_directories(std::filesystem::path(params_.summary_file).parent_path(), ec);
-    // Whole or not at all: scripts and tests parse this file as soon as they see it.
-    if (auto written = writeFileAtomically(params_.summary_file, summary + "\n"); !written)
-      spdlog::error("summary: {}", written.error());
+  if (auto written = writeSummaryFile(params_.summary_file, summary); !written) {
+    spdlog::error("summary: {}", written.error());
   }
   return 0;
 }

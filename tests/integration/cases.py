@@ -155,6 +155,16 @@ def sim_mode_after(sim_log, mode, after_wall):
     return None
 
 
+def braking_to_rest(controller, after_wall, timeout_s):
+    """((time, reason) of the first braking, (time, reason) of rest) the controller logged after `after_wall`;
+    either is None when it did not come within `timeout_s`."""
+    give_up = time.monotonic() + timeout_s
+    while time.monotonic() < give_up and not sim_mode_after(controller.output(), "rest", after_wall):
+        time.sleep(0.05)
+    out = controller.output()
+    return sim_mode_after(out, "braking", after_wall), sim_mode_after(out, "rest", after_wall)
+
+
 # The onboard brakes for a lost planner (bench/faults/kill_brake_bench.py measures which fires first).
 PLANNER_LOST = ("planner liveliness lost", "trajectory deadline missed", "trajectory is stale")
 
@@ -172,11 +182,7 @@ def case_kill_planner():
         os.kill(planner.popen.pid, signal.SIGKILL)
         planner.popen.wait(timeout=5)
         deadline_s, braking_s = 1.0, 1.0 / 0.6
-        give_up = time.monotonic() + deadline_s + braking_s + 10
-        while time.monotonic() < give_up and not sim_mode_after(sim.output(), "rest", killed_at):
-            time.sleep(0.1)
-        braking = sim_mode_after(sim.output(), "braking", killed_at)
-        rest = sim_mode_after(sim.output(), "rest", killed_at)
+        braking, rest = braking_to_rest(sim, killed_at, deadline_s + braking_s + 10)
         assert braking and rest, "the robot did not brake to rest after the planner died"
         print(f"braking {braking[0] - killed_at:.2f} s after the kill ({braking[1]}), at rest "
               f"{rest[0] - killed_at:.2f} s after it")
@@ -372,11 +378,7 @@ def planner_failover(robot_dds):
         os.kill(first.popen.pid, signal.SIGKILL)
         first.popen.wait(timeout=5)
         deadline_s, braking_s = 1.0, 1.0 / 0.6
-        give_up = time.monotonic() + deadline_s + braking_s + 10
-        while time.monotonic() < give_up and not sim_mode_after(sim.output(), "rest", killed_at):
-            time.sleep(0.05)
-        braking = sim_mode_after(sim.output(), "braking", killed_at)
-        rest = sim_mode_after(sim.output(), "rest", killed_at)
+        braking, rest = braking_to_rest(sim, killed_at, deadline_s + braking_s + 10)
         assert braking and rest, "the robot did not brake to rest when the followed planner died"
         print(f"braking {braking[0] - killed_at:.2f} s after the kill ({braking[1]}), at rest "
               f"{rest[0] - killed_at:.2f} s after it")

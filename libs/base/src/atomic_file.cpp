@@ -6,6 +6,7 @@
 
 #include <atomic>
 #include <cerrno>
+#include <filesystem>
 #include <system_error>
 
 namespace dtrrt {
@@ -122,6 +123,14 @@ Expected<void> writeFileAtomically(const std::string& path, std::string_view con
   }
   syncDirectory(parentOf(path));
   return {};
+}
+
+Expected<void> writeSummaryFile(const std::string& path, const std::string& json) {
+  if (path.empty()) return {};
+  std::error_code ec;
+  const auto parent = std::filesystem::path(path).parent_path();
+  if (!parent.empty()) std::filesystem::create_directories(parent, ec);
+  return writeFileAtomically(path, json + "\n");
 }
 
 }  // namespace dtrrt

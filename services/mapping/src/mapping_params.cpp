@@ -32,6 +32,7 @@ void bindParams(runtime::ParamBinder& b, MappingParams& p) {
   b.add("layer.static_margin_m", p.layer.static_margin_m,
         "hits this close to a static obstacle are that obstacle (the localization's error), m");
   b.add("layer.max_clear_range", p.layer.max_clear_range, "free space is cleared up to this range, m");
+  b.add("layer.max_mark_range", p.layer.max_mark_range, "returns farther than this mark nothing, m");
   b.add("layer.max_beams", p.layer.max_beams, "scans with more beams are rejected");
   b.add("regions.tile_cells", p.regions.tile_cells, "tile size for grouping changed cells");
   b.add("regions.max_regions", p.regions.max_regions, "at most this many updates per batch");

@@ -125,10 +125,13 @@ void ObstacleLayer::collectBeam(const CellPoint& origin, double angle, double ra
   const double reach = std::hypot(grid_.width, grid_.height) * grid_.resolution;
   // +inf, or beyond range_max, is "no return": free space up to the limit, no hit.
   const bool hit = std::isfinite(range) && range <= scan.range_max && range <= reach;
+  // Far returns clear but do not mark: a heading error of the pose moves them the most (Nav2's costmaps
+  // mark up to obstacle_max_range, 2.5 m, for the same reason).
+  const bool marks = hit && range <= params_.max_mark_range;
   const double c = std::cos(angle - grid_.origin.theta) / grid_.resolution;
   const double s = std::sin(angle - grid_.origin.theta) / grid_.resolution;
   int hit_index = -1;
-  if (hit) {
+  if (marks) {
     // A beam ends on the surface it hit. Nudged a hundredth of a cell into that surface, a return from a wall
     // lands in the wall's cell rather than in the free cell in front of it (which rounding would often pick,
     // marking a phantom layer along every wall).

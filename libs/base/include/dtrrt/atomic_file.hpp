@@ -20,4 +20,8 @@ namespace dtrrt {
 /// parent directory must exist.
 Expected<void> writeFileAtomically(const std::string& path, std::string_view contents);
 
+/// A node's summary on exit: one line of JSON, whole or not at all (scripts and tests parse it as soon as
+/// they see it), in a directory made first if needed. Does nothing for an empty path.
+Expected<void> writeSummaryFile(const std::string& path, const std::string& json);
+
 }  // namespace dtrrt

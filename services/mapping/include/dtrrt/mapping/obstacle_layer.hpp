@@ -45,7 +45,10 @@ struct LayerParams {
   double static_margin_m = 0.06;
   double max_clear_range =
       std::numeric_limits<double>::infinity();  // metres; clearing also stops at range_max
-  int max_beams = 16384;                        // larger scans are rejected as malformed
+  // Returns farther than this clear the cells in front of them but mark nothing: a localization's heading
+  // error of 0.01 rad moves a return 4 cm at 4 m, more at the laser's range.
+  double max_mark_range = 4.0;
+  int max_beams = 16384;  // larger scans are rejected as malformed
 };
 
 enum class ScanStatus {
