@@ -37,7 +37,14 @@ Scan beamAlongX(float range) {
   return s;
 }
 
-ObstacleLayer room(LayerParams p = {}) {
+// The room's cells are 1 m, so its beams are longer than the 4 m a real layer marks out to.
+LayerParams roomParams() {
+  LayerParams p;
+  p.max_mark_range = 30.0;
+  return p;
+}
+
+ObstacleLayer room(LayerParams p = roomParams()) {
   return ObstacleLayer(parseAscii(kRoom), p);
 }
 
@@ -135,6 +142,17 @@ TEST(ObstacleLayer, NaNAndTooShortBeamsAreSkipped) {
   EXPECT_EQ(r.status, ScanStatus::kOk);
   EXPECT_EQ(r.beams_skipped, 3);
   EXPECT_EQ(r.beams_used, 1);
+}
+
+TEST(ObstacleLayer, ReturnsBeyondTheMarkRangeClearButNeverMark) {
+  LayerParams short_reach = roomParams();
+  short_reach.max_mark_range = 5.0;  // a 6 m return is too far to mark, near enough to clear
+  ObstacleLayer near_only = room(short_reach);
+  for (int i = 0; i < 5; ++i) near_only.addScan(beamAlongX(6.0F), kRobot);
+  EXPECT_EQ(near_only.value(7, 3), kFree);
+  EXPECT_FALSE(near_only.hasChanges());
+  for (int i = 0; i < 3; ++i) near_only.addScan(beamAlongX(3.0F), kRobot);
+  EXPECT_EQ(near_only.value(4, 3), kOccupied) << "a 3 m return is within the mark range";
 }
 
 TEST(ObstacleLayer, BeyondRangeMaxIsNoReturn) {
