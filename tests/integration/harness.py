@@ -4,6 +4,7 @@ Every process runs in its own process group, its output goes to a log file (prin
 of them are killed when the test ends, whether it passed, failed or raised.
 """
 import atexit
+import ctypes
 import json
 import os
 import re
@@ -17,6 +18,23 @@ BIN_DIR = os.environ.get("DTRRT_BIN_DIR", "")
 SHARED_DIR = os.environ.get("DTRRT_SHARED_DIR", "")
 SOURCE_DIR = os.environ.get("DTRRT_SOURCE_DIR", "")
 
+PR_SET_PDEATHSIG = 1
+_libc = ctypes.CDLL(None, use_errno=True)
+
+
+def _die_with_the_test():
+    """In the child before exec: a test killed outright (ctest's timeout, kill -9) takes its nodes with it."""
+    _libc.prctl(PR_SET_PDEATHSIG, signal.SIGTERM)
+
+
+def _stop_on_signal(sig, _frame):
+    # SystemExit unwinds the test's `with NodeSet(...)`, which stops every node and prints their logs.
+    raise SystemExit(128 + sig)
+
+
+for _sig in (signal.SIGTERM, signal.SIGHUP):
+    signal.signal(_sig, _stop_on_signal)
+
 
 class Proc:
     def __init__(self, name, argv, log_dir, env=None):
@@ -27,7 +45,7 @@ class Proc:
         full_env = dict(os.environ)
         full_env.update(env or {})
         self.popen = subprocess.Popen(argv, stdout=self.log, stderr=subprocess.STDOUT, env=full_env,
-                                      start_new_session=True)
+                                      start_new_session=True, preexec_fn=_die_with_the_test)
 
     def output(self):
         self.log.flush()

@@ -51,6 +51,11 @@ WITH_PLANNER = [
     ("pose_nan", "planner", "pose"),
     ("pose_jump", "planner", "pose"),
 ]
+# How many nodes read each topic, before the planner is up and after: the rogue sends only once all of them are
+# matched, so that a node discovered late (a loaded machine) still gets every sample.
+READERS_BEFORE_PLANNER = {"trajectory": 1, "cmd_vel": 1, "odom": 3, "scan": 2}
+READERS_WITH_PLANNER = {"trajectory": 2, "cmd_vel": 1, "odom": 4, "scan": 2, "map": 2, "map_updates": 2,
+                        "goal_pose": 2, "pose": 1}
 # Sent while the robot follows the real planner to a goal.
 WHILE_MOVING = [("trajectory_second_planner", "controller", "trajectory")]
 
@@ -91,18 +96,18 @@ def count(status, node, topic):
     return sum(by_reason.values()), by_reason, s
 
 
-def send(ns, case, at, tag):
+def send(ns, case, at, tag, readers):
     rogue = ns.start(f"rogue-{case}-{tag}", "rogue_publisher",
-                     [case, "--seconds", "1", "--x", str(at["x"]), "--y", str(at["y"])])
+                     [case, "--seconds", "1", "--readers", str(readers), "--x", str(at["x"]), "--y", str(at["y"])])
     code = rogue.popen.wait(timeout=60)
     assert code == 0 and "SENT" in rogue.output(), f"{case}: the rogue could not send: {rogue.output()[-500:]}"
 
 
-def run_cases(ns, st, cases, at, tag, table):
+def run_cases(ns, st, cases, at, tag, table, readers):
     for case, node, topic in cases:
         status = st.wait(lambda s: node in s and "sim" in s, f"statuses of {node} and sim")
         before, reasons_before, _ = count(status, node, topic)
-        send(ns, case, at, tag)
+        send(ns, case, at, tag, readers[topic])
         status = st.wait(lambda s: count(s, node, topic)[0] > before, f"{case}: {node} counting a refusal of {topic}")
         after, reasons_after, s = count(status, node, topic)
         grown = [r for r, n in reasons_after.items() if n > reasons_before.get(r, 0)]
@@ -138,14 +143,14 @@ def main(vendor):
         for p in (sim, controller, mapping, localization):
             assert p.wait_for("ready", 30), f"{p.name} did not become ready"
         st = Statuses(ns)
-        run_cases(ns, st, BEFORE_PLANNER, start, "a", table)
+        run_cases(ns, st, BEFORE_PLANNER, start, "a", table, READERS_BEFORE_PLANNER)
         s = st.latest()["sim"]
         assert s["distance"] < 0.05, f"the robot moved on rogue trajectories alone: {s}"
 
         planner = ns.start("planner", "planner_node", ["--robot", ROBOT])
         assert planner.wait_for("planner ready", 30), "planner did not become ready"
         assert planner.wait_for(r"map: \d+x\d+ cells", 30), "the planner never took the real map"
-        run_cases(ns, st, WITH_PLANNER, start, "b", table)
+        run_cases(ns, st, WITH_PLANNER, start, "b", table, READERS_WITH_PLANNER)
 
         goal = sc["goal"]
         mission = ns.start("mission", "mission", ["--goal-x", str(goal["x"]), "--goal-y", str(goal["y"]),
@@ -153,7 +158,7 @@ def main(vendor):
                                                   ROBOT, "--timeout-s", "120"])
         assert mission.wait_for(r"speed 0\.[2-9]|speed 1\.", 60), "the robot never got going"
         here = st.latest()["sim"]
-        run_cases(ns, st, WHILE_MOVING, {"x": here["x"], "y": here["y"]}, "c", table)
+        run_cases(ns, st, WHILE_MOVING, {"x": here["x"], "y": here["y"]}, "c", table, READERS_WITH_PLANNER)
         code = mission.popen.wait(timeout=200)
         summary = harness.last_json_line(mission.output(), "arrived")
         assert code == 0 and summary and summary["arrived"], f"the goal was not reached: {summary}"

@@ -2,7 +2,8 @@
 // malformed sample, ten times a second, to whichever node reads that topic.
 //   rogue_publisher CASE [--seconds S] [--x X --y Y]   (--x/--y: where the robot is, for the trajectory
 //   cases)
-// CASE is one of the names printed by --list. It waits for a reader, sends, prints "SENT CASE N", exits 0.
+// CASE is one of the names printed by --list. It waits for --readers readers (1), sends, prints "SENT CASE N
+// to M readers", exits 0.
 //   rogue_publisher status [--seconds S]   listens to the four status topics for S s and prints, per node,
 //   one
 //                                          JSON line with its refusal counters (what the tests judge by)
@@ -38,10 +39,16 @@ struct Where {
 
 template <msgs::Message T>
 int sendRepeatedly(tr::Participant& p, const std::string& topic, const tr::QosSettings& qos, double seconds,
-                   const std::function<T(int)>& make, const std::string& name) {
+                   int readers, const std::function<T(int)>& make, const std::string& name) {
   auto pub = p.createPublisher<T>(topic, qos);
   if (!pub) return std::printf("FAIL %s\n", pub.error().c_str()), 1;
-  if (!pub.value()->waitForMatch(15s)) return std::printf("FAIL no reader of %s matched\n", topic.c_str()), 1;
+  // Every node that reads the topic, not only the first discovered: on a loaded machine the node under test
+  // can be matched seconds after another reader, and samples sent before that never reach it.
+  if (!pub.value()->waitForMatch(30s, readers)) {
+    return std::printf("FAIL %d of %d readers of %s matched\n", pub.value()->matchedCount(), readers,
+                       topic.c_str()),
+           1;
+  }
   std::this_thread::sleep_for(500ms);  // matched on the writer is not yet matched on the reader
   int sent = 0;
   const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
@@ -51,7 +58,7 @@ int sendRepeatedly(tr::Participant& p, const std::string& topic, const tr::QosSe
     ++sent;
     std::this_thread::sleep_for(100ms);
   }
-  std::printf("SENT %s %d\n", name.c_str(), sent);
+  std::printf("SENT %s %d to %d readers\n", name.c_str(), sent, pub.value()->matchedCount());
   std::fflush(stdout);
   std::this_thread::sleep_for(1s);  // reliable samples delivered before the participant goes
   return 0;
@@ -229,10 +236,13 @@ int main(int argc, char** argv) {
   CLI::App app{"rogue_publisher: one kind of malformed sample on the topic a node reads"};
   std::string name;
   double seconds = 3.0;
+  int readers = 1;
   Where at;
   bool list = false;
   app.add_option("case", name, "What to send (see --list)");
   app.add_option("--seconds", seconds, "How long to send (s)");
+  app.add_option("--readers", readers, "Send only once this many readers are matched")
+      ->check(CLI::PositiveNumber);
   app.add_option("--x", at.x, "The robot's x, for trajectories that must start at it");
   app.add_option("--y", at.y, "The robot's y");
   app.add_flag("--list", list, "Print the cases and exit");
@@ -255,7 +265,8 @@ int main(int argc, char** argv) {
   };
   auto on = [&]<msgs::Message T>(const char* topic, Q profile, std::function<T(int)> make) {
     const tr::QosSettings qos = qosOf(profile, topic);
-    return Send([=](tr::Participant& p) { return sendRepeatedly<T>(p, topic, qos, seconds, make, name); });
+    return Send(
+        [=](tr::Participant& p) { return sendRepeatedly<T>(p, topic, qos, seconds, readers, make, name); });
   };
   using Grid = msgs::nav_msgs::OccupancyGrid;
   using Update = msgs::map_msgs::OccupancyGridUpdate;
