@@ -8,7 +8,8 @@ find_program(DTRRT_FASTDDSGEN fastddsgen REQUIRED)
 
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 
-set(idl_names builtin_interfaces std_msgs geometry_msgs tf2_msgs nav_msgs map_msgs sensor_msgs dtrrt_msgs)
+set(idl_names builtin_interfaces std_msgs geometry_msgs tf2_msgs nav_msgs map_msgs sensor_msgs unique_identifier_msgs
+              action_msgs nav2_msgs rmw_dds_common dtrrt_msgs)
 set(idl_files "")
 foreach(name IN LISTS idl_names)
   list(APPEND idl_files ${CMAKE_CURRENT_SOURCE_DIR}/${name}.idl)

@@ -41,7 +41,8 @@ template <class T>
 concept Scalar = std::is_arithmetic_v<T> || std::is_enum_v<T>;
 
 // Struct overloads are declared first so the generic templates below find them.
-#define DTRRT_C_TYPE(pkg, T) pkg##_msg_dds__##T##_
+// DTRRT_C_NAME_<pkg>_<T> (idl_headers_cyclonedds.h) names the generated type, in msg, srv or action.
+#define DTRRT_C_TYPE(pkg, T) DTRRT_C_NAME_##pkg##_##T
 #define DTRRT_DECLARE_C_(pkg, T)                                                   \
   inline void toC(const msgs::pkg::T& a, DTRRT_C_TYPE(pkg, T) & c, Arena & arena); \
   inline void fromC(const DTRRT_C_TYPE(pkg, T) & c, msgs::pkg::T & a);
@@ -135,7 +136,7 @@ struct CType;
   template <>                                                                                 \
   struct CType<msgs::pkg::T> {                                                                \
     using type = DTRRT_C_TYPE(pkg, T);                                                        \
-    static const dds_topic_descriptor_t* descriptor() { return &pkg##_msg_dds__##T##__desc; } \
+    static const dds_topic_descriptor_t* descriptor() { return &DTRRT_C_DESC_##pkg##_##T; }   \
   };
 DTRRT_MESSAGE_TYPES(DTRRT_CTYPE_)
 #undef DTRRT_CTYPE_

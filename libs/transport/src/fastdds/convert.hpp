@@ -17,7 +17,8 @@ template <class T>
 concept Scalar = std::is_arithmetic_v<T> || std::is_enum_v<T>;
 
 // Struct overloads are declared first so the generic templates below find them.
-#define DTRRT_F_TYPE(pkg, T) ::pkg::msg::dds_::T##_
+// DTRRT_F_NAME_<pkg>_<T> (idl_headers_fastdds.h) names the generated type, in msg, srv or action.
+#define DTRRT_F_TYPE(pkg, T) DTRRT_F_NAME_##pkg##_##T
 #define DTRRT_DECLARE_F_(pkg, T)                                    \
   inline void toF(const msgs::pkg::T& a, DTRRT_F_TYPE(pkg, T) & f); \
   inline void fromF(const DTRRT_F_TYPE(pkg, T) & f, msgs::pkg::T & a);
@@ -145,7 +146,7 @@ struct FType;
   template <>                                                       \
   struct FType<msgs::pkg::T> {                                      \
     using type = DTRRT_F_TYPE(pkg, T);                              \
-    using pubsub = GuardedPubSub<::pkg::msg::dds_::T##_PubSubType>; \
+    using pubsub = GuardedPubSub<DTRRT_F_PUBSUB_##pkg##_##T>;       \
   };
 DTRRT_MESSAGE_TYPES(DTRRT_FTYPE_)
 #undef DTRRT_FTYPE_

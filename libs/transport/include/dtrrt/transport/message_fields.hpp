@@ -26,8 +26,8 @@ struct MessageTraits;
   template <>                                                                     \
   struct MessageTraits<pkg::T> {                                                  \
     static constexpr MessageType kType = MessageType::pkg##_##T;                  \
-    static constexpr std::string_view kDdsTypeName = #pkg "::msg::dds_::" #T "_"; \
-    static constexpr std::string_view kRosName = #pkg "/msg/" #T;                 \
+    static constexpr std::string_view kDdsTypeName = DTRRT_DDS_NAME_##pkg##_##T;  \
+    static constexpr std::string_view kRosName = DTRRT_ROS_NAME_##pkg##_##T;      \
   };
 DTRRT_MESSAGE_TYPES(DTRRT_TRAITS_)
 #undef DTRRT_TRAITS_
