@@ -19,8 +19,12 @@ int main(int argc, char** argv) {
   CLI::App app{"transport test peer"};
   dtrrt::testing::PeerArgs args;
   dtrrt::transport::addTransportOptions(app, args.transport);
-  app.add_option("--scenario", args.scenario, "roundtrip, latemap, deadline, liveliness, domain")->required();
-  app.add_option("--role", args.role, "pub or sub")->required()->check(CLI::IsMember({"pub", "sub"}));
+  app.add_option("--scenario", args.scenario,
+                 "roundtrip, latemap, deadline, liveliness, domain, ros2in, ros2out, service")
+      ->required();
+  app.add_option("--role", args.role, "pub or sub (service: server or client)")
+      ->required()
+      ->check(CLI::IsMember({"pub", "sub"}));
   app.add_option("--seed", args.seed, "sample seed");
   app.add_option("--timeout-s", args.timeout_s, "watchdog: exit 3 after this long");
   CLI11_PARSE(app, argc, argv);

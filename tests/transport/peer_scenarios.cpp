@@ -262,6 +262,7 @@ int runScenario(const PeerArgs& a) {
   if (a.scenario == "domain") return domain(a, *p);
   if (a.scenario == "ros2in") return ros2In(a, *p);
   if (a.scenario == "ros2out") return ros2Out(a, *p);
+  if (a.scenario == "service") return services(a, *p);
   say("FAIL unknown scenario " + a.scenario);
   return 1;
 }

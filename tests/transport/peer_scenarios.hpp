@@ -28,5 +28,7 @@ namespace dtrrt::testing {
 // ros2_scenarios.cpp
 int ros2In(const PeerArgs& a, transport::Participant& p);
 int ros2Out(const PeerArgs& a, transport::Participant& p);
+// service_scenarios.cpp: role pub serves, role sub calls
+int services(const PeerArgs& a, transport::Participant& p);
 
 }  // namespace dtrrt::testing

@@ -37,7 +37,8 @@ int pairIndex(const Pair& p) {
 }
 
 std::unique_ptr<ChildProcess> peer(Vendor v, int domain, const std::string& scenario, const std::string& role,
-                                   double timeout_s = 20, const std::vector<std::string>& extra = {}) {
+                                   double timeout_s = 20, const std::vector<std::string>& extra = {},
+                                   int seed = -1) {
   std::vector<std::string> argv{DTRRT_TRANSPORT_PEER,
                                 "--dds",
                                 std::string(transport::toString(v)),
@@ -50,7 +51,7 @@ std::unique_ptr<ChildProcess> peer(Vendor v, int domain, const std::string& scen
                                 "--timeout-s",
                                 std::to_string(timeout_s),
                                 "--seed",
-                                std::to_string(1000 + domain)};
+                                std::to_string(seed >= 0 ? seed : 1000 + domain)};
   argv.insert(argv.end(), extra.begin(), extra.end());
   auto c = ChildProcess::spawn(argv);
   EXPECT_NE(c, nullptr) << "cannot start " << DTRRT_TRANSPORT_PEER;
@@ -135,6 +136,27 @@ TEST(Domains, TwoDomainsDoNotHearEachOther) {
   auto sub31 = peer(Vendor::kFastDds, 31, "domain", "sub", 10);
   EXPECT_EQ(sub30->waitExit(14s), 0) << outputs(*pub30, *sub30);
   EXPECT_EQ(sub31->waitExit(14s), 0) << outputs(*pub31, *sub31);
+}
+
+// ROS 2 services as rmw_fastrtps matches them: two clients call one server at once, 20 requests each; each
+// gets exactly its own 20 replies, by sequence number, never the other's (every reply reaches both readers).
+TEST(Services, TwoClientsGetOnlyTheirOwnReplies) {
+  auto server = peer(Vendor::kFastDds, 42, "service", "pub", 25);
+  ASSERT_TRUE(server->waitForLine("READY", 10s)) << server->output();
+  EXPECT_NE(server->output().find("rq/navigate_to_pose/_action/get_resultRequest"), std::string::npos)
+      << server->output();
+  auto one = peer(Vendor::kFastDds, 42, "service", "sub", 20, {}, 1);
+  auto two = peer(Vendor::kFastDds, 42, "service", "sub", 20, {}, 2);
+  EXPECT_EQ(one->waitExit(18s), 0) << outputs(*server, *one);
+  EXPECT_EQ(two->waitExit(18s), 0) << outputs(*server, *two);
+  EXPECT_NE(server->output().find("SERVED 40"), std::string::npos) << server->output();
+}
+
+// Cyclone DDS's C API carries no related sample identity: a server there is refused with the reason.
+TEST(Services, TheCycloneBackendRefusesToServeAndSaysWhy) {
+  auto server = peer(Vendor::kCycloneDds, 43, "service", "pub", 10);
+  EXPECT_EQ(server->waitExit(8s), 1) << server->output();
+  EXPECT_NE(server->output().find("Fast DDS backend only"), std::string::npos) << server->output();
 }
 
 // The explicit peer list (the opt-in for unicast discovery) builds a valid config for both vendors and still

@@ -64,7 +64,7 @@ std::string_view trimSlashes(std::string_view s) {
 
 }  // namespace
 
-Expected<std::string> topicName(std::string_view ns, std::string_view name) {
+Expected<std::string> topicName(std::string_view ns, std::string_view name, TopicKind kind) {
   // As in ROS 2, a name that starts with '/' is absolute: the namespace does not apply (a fleet's shared
   // topics live outside the robots' namespaces).
   const auto n = !name.empty() && name.front() == '/' ? std::string_view{} : trimSlashes(ns);
@@ -74,7 +74,18 @@ Expected<std::string> topicName(std::string_view ns, std::string_view name) {
     return Error{"namespace '" + std::string(ns) + "' may hold only letters, digits, '_' and single '/'"};
   if (!validNameChars(t))
     return Error{"topic name '" + std::string(name) + "' may hold only letters, digits, '_' and single '/'"};
-  return n.empty() ? "rt/" + std::string(t) : "rt/" + std::string(n) + "/" + std::string(t);
+  const std::string path = n.empty() ? std::string(t) : std::string(n) + "/" + std::string(t);
+  switch (kind) {
+    case TopicKind::kTopic:
+      return "rt/" + path;
+    case TopicKind::kRequest:
+      return "rq/" + path + "Request";
+    case TopicKind::kReply:
+      return "rr/" + path + "Reply";
+    case TopicKind::kVerbatim:
+      return std::string(t);
+  }
+  return Error{"unknown topic kind"};
 }
 
 Expected<std::string> localInterfaceAddress(const std::string& nameOrAddress) {

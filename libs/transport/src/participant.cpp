@@ -36,8 +36,8 @@ Expected<std::unique_ptr<Participant>> Participant::create(const TransportOption
 }
 
 Expected<detail::EndpointSpec> Participant::makeSpec(msgs::MessageType type, std::string_view name,
-                                                     const QosSettings& q) const {
-  auto topic = topicName(name);
+                                                     TopicKind kind, const QosSettings& q) const {
+  auto topic = topicName(name, kind);
   if (!topic) return Error{topic.error()};
   if (q.depth < 1) return Error{"QoS depth must be at least 1 on " + topic.value()};
   if (q.deadline && q.deadline->count() <= 0)

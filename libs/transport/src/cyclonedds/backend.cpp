@@ -114,6 +114,14 @@ MatchedStatus matched(int32_t current, int32_t change, uint32_t total) {
   return {current, change, static_cast<int>(total)};
 }
 
+WriterId guidOf(dds_entity_t entity) {
+  WriterId id;
+  dds_guid_t g{};
+  if (dds_get_guid(entity, &g) != DDS_RETCODE_OK) return id;
+  std::copy(std::begin(g.v), std::end(g.v), id.bytes.begin());
+  return id;
+}
+
 template <msgs::Message A>
 class Writer final : public detail::WriterBase {
  public:
@@ -167,6 +175,15 @@ class Writer final : public detail::WriterBase {
     dds_publication_matched_status_t s{};
     return dds_get_publication_matched_status(writer_, &s) == DDS_RETCODE_OK ? s.current_count : 0;
   }
+
+  // Cyclone DDS's C API writes no related sample identity, so ROS 2 rmw_fastrtps clients cannot tell its
+  // replies apart (ROS2-INTERFACES.md, 3.5): services that need one run on the Fast DDS backend.
+  Expected<std::int64_t> writeRelated(const void*, const RelatedSample&) override {
+    return Error{"the Cyclone DDS backend cannot write a related sample identity (on " + topic_ +
+                 "): serve ROS 2 services and actions with --dds fastdds"};
+  }
+  bool matchedWith(const WriterId&) const override { return false; }
+  WriterId guid() const override { return guidOf(writer_); }
 
  private:
   std::string topic_;
@@ -232,6 +249,8 @@ class Reader final : public detail::ReaderBase {
     dds_subscription_matched_status_t s{};
     return dds_get_subscription_matched_status(reader_, &s) == DDS_RETCODE_OK ? s.current_count : 0;
   }
+
+  WriterId guid() const override { return guidOf(reader_); }
 
  private:
   void takeAll(dds_entity_t rd) {

@@ -34,6 +34,32 @@ MatchedStatus matched(int32_t current, int32_t change, int32_t total) {
   return {current, change, total};
 }
 
+// A GUID as 16 bytes in wire order: guidPrefix then entityId (an InstanceHandle_t holds the same bytes).
+WriterId idOf(const eprosima::fastrtps::rtps::GUID_t& g) {
+  WriterId id;
+  std::copy(std::begin(g.guidPrefix.value), std::end(g.guidPrefix.value), id.bytes.begin());
+  std::copy(std::begin(g.entityId.value), std::end(g.entityId.value), id.bytes.begin() + 12);
+  return id;
+}
+
+WriterId idOf(const fdds::InstanceHandle_t& h) {
+  WriterId id;
+  for (std::size_t k = 0; k < id.bytes.size(); ++k) id.bytes[k] = h.value[k];
+  return id;
+}
+
+eprosima::fastrtps::rtps::GUID_t guidOf(const WriterId& id) {
+  eprosima::fastrtps::rtps::GUID_t g;
+  std::copy(id.bytes.begin(), id.bytes.begin() + 12, std::begin(g.guidPrefix.value));
+  std::copy(id.bytes.begin() + 12, id.bytes.end(), std::begin(g.entityId.value));
+  return g;
+}
+
+eprosima::fastrtps::rtps::SequenceNumber_t sequenceOf(std::int64_t n) {
+  if (n < 0) return eprosima::fastrtps::rtps::SequenceNumber_t::unknown();
+  return {static_cast<int32_t>(n >> 32), static_cast<uint32_t>(n & 0xffffffffU)};
+}
+
 template <class Q>
 void applyCommon(Q& q, const QosSettings& s) {
   q.reliability().kind = s.reliability == Reliability::kReliable ? fdds::RELIABLE_RELIABILITY_QOS
@@ -99,12 +125,42 @@ class Writer final : public detail::WriterBase, public fdds::DataWriterListener 
     return success();
   }
 
+  Expected<std::int64_t> writeRelated(const void* msg, const RelatedSample& related) override {
+    const auto& app = *static_cast<const A*>(msg);
+    if (auto e = detail::checkBounds(app); !e.empty()) return Error{e + "; not published on " + topic_};
+    typename FType<A>::type sample;
+    toF(app, sample);
+    eprosima::fastrtps::rtps::WriteParams params;
+    params.related_sample_identity().writer_guid(guidOf(related.guid));
+    params.related_sample_identity().sequence_number(sequenceOf(related.sequence));
+    try {
+      if (!writer_->write(&sample, params)) return Error{"write on " + topic_ + " failed (see Fast DDS log)"};
+    } catch (const std::exception& e) {
+      return Error{"write on " + topic_ + " failed: " + e.what()};
+    }
+    return params.sample_identity().sequence_number().to64long();
+  }
+
   int matchedCount() const override {
     fdds::PublicationMatchedStatus st;
     return writer_->get_publication_matched_status(st) == RC::RETCODE_OK ? st.current_count : 0;
   }
 
+  bool matchedWith(const WriterId& reader) const override {
+    std::lock_guard lock(matchedMutex_);
+    return matchedReaders_.count(reader) > 0;
+  }
+
+  WriterId guid() const override { return idOf(writer_->guid()); }
+
   void on_publication_matched(fdds::DataWriter*, const fdds::PublicationMatchedStatus& s) override {
+    {
+      // DataWriter::get_matched_subscriptions is unsupported in 2.9.1: the matched readers are tracked here,
+      // as rmw_fastrtps does for its reply writers.
+      std::lock_guard lock(matchedMutex_);
+      if (s.current_count_change > 0) matchedReaders_.insert(idOf(s.last_subscription_handle));
+      if (s.current_count_change < 0) matchedReaders_.erase(idOf(s.last_subscription_handle));
+    }
     if (events_.on_matched)
       events_.on_matched(matched(s.current_count, s.current_count_change, s.total_count));
   }
@@ -125,6 +181,8 @@ class Writer final : public detail::WriterBase, public fdds::DataWriterListener 
   WriterEvents events_;
   fdds::Publisher* publisher_ = nullptr;
   fdds::DataWriter* writer_ = nullptr;
+  mutable std::mutex matchedMutex_;
+  std::set<WriterId> matchedReaders_;
 };
 
 template <msgs::Message A>
@@ -156,6 +214,8 @@ class Reader final : public detail::ReaderBase, public fdds::DataReaderListener 
     fdds::SubscriptionMatchedStatus st;
     return reader_->get_subscription_matched_status(st) == RC::RETCODE_OK ? st.current_count : 0;
   }
+
+  WriterId guid() const override { return idOf(reader_->guid()); }
 
   void on_data_available(fdds::DataReader* reader) override {
     fdds::SampleInfo info;
@@ -199,10 +259,14 @@ class Reader final : public detail::ReaderBase, public fdds::DataReaderListener 
  private:
   static SampleInfo originOf(const fdds::SampleInfo& info) {
     SampleInfo o;
-    for (std::size_t k = 0; k < o.writer.bytes.size(); ++k)
-      o.writer.bytes[k] = info.publication_handle.value[k];
+    o.writer = idOf(info.publication_handle);
     o.source_timestamp_ns = static_cast<std::int64_t>(info.source_timestamp.to_ns());
     o.sequence = info.sample_identity.sequence_number().to64long();
+    if (info.related_sample_identity.writer_guid() != eprosima::fastrtps::rtps::GUID_t::unknown()) {
+      o.related_guid = idOf(info.related_sample_identity.writer_guid());
+      const auto& seq = info.related_sample_identity.sequence_number();
+      if (seq != eprosima::fastrtps::rtps::SequenceNumber_t::unknown()) o.related_sequence = seq.to64long();
+    }
     return o;
   }
 

@@ -24,6 +24,18 @@ struct SampleInfo {
   WriterId writer;
   std::int64_t source_timestamp_ns = 0;  // the writer's clock
   std::uint64_t sequence = 0;            // the writer's sequence number; 0 where the vendor does not say
+  // The related sample identity (RTPS inline QoS), which ROS 2's rmw_fastrtps uses to match requests and
+  // replies: on a request, the GUID of the client's reply reader; on a reply, the request writer's GUID (or
+  // the client's reply reader) and the request's sequence number. Empty where the vendor does not carry it.
+  WriterId related_guid;
+  std::int64_t related_sequence = -1;
+};
+
+// What a writer puts in a sample's related sample identity (see SampleInfo). A sequence of -1 is RTPS's
+// "unknown" (a request names only its reply reader).
+struct RelatedSample {
+  WriterId guid;
+  std::int64_t sequence = -1;
 };
 
 struct MatchedStatus {

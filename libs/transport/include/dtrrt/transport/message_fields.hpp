@@ -22,12 +22,12 @@ enum class MessageType {
 template <class T>
 struct MessageTraits;
 
-#define DTRRT_TRAITS_(pkg, T)                                                     \
-  template <>                                                                     \
-  struct MessageTraits<pkg::T> {                                                  \
-    static constexpr MessageType kType = MessageType::pkg##_##T;                  \
-    static constexpr std::string_view kDdsTypeName = DTRRT_DDS_NAME_##pkg##_##T;  \
-    static constexpr std::string_view kRosName = DTRRT_ROS_NAME_##pkg##_##T;      \
+#define DTRRT_TRAITS_(pkg, T)                                                    \
+  template <>                                                                    \
+  struct MessageTraits<pkg::T> {                                                 \
+    static constexpr MessageType kType = MessageType::pkg##_##T;                 \
+    static constexpr std::string_view kDdsTypeName = DTRRT_DDS_NAME_##pkg##_##T; \
+    static constexpr std::string_view kRosName = DTRRT_ROS_NAME_##pkg##_##T;     \
   };
 DTRRT_MESSAGE_TYPES(DTRRT_TRAITS_)
 #undef DTRRT_TRAITS_

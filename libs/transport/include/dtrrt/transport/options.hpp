@@ -58,8 +58,14 @@ Expected<void> waitInterfaceRunning(const std::string& nameOrAddress, double wai
 // naming it.
 Expected<std::string> resolvePeer(const std::string& hostOrAddress, double wait_s);
 
+// What a DDS topic carries, which sets its ROS 2 prefix and suffix: a topic "rt/<ns>/<name>", a service's
+// requests "rq/<ns>/<name>Request" and replies "rr/<ns>/<name>Reply", or a name used as it is, outside every
+// namespace (ROS 2's own "ros_discovery_info").
+enum class TopicKind { kTopic, kRequest, kReply, kVerbatim };
+
 // "rt/<ns>/<name>" with the namespace's leading and trailing slashes trimmed, or "rt/<name>" for an absolute
-// name ("/fleet/bodies"), as ROS 2 resolves names; an error names what is wrong.
-Expected<std::string> topicName(std::string_view ns, std::string_view name);
+// name ("/fleet/bodies"), as ROS 2 resolves names (other prefixes by kind); an error names what is wrong.
+Expected<std::string> topicName(std::string_view ns, std::string_view name,
+                                TopicKind kind = TopicKind::kTopic);
 
 }  // namespace dtrrt::transport

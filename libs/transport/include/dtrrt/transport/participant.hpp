@@ -30,13 +30,20 @@ class WriterBase {
  public:
   virtual ~WriterBase() = default;
   virtual Expected<void> write(const void* msg) = 0;  // msg points at the app type named in the spec
+  // Writes with a related sample identity; returns the sequence number the sample was written with.
+  virtual Expected<std::int64_t> writeRelated(const void* msg, const RelatedSample& related) = 0;
   virtual int matchedCount() const = 0;
+  // Whether the reader of that GUID is matched (a server waits for its reply writer to match the client's
+  // reply reader before it replies).
+  virtual bool matchedWith(const WriterId& reader) const = 0;
+  virtual WriterId guid() const = 0;  // this writer's GUID; empty where the vendor does not say
 };
 
 class ReaderBase {
  public:
   virtual ~ReaderBase() = default;
   virtual int matchedCount() const = 0;
+  virtual WriterId guid() const = 0;  // this reader's GUID; empty where the vendor does not say
 };
 
 using SampleCallback = std::function<void(const void* msg, const SampleInfo& info)>;
@@ -61,6 +68,7 @@ class EitherDurabilityReader final : public ReaderBase {
   EitherDurabilityReader(std::unique_ptr<ReaderBase> any_writer, std::unique_ptr<ReaderBase> history)
       : anyWriter_(std::move(any_writer)), history_(std::move(history)) {}
   int matchedCount() const override { return anyWriter_->matchedCount(); }
+  WriterId guid() const override { return anyWriter_->guid(); }
 
  private:
   std::unique_ptr<ReaderBase> anyWriter_;
@@ -92,7 +100,14 @@ class Publisher {
 
   // Refuses (with a message naming the field and its bound) a message that does not fit the IDL bounds.
   Expected<void> publish(const T& msg) { return writer_->write(&msg); }
+  // With a related sample identity (requests and replies, as rmw_fastrtps writes them); returns the
+  // sample's sequence number. Fails on a vendor that cannot write one (Cyclone DDS's C API).
+  Expected<std::int64_t> publishRelated(const T& msg, const RelatedSample& related) {
+    return writer_->writeRelated(&msg, related);
+  }
   int matchedCount() const { return writer_->matchedCount(); }
+  bool matchedWith(const WriterId& reader) const { return writer_->matchedWith(reader); }
+  WriterId guid() const { return writer_->guid(); }
   // Matched on this side only: the remote reader may not have matched yet (see DDS-NOTES).
   bool waitForMatch(std::chrono::milliseconds timeout, int count = 1) const {
     return detail::waitForMatch(*this, timeout, count);
@@ -117,6 +132,7 @@ class Subscriber {
     return detail::waitForMatch(*this, timeout, count);
   }
   const std::string& topic() const { return topic_; }
+  WriterId guid() const { return reader_->guid(); }
 
  private:
   std::shared_ptr<detail::Backend> backend_;
@@ -134,14 +150,20 @@ class Participant {
   // smaller GUID) is read from it.
   std::string guid() const { return backend_->guid(); }
   // rt/<namespace>/<name>
-  Expected<std::string> topicName(std::string_view name) const {
-    return transport::topicName(options_.ns, name);
+  Expected<std::string> topicName(std::string_view name, TopicKind kind = TopicKind::kTopic) const {
+    return transport::topicName(options_.ns, name, kind);
   }
 
   template <msgs::Message T>
   Expected<std::unique_ptr<Publisher<T>>> createPublisher(std::string_view name, const QosSettings& qos,
                                                           WriterEvents events = {}) {
-    auto spec = makeSpec(msgs::MessageTraits<T>::kType, name, qos);
+    return createPublisher<T>(TopicKind::kTopic, name, qos, std::move(events));
+  }
+  // A service's request or reply writer, or a verbatim name (TopicKind).
+  template <msgs::Message T>
+  Expected<std::unique_ptr<Publisher<T>>> createPublisher(TopicKind kind, std::string_view name,
+                                                          const QosSettings& qos, WriterEvents events = {}) {
+    auto spec = makeSpec(msgs::MessageTraits<T>::kType, name, kind, qos);
     if (!spec) return Error{spec.error()};
     if (qos.durability == Durability::kAny)
       return Error{"durability 'any' is for readers; a writer on " + spec.value().topic + " must choose"};
@@ -160,7 +182,14 @@ class Participant {
   Expected<std::unique_ptr<Subscriber<T>>> createSubscriber(
       std::string_view name, const QosSettings& qos,
       std::function<void(const T&, const SampleInfo&)> on_sample, ReaderEvents events = {}) {
-    auto spec = makeSpec(msgs::MessageTraits<T>::kType, name, qos);
+    return createSubscriber<T>(TopicKind::kTopic, name, qos, std::move(on_sample), std::move(events));
+  }
+  // A service's request or reply reader, or a verbatim name (TopicKind).
+  template <msgs::Message T>
+  Expected<std::unique_ptr<Subscriber<T>>> createSubscriber(
+      TopicKind kind, std::string_view name, const QosSettings& qos,
+      std::function<void(const T&, const SampleInfo&)> on_sample, ReaderEvents events = {}) {
+    auto spec = makeSpec(msgs::MessageTraits<T>::kType, name, kind, qos);
     if (!spec) return Error{spec.error()};
     detail::SampleCallback erased = [cb = std::move(on_sample)](const void* msg, const SampleInfo& info) {
       if (cb) cb(*static_cast<const T*>(msg), info);
@@ -197,7 +226,7 @@ class Participant {
  private:
   Participant(TransportOptions options, std::shared_ptr<detail::Backend> backend)
       : options_(std::move(options)), backend_(std::move(backend)) {}
-  Expected<detail::EndpointSpec> makeSpec(msgs::MessageType type, std::string_view name,
+  Expected<detail::EndpointSpec> makeSpec(msgs::MessageType type, std::string_view name, TopicKind kind,
                                           const QosSettings& qos) const;
   Expected<std::unique_ptr<detail::ReaderBase>> makeReader(const detail::EndpointSpec& spec,
                                                            detail::SampleCallback on_sample,
