@@ -61,7 +61,7 @@ endif()
 # Layers, bottom up. A directory joins the build as soon as it has a CMakeLists.txt.
 foreach(dir
     libs/base libs/proc libs/core libs/eval idl libs/transport libs/runtime
-    services planner_node controller_node sim_node closed_loop mission bridge tools)
+    services planner_node controller_node sim_node closed_loop navigator_node mission bridge tools)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

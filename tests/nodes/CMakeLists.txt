@@ -11,6 +11,10 @@ target_link_libraries(test_localization_logic PRIVATE dtrrt::localization_logic 
   GTest::gtest_main)
 gtest_discover_tests(test_localization_logic PROPERTIES LABELS nodes DISCOVERY_TIMEOUT 30)
 
+add_executable(test_navigator_logic test_goal_table.cpp)
+target_link_libraries(test_navigator_logic PRIVATE dtrrt::navigator dtrrt::warnings GTest::gtest_main)
+gtest_discover_tests(test_navigator_logic PROPERTIES LABELS nodes DISCOVERY_TIMEOUT 30)
+
 # Multi-process DDS tests: the real node binaries, started and stopped by the test, each file on its own domain.
 if(TARGET localization)
   add_executable(test_localization_replay test_localization_replay.cpp)
