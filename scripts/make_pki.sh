@@ -151,7 +151,8 @@ publishes() {
 grant() {
   local name="$1"
   shift
-  local topics=""
+  # Every node lists itself in the ROS 2 graph (ros_discovery_info: names, not commands).
+  local topics="<topic>ros_discovery_info</topic>"
   for t in "$@"; do topics+="<topic>$t</topic>"; done
   cat <<EOF
     <grant name="$name">

@@ -15,7 +15,7 @@ endforeach()
 target_sources(dtrrt_transport_cyclonedds PRIVATE src/cyclonedds/backend.cpp)
 target_sources(dtrrt_transport_fastdds PRIVATE src/fastdds/backend.cpp src/fastdds/participant_qos.cpp)
 
-add_library(dtrrt_transport STATIC src/cli.cpp src/options.cpp src/qos.cpp src/participant.cpp src/security.cpp
+add_library(dtrrt_transport STATIC src/cli.cpp src/options.cpp src/qos.cpp src/participant.cpp src/ros_graph.cpp src/security.cpp
   src/socket_buffers.cpp)
 dtrrt_flag_parsing_sources(src/cli.cpp)
 target_include_directories(dtrrt_transport PUBLIC include)

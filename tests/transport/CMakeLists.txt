@@ -1,5 +1,6 @@
 # DDS tests with real processes: transport_tests (gtest) starts transport_peer processes and always stops them.
-add_executable(transport_peer peer_main.cpp peer_scenarios.cpp ros2_scenarios.cpp service_scenarios.cpp)
+add_executable(transport_peer peer_main.cpp peer_scenarios.cpp ros2_scenarios.cpp service_scenarios.cpp
+  graph_scenarios.cpp)
 dtrrt_flag_parsing_sources(peer_main.cpp)
 target_link_libraries(transport_peer PRIVATE dtrrt::transport dtrrt::warnings)
 

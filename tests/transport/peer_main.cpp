@@ -20,7 +20,7 @@ int main(int argc, char** argv) {
   dtrrt::testing::PeerArgs args;
   dtrrt::transport::addTransportOptions(app, args.transport);
   app.add_option("--scenario", args.scenario,
-                 "roundtrip, latemap, deadline, liveliness, domain, ros2in, ros2out, service")
+                 "roundtrip, latemap, deadline, liveliness, domain, ros2in, ros2out, service, graph")
       ->required();
   app.add_option("--role", args.role, "pub or sub (service: server or client)")
       ->required()

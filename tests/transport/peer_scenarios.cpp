@@ -252,7 +252,12 @@ int domain(const PeerArgs& a, Participant& p) {
 
 }  // namespace
 
-int runScenario(const PeerArgs& a) {
+int runScenario(const PeerArgs& args) {
+  PeerArgs a = args;
+  if (a.scenario == "graph" && a.role == "pub") {
+    a.transport.participant_name = "graph_test_node";
+    a.transport.ns = "robot7";
+  }
   auto p = open(a);
   if (!p) return 1;
   if (a.scenario == "roundtrip") return roundtrip(a, *p);
@@ -263,6 +268,7 @@ int runScenario(const PeerArgs& a) {
   if (a.scenario == "ros2in") return ros2In(a, *p);
   if (a.scenario == "ros2out") return ros2Out(a, *p);
   if (a.scenario == "service") return services(a, *p);
+  if (a.scenario == "graph") return graph(a, *p);
   say("FAIL unknown scenario " + a.scenario);
   return 1;
 }

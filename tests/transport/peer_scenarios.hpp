@@ -30,5 +30,7 @@ int ros2In(const PeerArgs& a, transport::Participant& p);
 int ros2Out(const PeerArgs& a, transport::Participant& p);
 // service_scenarios.cpp: role pub serves, role sub calls
 int services(const PeerArgs& a, transport::Participant& p);
+// graph_scenarios.cpp: role pub is a node with endpoints, role sub reads ros_discovery_info
+int graph(const PeerArgs& a, transport::Participant& p);
 
 }  // namespace dtrrt::testing

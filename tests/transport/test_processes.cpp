@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <csignal>
+#include <regex>
 #include <thread>
 
 #include "dtrrt/proc/child_process.hpp"
@@ -150,6 +151,30 @@ TEST(Services, TwoClientsGetOnlyTheirOwnReplies) {
   EXPECT_EQ(one->waitExit(18s), 0) << outputs(*server, *one);
   EXPECT_EQ(two->waitExit(18s), 0) << outputs(*server, *two);
   EXPECT_NE(server->output().find("SERVED 40"), std::string::npos) << server->output();
+}
+
+// `ros2 node list` and `ros2 node info`: the node's name, namespace and the GUIDs of exactly its endpoints
+// are on ros_discovery_info, read with rmw's reader QoS, and an endpoint that goes is dropped from it.
+TEST_P(AllPairs, TheRosGraphListsTheNodeWithItsEndpoints) {
+  const int domain = 22 + pairIndex(GetParam());
+  auto node = peer(GetParam().pub, domain, "graph", "pub", 8);
+  ASSERT_TRUE(node->waitForLine("ENDPOINTS", 10s)) << node->output();
+  auto reader = peer(GetParam().sub, domain, "graph", "sub", 10);
+  ASSERT_TRUE(node->waitForLine("DROPPED", 10s)) << node->output();
+  EXPECT_EQ(reader->waitExit(12s), 0) << outputs(*node, *reader);
+  const std::regex endpoints("ENDPOINTS w:(\\S+) r:(\\S+)"), dropped("DROPPED w:(\\S+)");
+  std::smatch e, d;
+  const std::string out = node->output();
+  ASSERT_TRUE(std::regex_search(out, e, endpoints)) << out;
+  ASSERT_TRUE(std::regex_search(out, d, dropped)) << out;
+  const std::string heard = reader->output();
+  EXPECT_NE(heard.find("NODE /robot7 graph_test_node participant"), std::string::npos) << heard;
+  EXPECT_NE(heard.find(" w:" + e[1].str() + " r:" + e[2].str()), std::string::npos)
+      << "the two writers and the reader, and nothing else\n"
+      << outputs(*node, *reader);
+  EXPECT_NE(heard.find(" w:" + d[1].str() + " r:" + e[2].str()), std::string::npos)
+      << "the writer that went is dropped\n"
+      << outputs(*node, *reader);
 }
 
 // Cyclone DDS's C API carries no related sample identity: a server there is refused with the reason.

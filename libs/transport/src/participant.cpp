@@ -7,6 +7,7 @@
 #include <mutex>
 
 #include "backends.hpp"
+#include "ros_graph.hpp"
 #include "socket_buffers.hpp"
 
 namespace dtrrt::transport {
@@ -32,7 +33,8 @@ Expected<std::unique_ptr<Participant>> Participant::create(const TransportOption
   spdlog::debug("transport: {} participant on domain {}, namespace '{}', {}", toString(options.vendor),
                 options.domain, options.ns,
                 options.interfaces.empty() ? "loopback only" : "extra interfaces");
-  return std::unique_ptr<Participant>(new Participant(options, std::move(backend.value())));
+  auto graph = detail::makeRosGraph(backend.value(), options);
+  return std::unique_ptr<Participant>(new Participant(options, std::move(backend.value()), std::move(graph)));
 }
 
 Expected<detail::EndpointSpec> Participant::makeSpec(msgs::MessageType type, std::string_view name,

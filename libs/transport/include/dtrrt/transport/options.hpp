@@ -33,6 +33,8 @@ struct TransportOptions {
   double interface_wait_s = 15.0;
   bool shared_memory = false;  // Fast DDS only: add the shared-memory transport between local processes
   std::string participant_name = "dtrrt";
+  // Publish ros_discovery_info, so that `ros2 node list` shows this process as the node participant_name.
+  bool ros_graph = true;
   // DDS Security (both vendors' builtin plugins): empty means none. The directory holds identity_ca.pem,
   // permissions_ca.pem, governance.p7s, permissions.p7s and <identity>.pem/<identity>.key, as
   // scripts/make_pki.sh makes them (SECURITY.md).

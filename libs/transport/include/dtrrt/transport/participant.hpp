@@ -78,6 +78,17 @@ class EitherDurabilityReader final : public ReaderBase {
 // The filter both readers of an EitherDurabilityReader share.
 SampleFilter onceInWriterOrder();
 
+// This participant's entry in the ROS 2 graph: one node (the participant's name, in its namespace) with the
+// GUIDs of its readers and writers, published on ros_discovery_info whenever they change, so that
+// `ros2 node list` and `ros2 node info` show it (ROS2-INTERFACES.md, 4.2). Endpoints add and remove
+// themselves.
+class Graph {
+ public:
+  virtual ~Graph() = default;
+  virtual void add(const WriterId& guid, bool reader) = 0;
+  virtual void remove(const WriterId& guid, bool reader) = 0;
+};
+
 // Polls until `count` remote endpoints are matched; false after the timeout.
 template <class Endpoint>
 bool waitForMatch(const Endpoint& e, std::chrono::milliseconds timeout, int count) {
@@ -95,8 +106,18 @@ template <msgs::Message T>
 class Publisher {
  public:
   Publisher(std::shared_ptr<detail::Backend> backend, std::unique_ptr<detail::WriterBase> writer,
-            std::string topic)
-      : backend_(std::move(backend)), writer_(std::move(writer)), topic_(std::move(topic)) {}
+            std::string topic, std::shared_ptr<detail::Graph> graph = nullptr)
+      : backend_(std::move(backend)),
+        writer_(std::move(writer)),
+        topic_(std::move(topic)),
+        graph_(std::move(graph)) {
+    if (graph_) graph_->add(writer_->guid(), false);
+  }
+  ~Publisher() {
+    if (graph_) graph_->remove(writer_->guid(), false);
+  }
+  Publisher(const Publisher&) = delete;
+  Publisher& operator=(const Publisher&) = delete;
 
   // Refuses (with a message naming the field and its bound) a message that does not fit the IDL bounds.
   Expected<void> publish(const T& msg) { return writer_->write(&msg); }
@@ -118,14 +139,25 @@ class Publisher {
   std::shared_ptr<detail::Backend> backend_;
   std::unique_ptr<detail::WriterBase> writer_;
   std::string topic_;
+  std::shared_ptr<detail::Graph> graph_;
 };
 
 template <msgs::Message T>
 class Subscriber {
  public:
   Subscriber(std::shared_ptr<detail::Backend> backend, std::unique_ptr<detail::ReaderBase> reader,
-             std::string topic)
-      : backend_(std::move(backend)), reader_(std::move(reader)), topic_(std::move(topic)) {}
+             std::string topic, std::shared_ptr<detail::Graph> graph = nullptr)
+      : backend_(std::move(backend)),
+        reader_(std::move(reader)),
+        topic_(std::move(topic)),
+        graph_(std::move(graph)) {
+    if (graph_) graph_->add(reader_->guid(), true);
+  }
+  ~Subscriber() {
+    if (graph_) graph_->remove(reader_->guid(), true);
+  }
+  Subscriber(const Subscriber&) = delete;
+  Subscriber& operator=(const Subscriber&) = delete;
 
   int matchedCount() const { return reader_->matchedCount(); }
   bool waitForMatch(std::chrono::milliseconds timeout, int count = 1) const {
@@ -138,6 +170,7 @@ class Subscriber {
   std::shared_ptr<detail::Backend> backend_;
   std::unique_ptr<detail::ReaderBase> reader_;
   std::string topic_;
+  std::shared_ptr<detail::Graph> graph_;
 };
 
 class Participant {
@@ -169,7 +202,7 @@ class Participant {
       return Error{"durability 'any' is for readers; a writer on " + spec.value().topic + " must choose"};
     auto writer = backend_->makeWriter(spec.value(), std::move(events));
     if (!writer) return Error{writer.error()};
-    return std::make_unique<Publisher<T>>(backend_, std::move(writer.value()), spec.value().topic);
+    return std::make_unique<Publisher<T>>(backend_, std::move(writer.value()), spec.value().topic, graph_);
   }
   template <msgs::Message T>
   Expected<std::unique_ptr<Publisher<T>>> createPublisher(std::string_view name, QosProfile profile,
@@ -196,7 +229,7 @@ class Participant {
     };
     auto reader = makeReader(spec.value(), std::move(erased), std::move(events));
     if (!reader) return Error{reader.error()};
-    return std::make_unique<Subscriber<T>>(backend_, std::move(reader.value()), spec.value().topic);
+    return std::make_unique<Subscriber<T>>(backend_, std::move(reader.value()), spec.value().topic, graph_);
   }
   template <msgs::Message T>
   Expected<std::unique_ptr<Subscriber<T>>> createSubscriber(std::string_view name, const QosSettings& qos,
@@ -224,8 +257,9 @@ class Participant {
   }
 
  private:
-  Participant(TransportOptions options, std::shared_ptr<detail::Backend> backend)
-      : options_(std::move(options)), backend_(std::move(backend)) {}
+  Participant(TransportOptions options, std::shared_ptr<detail::Backend> backend,
+              std::shared_ptr<detail::Graph> graph)
+      : options_(std::move(options)), backend_(std::move(backend)), graph_(std::move(graph)) {}
   Expected<detail::EndpointSpec> makeSpec(msgs::MessageType type, std::string_view name, TopicKind kind,
                                           const QosSettings& qos) const;
   Expected<std::unique_ptr<detail::ReaderBase>> makeReader(const detail::EndpointSpec& spec,
@@ -234,6 +268,7 @@ class Participant {
 
   TransportOptions options_;
   std::shared_ptr<detail::Backend> backend_;
+  std::shared_ptr<detail::Graph> graph_;  // null when the node is left out of the ROS 2 graph
 };
 
 }  // namespace dtrrt::transport
