@@ -10,7 +10,11 @@ std::vector<core::State> CollisionMonitor::stopZone(const core::State& robot,
   std::vector<core::State> poses{robot};
   if (!intended.empty()) {
     const double v = std::abs(robot.v);
-    const double stopping = v * params_.reactionTime + v * v / (2.0 * params_.limits.maxAccel);
+    // At least the margin ahead along the trajectory: at rest or creeping the stopping distance is nil,
+    // and a robot stopped by an obstacle whose trajectory still leads into it crept into it, clear, start,
+    // stop, closer each time by what the motor's lag let through (seen in deploy.netns.monitor_*).
+    const double stopping =
+        std::max(params_.margin, v * params_.reactionTime + v * v / (2.0 * params_.limits.maxAccel));
     double length = 0.0;
     core::State last = robot;
     for (const core::State& s : intended) {

@@ -135,6 +135,22 @@ TEST(CollisionMonitor, WhileTrackingTheZoneFollowsTheTrajectoryNotTheBrakingArc)
   EXPECT_FALSE(monitor().check(robot, {{2.0, 0.0}}, straightOn).intruded);
 }
 
+// A robot stopped by an obstacle while its trajectory still leads into it must stay stopped: with a stop zone
+// of nil length at rest it cleared, set off, stopped again a little closer, and crept into the obstacle.
+TEST(CollisionMonitor, AtRestATrajectoryIntoAnObstacleWithinTheMarginStaysStopped) {
+  const double radius = core::RobotLimits{}.radius;
+  std::vector<core::State> ahead;  // setting off slowly, straight on
+  for (double x = 0.005; x <= 1.0; x += 0.005) ahead.push_back({x, 0.0, 0.0, 0.1, 0.0});
+  const core::State atRest{0, 0, 0, 0, 0};
+  EXPECT_TRUE(monitor().check(atRest, {{radius + 0.03, 0.0}}, ahead).intruded) << "3 cm ahead of the disc";
+  EXPECT_FALSE(monitor().check(atRest, {{radius + 0.2, 0.0}}, ahead).intruded) << "20 cm ahead: it may go";
+  // Setting off away from it, or past it beside the disc, is not stopped.
+  std::vector<core::State> back;
+  for (double x = -0.005; x >= -1.0; x -= 0.005) back.push_back({x, 0.0, 0.0, 0.1, 0.0});
+  EXPECT_FALSE(monitor().check(atRest, {{radius + 0.03, 0.0}}, back).intruded);
+  EXPECT_FALSE(monitor().check(atRest, {{0.0, radius + 0.03}}, ahead).intruded);
+}
+
 TEST(CollisionMonitor, AProtectiveStopBrakesWithinTheLimitsWhateverTheTrajectorySays) {
   const core::RobotLimits lim;
   controller::OnboardController c({lim, {}, 1.0, 1.0, 0.1});
