@@ -3,8 +3,13 @@ find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_executable(ros2_probe ${CMAKE_CURRENT_SOURCE_DIR}/../tools/ros2_probe.cpp)
 dtrrt_flag_parsing_sources(${CMAKE_CURRENT_SOURCE_DIR}/../tools/ros2_probe.cpp)
 target_link_libraries(ros2_probe PRIVATE dtrrt::transport dtrrt::runtime dtrrt::warnings)
+# A ROS 2-style action client of the navigator (issue 21), written from the ROS 2 definitions alone.
+add_executable(action_client ${CMAKE_CURRENT_SOURCE_DIR}/../tools/action_client.cpp)
+dtrrt_flag_parsing_sources(${CMAKE_CURRENT_SOURCE_DIR}/../tools/action_client.cpp)
+target_link_libraries(action_client PRIVATE dtrrt::transport dtrrt::runtime dtrrt::warnings)
 set(cases open obstacles narrow unknown_obstacle kill_planner mixed_fast_planner mixed_cyclone_planner bad_goals
-  kill_controller cmd_vel_twist_fastdds cmd_vel_stamped_cyclonedds planner_says_why ros2_robot_node_set)
+  kill_controller cmd_vel_twist_fastdds cmd_vel_stamped_cyclonedds planner_says_why ros2_robot_node_set
+  navigate_to_pose navigate_cancel_and_waypoints)
 # The defects seen from outside (issue 7), each on both vendors.
 foreach(vendor fastdds cyclonedds)
   list(APPEND cases rviz_goal_${vendor} zero_quaternion_${vendor} refused_goal_keeps_${vendor}

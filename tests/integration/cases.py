@@ -569,6 +569,100 @@ case_big_map_fastdds = lambda: big_map("fastdds", 152, drive=True)  # noqa: E731
 case_big_map_cyclonedds = lambda: big_map("cyclonedds", 153, drive=False)  # noqa: E731
 
 
+# ---- Nav2's actions (issue 21): a ROS 2-style action client (tests/tools/action_client.cpp) drives the
+# navigator, which gives the planner its targets. Domains 200-201.
+
+def action_client(ns, name, args, timeout_s):
+    client = ns.start(name, "action_client", list(args) + ["--timeout-s", str(timeout_s)])
+    code = wait_exit(client, timeout_s + 30)
+    out = client.output()
+    m = re.search(r"^RESULT (-?\d+) (\d+) ?(.*)$", out, re.M)
+    assert code == 0 and m, f"{name}: no result (exit {code}):\n{out[-3000:]}"
+    return int(m.group(1)), int(m.group(2)), m.group(3), out
+
+
+def navigator_set(ns):
+    sc = read_scenario(OPEN)
+    world = write_world(ns.log_dir, sc["map"])
+    start_robot_side(ns, world, sc["start"])
+    start_planner(ns)
+    navigator = ns.start("navigator", "navigator", [])
+    assert navigator.wait_for("navigator ready", 30), "the navigator did not become ready"
+    return sc, navigator
+
+
+def sim_at_rest(ns):
+    ns.procs["sim"].stop()
+    return json.load(open(os.path.join(ns.log_dir, "sim.json")))
+
+
+SUCCEEDED, CANCELED, ABORTED = 4, 5, 6
+
+
+def case_navigate_to_pose():
+    """Unusable goals end ABORTED with a message naming the problem; a goal is reached (SUCCEEDED) with
+    feedback whose distance_remaining falls; a second goal preempts the first (ABORTED, "preempted")."""
+    with NodeSet(200) as ns:
+        sc, navigator = navigator_set(ns)
+        goal = sc["goal"]
+        for label, args, words in [
+                ("nan", ["to", "1", "5", "--nan"], "NaN"),
+                ("zero_quaternion", ["to", "6", "5", "--orientation-zero"], "zero quaternion"),
+                ("other_frame", ["to", "6", "5", "--frame", "odom"], "frame 'odom'"),
+                ("outside", ["to", "500", "-40"], "outside"),
+                ("through_nan", ["through", "3,5", "nan,5"], "pose 1")]:
+            status, code, msg, _ = action_client(ns, f"client-{label}", args, 40)
+            assert status == ABORTED and code != 0, f"{label}: status {status}, code {code}: {msg}"
+            assert words.lower() in msg.lower(), f"{label}: the error message does not say '{words}': {msg}"
+        status, code, msg, out = action_client(ns, "client-reach", ["to", str(goal["x"]), str(goal["y"])], 120)
+        assert status == SUCCEEDED and code == 0, f"the goal was not reached: status {status}: {msg}"
+        distances = [float(d) for d in re.findall(r"^FEEDBACK ([0-9.]+)", out, re.M)]
+        assert len(distances) >= 20, f"only {len(distances)} feedback messages"
+        assert distances[0] > 8.0 and distances[-1] < 1.0, f"distance_remaining did not fall: {distances[:3]} ... {distances[-3:]}"
+        accepted = re.search(r"^ACCEPTED (\d+)", out, re.M)
+        print(f"goal to acceptance {accepted.group(1)} ms, {len(distances)} feedback messages")
+        # Preemption: a goal back west, then another before it is reached.
+        first = ns.start("client-first", "action_client", ["to", "3", "5", "--timeout-s", "60"])
+        assert first.wait_for("ACCEPTED", 30), f"the first goal was not accepted:\n{first.output()}"
+        time.sleep(2.0)
+        status, code, msg, _ = action_client(ns, "client-second", ["to", "9", "5"], 120)
+        assert status == SUCCEEDED, f"the preempting goal: status {status}: {msg}"
+        wait_exit(first, 30)
+        m = re.search(r"^RESULT (-?\d+) (\d+) ?(.*)$", first.output(), re.M)
+        assert m and int(m.group(1)) == ABORTED and "preempted" in m.group(3), f"first goal: {first.output()[-500:]}"
+        s = sim_at_rest(ns)
+        assert s["collisions"] == 0, f"collisions: {s}"
+
+
+def case_navigate_cancel_and_waypoints():
+    """A cancel mid-run ends CANCELED with the robot at rest; three poses are driven through in order,
+    stopping only at the last (SUCCEEDED, poses remaining falling 2, 1, 0)."""
+    with NodeSet(201) as ns:
+        sc, navigator = navigator_set(ns)
+        goal = sc["goal"]
+        status, code, msg, out = action_client(ns, "client-cancel", ["to", str(goal["x"]), str(goal["y"]),
+                                                                    "--cancel-after", "4"], 60)
+        assert status == CANCELED, f"after a cancel: status {status}: {msg}\n{out[-1500:]}"
+        assert re.search(r"^CANCEL 0 1$", out, re.M), f"the cancel reply: {out[-1500:]}"
+        cancel_ms = int(re.search(r"^CANCELING (\d+)", out, re.M).group(1))
+        time.sleep(1.0)
+        # At rest: the controller's status says so (the robot stays where the cancel left it).
+        statuses = ns.start("statuses", "rogue_publisher", ["status", "--seconds", "3"])
+        wait_exit(statuses, 20)
+        mid = [json.loads(l[7:]) for l in statuses.output().splitlines() if l.startswith("STATUS ")]
+        sims = [s for s in mid if s.get("node") == "sim"]
+        assert sims and all(abs(s.get("v", 0.0)) < 0.05 for s in sims[-3:]), f"not at rest after the cancel: {sims[-3:]}"
+        print(f"cancel sent {cancel_ms} ms after the goal")
+        status, code, msg, out = action_client(ns, "client-through",
+                                               ["through", "7,3", "11,6", f"{goal['x']},{goal['y']}"], 150)
+        assert status == SUCCEEDED, f"waypoints: status {status}: {msg}\n{out[-1500:]}"
+        remaining = [int(r) for r in re.findall(r"^FEEDBACK [0-9.]+ (\d+)", out, re.M)]
+        order = [r for k, r in enumerate(remaining) if k == 0 or r != remaining[k - 1]]
+        assert order == [2, 1, 0], f"poses remaining went {order}, not 2, 1, 0"
+        s = sim_at_rest(ns)
+        assert s["collisions"] == 0, f"collisions: {s}"
+
+
 if __name__ == "__main__":
     name = sys.argv[1]
     globals()["case_" + name]()

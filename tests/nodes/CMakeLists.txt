@@ -11,7 +11,7 @@ target_link_libraries(test_localization_logic PRIVATE dtrrt::localization_logic 
   GTest::gtest_main)
 gtest_discover_tests(test_localization_logic PROPERTIES LABELS nodes DISCOVERY_TIMEOUT 30)
 
-add_executable(test_navigator_logic test_goal_table.cpp)
+add_executable(test_navigator_logic test_goal_table.cpp test_navigation.cpp)
 target_link_libraries(test_navigator_logic PRIVATE dtrrt::navigator dtrrt::warnings GTest::gtest_main)
 gtest_discover_tests(test_navigator_logic PROPERTIES LABELS nodes DISCOVERY_TIMEOUT 30)
 
