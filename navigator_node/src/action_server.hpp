@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <deque>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -55,14 +56,21 @@ class ActionServer {
     std::vector<GoalId> canceling;
   };
 
-  static Expected<std::unique_ptr<ActionServer>> create(transport::Participant& p, double result_timeout_s) {
+  // `wake` runs on a DDS thread whenever a request is queued, so that the loop answers it at once rather
+  // than at its next tick.
+  static Expected<std::unique_ptr<ActionServer>> create(transport::Participant& p, double result_timeout_s,
+                                                        std::function<void()> wake = {}) {
     std::unique_ptr<ActionServer> a(new ActionServer(result_timeout_s));
+    a->wake_ = std::move(wake);
     const std::string base = std::string(T::kName) + "/_action/";
     ActionServer* self = a.get();
     auto send = transport::ServiceServer<typename T::SendGoalRequest, typename T::SendGoalResponse>::create(
         p, base + "send_goal", [self](const auto& req, const transport::RequestId& id) {
-          std::lock_guard l(self->inbox_);
-          self->sendGoals_.emplace_back(req, id);
+          {
+            std::lock_guard l(self->inbox_);
+            self->sendGoals_.emplace_back(req, id);
+          }
+          if (self->wake_) self->wake_();
         });
     if (!send) return Error{send.error()};
     auto cancel = transport::
@@ -199,6 +207,7 @@ class ActionServer {
   }
 
   GoalTable table_;
+  std::function<void()> wake_;
   Token nextToken_ = 1;
   std::map<Token, transport::RequestId> heldResults_;
   std::mutex inbox_;

@@ -36,16 +36,18 @@ Expected<std::unique_ptr<NavigatorNode>> NavigatorNode::create(const NavigatorPa
   if (!p) return Error{p.error()};
   n->participant_ = std::move(p.value());
   auto& part = *n->participant_;
-  auto toPose = ActionServer<NavigateToPoseTypes>::create(part, params.result_timeout_s);
+  NavigatorNode* self = n.get();
+  auto toPose =
+      ActionServer<NavigateToPoseTypes>::create(part, params.result_timeout_s, [self] { self->wake(); });
   if (!toPose) return Error{"navigate_to_pose: " + toPose.error()};
   n->toPose_ = std::move(toPose.value());
-  auto through = ActionServer<NavigateThroughPosesTypes>::create(part, params.result_timeout_s);
+  auto through = ActionServer<NavigateThroughPosesTypes>::create(part, params.result_timeout_s,
+                                                                 [self] { self->wake(); });
   if (!through) return Error{"navigate_through_poses: " + through.error()};
   n->throughPoses_ = std::move(through.value());
   auto target = part.createPublisher<msgs::geometry_msgs::PoseStamped>("goal_pose", QosProfile::kGoal);
   if (!target) return Error{"goal_pose: " + target.error()};
   n->targetPub_ = std::move(target.value());
-  NavigatorNode* self = n.get();
   auto planner = part.createSubscriber<msgs::dtrrt_msgs::PlannerStatus>(
       "planner_status", QosProfile::kCommand,
       std::function<void(const msgs::dtrrt_msgs::PlannerStatus&)>([self](const auto& s) {
@@ -126,6 +128,14 @@ void NavigatorNode::sendFeedback(const Step& step, double now) {
   }
 }
 
+void NavigatorNode::wake() {
+  {
+    std::lock_guard l(wakeMutex_);
+    woken_ = true;
+  }
+  wakeCv_.notify_one();
+}
+
 int NavigatorNode::run() {
   const auto period = std::chrono::duration<double>(1.0 / params_.rate_hz);
   auto next = std::chrono::steady_clock::now();
@@ -176,8 +186,14 @@ int NavigatorNode::run() {
       }
       apply(s, now);
     }
-    next += std::chrono::duration_cast<std::chrono::steady_clock::duration>(period);
-    std::this_thread::sleep_until(next);
+    // The next tick, or at once when a request arrives (a goal is accepted within milliseconds).
+    const auto tick = std::chrono::duration_cast<std::chrono::steady_clock::duration>(period);
+    const auto after = std::chrono::steady_clock::now();
+    if (after >= next)
+      next = std::max(next + tick, after);  // this pass was the tick (never catch up in bursts)
+    std::unique_lock l(wakeMutex_);
+    wakeCv_.wait_until(l, next, [this] { return woken_; });
+    woken_ = false;
   }
   return 0;
 }

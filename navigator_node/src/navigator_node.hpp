@@ -3,6 +3,7 @@
 // and judges the goals on planner_status and controller_status. The planner keeps taking plain goals.
 #pragma once
 
+#include <condition_variable>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -39,6 +40,11 @@ class NavigatorNode {
   std::unique_ptr<transport::Subscriber<msgs::dtrrt_msgs::PlannerStatus>> plannerSub_;
   std::unique_ptr<transport::Subscriber<msgs::dtrrt_msgs::ControllerStatus>> controllerSub_;
 
+  void wake();
+
+  std::mutex wakeMutex_;
+  std::condition_variable wakeCv_;
+  bool woken_ = false;
   std::mutex latestMutex_;
   PlannerView planner_;
   RobotView robot_;
