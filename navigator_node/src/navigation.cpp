@@ -52,8 +52,10 @@ Step Navigation::finishWith(GoalState state, std::uint16_t code, std::string msg
 Step Navigation::cancel(double now_s, const RobotView& robot) {
   if (!active_) return {};
   canceling_ = true;
-  // The planner has no "stop": a target where the robot is brings it to rest there.
-  poses_ = {robot.pose};
+  // The planner has no "stop": a target where the robot comes to rest braking brings it to rest there.
+  const double ahead = robot.v * std::abs(robot.v) / (2.0 * params_.brake_decel);
+  poses_ = {{robot.pose.x + ahead * std::cos(robot.pose.theta),
+             robot.pose.y + ahead * std::sin(robot.pose.theta), robot.pose.theta}};
   return target(0, now_s);
 }
 

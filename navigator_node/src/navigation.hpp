@@ -25,6 +25,7 @@ struct NavigationParams {
   double no_path_timeout_s = 15.0;  // the planner finds no path this long: ABORTED
   double timeout_s = 600.0;         // a goal still running after this: ABORTED (TIMEOUT)
   double max_speed = 1.0;           // m/s, for the time remaining when the planner has no estimate yet
+  double brake_decel = 0.5;  // m/s^2: a cancel's target is where braking at this brings the robot to rest
 };
 
 // The planner's view of the target it was last given (planner_status), and the robot's (controller_status).
@@ -65,7 +66,8 @@ class Navigation {
   // A new goal: poses in order (one for NavigateToPose). Returns the first target, or an end at once when
   // the goal is unusable (empty, not finite, a zero quaternion: `bad` names why).
   Step start(std::vector<Pose> poses, double now_s, const std::string& bad = "");
-  // The goal is being cancelled: the robot is sent to rest where it is; the goal ends CANCELED once it is.
+  // The goal is being cancelled: the robot is sent to rest where braking brings it (a target behind it would
+  // make it turn back); the goal ends CANCELED once it is at rest.
   Step cancel(double now_s, const RobotView& robot);
   Step step(double now_s, const PlannerView& planner, const RobotView& robot);
 

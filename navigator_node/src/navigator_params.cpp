@@ -13,6 +13,8 @@ void bindParams(runtime::ParamBinder& b, NavigatorParams& p) {
   b.add("timeout_s", p.navigation.timeout_s, "Abort a goal still running after this long (s)");
   b.add("max_speed", p.navigation.max_speed,
         "For the time remaining until the planner has an estimate (m/s)");
+  b.add("brake_decel", p.navigation.brake_decel,
+        "A cancelled goal's robot comes to rest where braking at this brings it (m/s^2)");
   b.add("rate_hz", p.rate_hz, "Loop rate (Hz)");
   b.add("feedback_hz", p.feedback_hz, "Feedback rate while a goal runs (Hz)");
   b.add("result_timeout_s", p.result_timeout_s, "Keep a result this long after its goal ends (s)");
@@ -32,6 +34,7 @@ Expected<void> validate(const NavigatorParams& p) {
   need(p.navigation.no_path_timeout_s > 0.0, "no_path_timeout_s must be > 0");
   need(p.navigation.timeout_s > 0.0, "timeout_s must be > 0");
   need(p.navigation.max_speed > 0.0, "max_speed must be > 0");
+  need(p.navigation.brake_decel > 0.0, "brake_decel must be > 0");
   need(p.rate_hz >= 1.0 && p.rate_hz <= 1000.0, "rate_hz must be in [1, 1000]");
   need(p.feedback_hz > 0.0 && p.feedback_hz <= p.rate_hz, "feedback_hz must be in (0, rate_hz]");
   need(p.result_timeout_s > 0.0, "result_timeout_s must be > 0");

@@ -117,12 +117,12 @@ TEST(Navigation, TheTimeoutAbortsWithTimeoutsCode) {
   EXPECT_EQ(s.end->second.error_code, kErrorTimeout);
 }
 
-TEST(Navigation, ACancelSendsTheRobotToRestWhereItIsThenEndsCanceled) {
-  Navigation n({});
+TEST(Navigation, ACancelSendsTheRobotToRestWhereBrakingBringsItThenEndsCanceled) {
+  Navigation n({});  // brake_decel 0.5: from 1 m/s, 1 m ahead
   const Step t = n.start({{9.0, 0.0, 0.0}}, 0.0);
   const Step c = n.cancel(2.0, robotAt(2.0, 0.5, 1.0));
   ASSERT_TRUE(c.send.has_value());
-  EXPECT_DOUBLE_EQ(c.send->x, 2.0);
+  EXPECT_DOUBLE_EQ(c.send->x, 3.0) << "not behind the robot, which would turn it back";
   EXPECT_DOUBLE_EQ(c.send->y, 0.5);
   EXPECT_FALSE(n.step(2.5, about(c, kPathFound), robotAt(2.4, 0.5, 0.5)).end) << "still moving";
   EXPECT_FALSE(n.step(3.5, about(c, kPathFound), robotAt(2.6, 0.5, 0.0)).end);

@@ -149,6 +149,7 @@ int drive(tr::Participant& p, const std::string& action, const Goal& goal, doubl
     {
       std::lock_guard l(out.m);
       if (out.result) {
+        say("ENDED " + std::to_string(static_cast<int>((seconds() - sent_at) * 1000.0)));
         say("RESULT " + std::to_string(out.status) + " " + std::to_string(out.code) + " " + out.msg);
         return 0;
       }
