@@ -1,9 +1,8 @@
 // Topic names and options: no DDS involved.
 #include <gtest/gtest.h>
 
-#include <cstdlib>
-
 #include <CLI/CLI.hpp>
+#include <cstdlib>
 
 #include "dtrrt/transport/cli.hpp"
 #include "dtrrt/transport/message_fields.hpp"
@@ -150,6 +149,26 @@ TEST(Peers, AnAddressIsKeptAndAHostNameIsResolved) {
   const auto local = dtrrt::transport::resolvePeer("localhost", 0.0);
   ASSERT_TRUE(local.ok()) << local.error();
   EXPECT_EQ(local.value().rfind("127.", 0), 0U) << local.value();
+}
+
+// A name the container engine's DNS is slow to give back must not keep a node down while another peer
+// resolves.
+TEST(Peers, APeerThatDoesNotResolveIsLeftOutWhileAnotherResolves) {
+  auto resolve = [](const std::string& p) -> dtrrt::Expected<std::string> {
+    if (p == "sim")
+      return dtrrt::Error{"discovery peer 'sim' does not resolve to an IPv4 address (Temporary failure)"};
+    return std::string("10.0.0.") + (p == "planner" ? "2" : "3");
+  };
+  std::vector<std::string> left_out;
+  const auto some = dtrrt::transport::resolvePeers({"planner", "sim", "mapping"}, resolve, &left_out);
+  ASSERT_TRUE(some.ok()) << some.error();
+  EXPECT_EQ(some.value(), (std::vector<std::string>{"10.0.0.2", "10.0.0.3"}));
+  ASSERT_EQ(left_out.size(), 1U);
+  EXPECT_NE(left_out[0].find("'sim'"), std::string::npos);
+  const auto none = dtrrt::transport::resolvePeers({"sim"}, resolve);
+  ASSERT_FALSE(none.ok());
+  EXPECT_NE(none.error().find("'sim' does not resolve"), std::string::npos) << none.error();
+  EXPECT_TRUE(dtrrt::transport::resolvePeers({}, resolve).ok()) << "no peers: nothing to resolve";
 }
 
 TEST(Interfaces, ARunningInterfaceIsThereAtOnceAndAMissingOneIsNamed) {

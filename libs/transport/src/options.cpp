@@ -130,6 +130,25 @@ Expected<void> waitInterfaceRunning(const std::string& nameOrAddress, double wai
   }
 }
 
+Expected<std::vector<std::string>> resolvePeers(
+    const std::vector<std::string>& peers,
+    const std::function<Expected<std::string>(const std::string&)>& resolve,
+    std::vector<std::string>* left_out) {
+  std::vector<std::string> resolved;
+  std::string first_error;
+  for (const auto& peer : peers) {
+    auto address = resolve(peer);
+    if (address) {
+      resolved.push_back(*address);
+      continue;
+    }
+    if (first_error.empty()) first_error = address.error();
+    if (left_out) left_out->push_back(address.error());
+  }
+  if (resolved.empty() && !peers.empty()) return Error{first_error};
+  return resolved;
+}
+
 Expected<std::string> resolvePeer(const std::string& hostOrAddress, double wait_s) {
   in_addr literal{};
   if (inet_pton(AF_INET, hostOrAddress.c_str(), &literal) == 1) return hostOrAddress;

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <map>
 #include <mutex>
+#include <vector>
 
 #include "backends.hpp"
 #include "ros_graph.hpp"
@@ -20,12 +21,15 @@ Expected<std::unique_ptr<Participant>> Participant::create(const TransportOption
       return Error{"transport options: --dds-interface: " + up.error()};
     }
   }
-  for (auto& peer : options.peers) {
-    auto address = resolvePeer(peer, options.peer_resolve_wait_s);
-    if (!address) return Error{"transport options: --dds-peer: " + address.error()};
-    if (*address != peer) spdlog::info("discovery peer '{}' is {}", peer, *address);
-    peer = *address;
+  std::vector<std::string> left_out;
+  auto peers = resolvePeers(
+      options.peers, [&](const std::string& peer) { return resolvePeer(peer, options.peer_resolve_wait_s); },
+      &left_out);
+  if (!peers) return Error{"transport options: --dds-peer: " + peers.error()};
+  for (const auto& why : left_out) {
+    spdlog::warn("{}: started without it (it finds this node if it lists this node as a peer)", why);
   }
+  options.peers = std::move(peers.value());
   detail::warnAboutSocketBuffersOnce();
   auto backend = options.vendor == Vendor::kFastDds ? detail::makeFastDdsBackend(options)
                                                     : detail::makeCycloneDdsBackend(options);

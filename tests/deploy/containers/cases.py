@@ -143,7 +143,9 @@ def kill_case(service, domain):
             assert run.wait_log("planner", r"map: \d+x\d+ cells", 30, after=killed_at), \
                 "the map did not arrive again after the restart"
         if service == "localization":
-            assert run.wait_log("localization", r"poses published [1-9]", 30, after=killed_at), \
+            # Its container may wait for the engine's DNS to name its peers again (each up to
+            # peer_resolve_wait_s, 15 s, under load); its counter line comes every 10 s.
+            assert run.wait_log("localization", r"poses published [1-9]", 50, after=killed_at), \
                 "the restarted localization published no pose"
         check_mission(run, 150)
         stops = stops_after(run, killed_at)

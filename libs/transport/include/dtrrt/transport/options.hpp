@@ -1,6 +1,7 @@
 // Which DDS, which domain, which namespace, which network. Loopback only unless told otherwise.
 #pragma once
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -59,6 +60,15 @@ Expected<void> waitInterfaceRunning(const std::string& nameOrAddress, double wai
 // retried for up to `wait_s` (compose registers a service name only once its container runs), then an error
 // naming it.
 Expected<std::string> resolvePeer(const std::string& hostOrAddress, double wait_s);
+
+// The addresses of the peers that `resolve` resolves, in order. A peer that does not (a container's DNS name
+// while the engine is slow to register it) is left out, its error added to `left_out`, as long as another
+// resolves: that peer still finds this node through its own peer list, and one name does not keep the node
+// down. An error when none resolves.
+Expected<std::vector<std::string>> resolvePeers(
+    const std::vector<std::string>& peers,
+    const std::function<Expected<std::string>(const std::string&)>& resolve,
+    std::vector<std::string>* left_out = nullptr);
 
 // What a DDS topic carries, which sets its ROS 2 prefix and suffix: a topic "rt/<ns>/<name>", a service's
 // requests "rq/<ns>/<name>Request" and replies "rr/<ns>/<name>Reply", or a name used as it is, outside every
