@@ -9,7 +9,7 @@ dtrrt_flag_parsing_sources(${CMAKE_CURRENT_SOURCE_DIR}/../tools/action_client.cp
 target_link_libraries(action_client PRIVATE dtrrt::transport dtrrt::runtime dtrrt::warnings)
 set(cases open obstacles narrow unknown_obstacle kill_planner mixed_fast_planner mixed_cyclone_planner bad_goals
   kill_controller cmd_vel_twist_fastdds cmd_vel_stamped_cyclonedds planner_says_why ros2_robot_node_set
-  navigate_to_pose navigate_cancel_and_waypoints)
+  navigate_to_pose navigate_cancel_and_waypoints navigate_unreachable)
 # The defects seen from outside (issue 7), each on both vendors.
 foreach(vendor fastdds cyclonedds)
   list(APPEND cases rviz_goal_${vendor} zero_quaternion_${vendor} refused_goal_keeps_${vendor}

@@ -663,6 +663,47 @@ def case_navigate_cancel_and_waypoints():
         assert s["collisions"] == 0, f"collisions: {s}"
 
 
+def walled_off_map(directory):
+    """A 20 m x 10 m room (5 cm cells) with a closed 2 m box of 0.2 m walls around (14, 5)."""
+    res, w, h = 0.05, 400, 200
+    pixels = bytearray([254]) * (w * h)
+    for j in range(h):
+        for i in range(w):
+            x, y = (i + 0.5) * res, (h - 1 - j + 0.5) * res
+            in_outer = abs(x - 14.0) <= 1.2 and abs(y - 5.0) <= 1.2
+            in_inner = abs(x - 14.0) < 1.0 and abs(y - 5.0) < 1.0
+            if in_outer and not in_inner:
+                pixels[j * w + i] = 0
+    with open(os.path.join(directory, "walled.pgm"), "wb") as f:
+        f.write(b"P5\n%d %d\n255\n" % (w, h) + bytes(pixels))
+    path = os.path.join(directory, "walled.map.yaml")
+    with open(path, "w") as f:
+        f.write("image: walled.pgm\nresolution: 0.05\norigin: [0.0, 0.0, 0.0]\nnegate: 0\n"
+                "occupied_thresh: 0.65\nfree_thresh: 0.196\n")
+    return path
+
+
+def case_navigate_unreachable():
+    """A free goal walled off from the robot: the planner finds no path, and the goal ends ABORTED with the
+    reason within the navigator's no-path timeout (5 s here) after the planner says so."""
+    with NodeSet(202) as ns:
+        world = write_world(ns.log_dir, walled_off_map(ns.log_dir))
+        start_robot_side(ns, world, {"x": 2.0, "y": 5.0, "theta": 0.0})
+        start_planner(ns)
+        navigator = ns.start("navigator", "navigator", ["--no-path-timeout-s", "5"])
+        assert navigator.wait_for("navigator ready", 30), "the navigator did not become ready"
+        started = time.monotonic()
+        status, code, msg, _ = action_client(ns, "client-walled", ["to", "14", "5"], 90)
+        took = time.monotonic() - started
+        print(f"walled-off goal ended after {took:.1f} s: {msg}")
+        assert status == ABORTED and code != 0, f"a walled-off goal: status {status}: {msg}"
+        assert "no path" in msg, f"the error message does not say why: {msg}"
+        # The planner reports no path after exec.no_path_after_s (10 s); then 5 s; plus start-up and slack.
+        assert took < 40.0, f"ABORTED only after {took:.1f} s"
+        s = sim_at_rest(ns)
+        assert s["collisions"] == 0, f"collisions: {s}"
+
+
 if __name__ == "__main__":
     name = sys.argv[1]
     globals()["case_" + name]()
