@@ -132,11 +132,11 @@ DTRRT_MESSAGE_TYPES(DTRRT_DEFINE_C_)
 // The C type and topic descriptor of each app type.
 template <class A>
 struct CType;
-#define DTRRT_CTYPE_(pkg, T)                                                                  \
-  template <>                                                                                 \
-  struct CType<msgs::pkg::T> {                                                                \
-    using type = DTRRT_C_TYPE(pkg, T);                                                        \
-    static const dds_topic_descriptor_t* descriptor() { return &DTRRT_C_DESC_##pkg##_##T; }   \
+#define DTRRT_CTYPE_(pkg, T)                                                                \
+  template <>                                                                               \
+  struct CType<msgs::pkg::T> {                                                              \
+    using type = DTRRT_C_TYPE(pkg, T);                                                      \
+    static const dds_topic_descriptor_t* descriptor() { return &DTRRT_C_DESC_##pkg##_##T; } \
   };
 DTRRT_MESSAGE_TYPES(DTRRT_CTYPE_)
 #undef DTRRT_CTYPE_

@@ -1,8 +1,9 @@
 // App types <-> Fast DDS's generated C++ types, written once over the field lists in message_fields.hpp.
 #pragma once
 
-#include <array>
 #include <fastcdr/exceptions/Exception.h>
+
+#include <array>
 #include <fastrtps/utils/fixed_size_string.hpp>
 #include <string>
 #include <type_traits>
@@ -142,11 +143,11 @@ class GuardedPubSub : public Generated {
 // The generated type and its type support for each app type.
 template <class A>
 struct FType;
-#define DTRRT_FTYPE_(pkg, T)                                        \
-  template <>                                                       \
-  struct FType<msgs::pkg::T> {                                      \
-    using type = DTRRT_F_TYPE(pkg, T);                              \
-    using pubsub = GuardedPubSub<DTRRT_F_PUBSUB_##pkg##_##T>;       \
+#define DTRRT_FTYPE_(pkg, T)                                  \
+  template <>                                                 \
+  struct FType<msgs::pkg::T> {                                \
+    using type = DTRRT_F_TYPE(pkg, T);                        \
+    using pubsub = GuardedPubSub<DTRRT_F_PUBSUB_##pkg##_##T>; \
   };
 DTRRT_MESSAGE_TYPES(DTRRT_FTYPE_)
 #undef DTRRT_FTYPE_
