@@ -69,8 +69,10 @@ def split_case(case, vendor, domain, multicast):
         time.sleep(5.0)
         base_after, t0 = host.packets(ext), time.monotonic()
         base_rate = (base_after[1] - base_before[1]) / (t0 - base_t0)
-        run.up()
-        check_mission(run, 200)
+        watch = host.ExternalWatch(ext)
+        with watch:
+            run.up()
+            check_mission(run, 200)
         link_rx = link_tx = 0
         for service in LONG_RUNNING:
             rx, tx = run.eth0_packets(service)
@@ -81,8 +83,14 @@ def split_case(case, vendor, domain, multicast):
         print(f"{vendor}, multicast {'on' if multicast else 'dropped'}: link eth0 of {', '.join(LONG_RUNNING)}: "
               f"tx {link_tx} rx {link_rx} packets; host {ext}: tx +{ext_tx} rx +{ext_rx} in {duration:.0f} s "
               f"(background {base_rate:.2f} tx/s, allowed tx +{allowed:.0f})")
+        print(watch.report())
         assert link_tx > 1000, f"only {link_tx} packets on the link: did DDS use it?"
-        assert ext_tx <= allowed, f"{ext} sent {ext_tx} packets during the run, more than {allowed:.0f}"
+        assert watch.ours == 0, f"this stack's packets crossed {ext}: {watch.report()}"
+        # More than the background allows only when the watch saw every packet sent and none was ours: another
+        # program's traffic (a second suite's npm ci), not a leak.
+        assert ext_tx <= allowed or watch.sent >= ext_tx, (
+            f"{ext} sent {ext_tx} packets during the run, more than {allowed:.0f}, and the watch saw only "
+            f"{watch.sent}")
         if not multicast:
             dropped = run.multicast_dropped()
             print(f"multicast packets dropped on the link: {dropped}")

@@ -11,7 +11,7 @@ import signal
 import sys
 import time
 
-from netns import Link, SplitSet, harness
+from netns import Link, SplitSet, harness, host
 
 SCENARIOS = os.path.join(harness.SHARED_DIR, "scenarios")
 ROBOT = os.path.join(SCENARIOS, "robot.yaml")
@@ -71,14 +71,20 @@ def controller_summary(ns):
     return json.load(open(os.path.join(ns.log_dir, "controller.json")))
 
 
-def check_external_quiet(link, veth_before):
+def check_external_quiet(link, veth_before, watch):
     moved = link.external_moved()
     veth = {k: v - veth_before[k] for k, v in link.veth_counters().items()}
-    print(f"packets: veth {veth}, host external interface {link.external} {moved}")
+    watch.stop()
+    print(f"packets: veth {veth}, host external interface {link.external} {moved}; {watch.report()}")
     assert veth["tx_packets"] > 300 and veth["rx_packets"] > 300, f"little traffic on the link: {veth}"
+    assert watch.ours == 0, f"this stack's packets crossed the host's external interface: {watch.report()}"
     # The host's own unrelated traffic is a handful of packets at most; the run's DDS traffic is thousands
-    # (about 1000 to 3500 each way in 15 s).
-    assert moved["tx_packets"] <= 5, f"the host's external interface sent {moved['tx_packets']} packets"
+    # (about 1000 to 3500 each way in 15 s). More than that is allowed only when the watch saw every packet
+    # sent and none was ours: another program's download (a second suite's npm ci), not a leak.
+    if moved["tx_packets"] > 5:
+        assert watch.sent >= moved["tx_packets"], (
+            f"the host's external interface sent {moved['tx_packets']} packets, and the watch saw only "
+            f"{watch.sent} of them")
 
 
 def wall_time(line):
@@ -121,7 +127,8 @@ def case_split(dds, multicast, late_link=False):
     with Link(f"split{dds[0]}", 1 if dds == "fastdds" else 2) as link:
         link.multicast(multicast)
         veth_before = link.veth_counters()
-        with SplitSet(link, 100 if dds == "fastdds" else 101, dds=dds) as ns:
+        watch = host.ExternalWatch(link.external)
+        with watch, SplitSet(link, 100 if dds == "fastdds" else 101, dds=dds) as ns:
             world = harness.write_world(ns.log_dir, sc["map"])
             if late_link:
                 link.robot_link(False)
@@ -140,7 +147,7 @@ def case_split(dds, multicast, late_link=False):
             _, mission = start_offboard(ns, sc["map"], sc["goal"])
             s = arrival(mission)
             print(f"travel time {s['travel_time_s']:.2f} s, {s['ratio']:.2f} x the lower bound")
-            check_external_quiet(link, veth_before)
+            check_external_quiet(link, veth_before, watch)
 
 
 def case_link_cut():
