@@ -151,9 +151,13 @@ def kill_case(service, domain):
             assert run.wait_log("planner", r"map: \d+x\d+ cells", 30, after=killed_at), \
                 "the map did not arrive again after the restart"
         if service == "localization":
-            # Its container may wait for the engine's DNS to name its peers again (each up to
-            # peer_resolve_wait_s, 15 s, under load); its counter line comes every 10 s.
-            assert run.wait_log("localization", r"poses published [1-9]", 50, after=killed_at), \
+            # The restarted container may wait for the engine's DNS to name its peers again: podman's DNS
+            # answered "temporary failure" for up to 30 s after a restart here, and the node waits
+            # (peer_resolve_wait_s) or exits and is restarted. Then it publishes; its counter line comes every
+            # 10 s.
+            assert run.wait_log("localization", r"ready: live", 60, after=killed_at), \
+                "the restarted localization did not start again"
+            assert run.wait_log("localization", r"poses published [1-9]", 15, after=killed_at), \
                 "the restarted localization published no pose"
         check_mission(run, 150)
         stops = stops_after(run, killed_at)
