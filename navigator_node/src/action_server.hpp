@@ -63,29 +63,17 @@ class ActionServer {
     std::unique_ptr<ActionServer> a(new ActionServer(result_timeout_s));
     a->wake_ = std::move(wake);
     const std::string base = std::string(T::kName) + "/_action/";
-    ActionServer* self = a.get();
     auto send = transport::ServiceServer<typename T::SendGoalRequest, typename T::SendGoalResponse>::create(
-        p, base + "send_goal", [self](const auto& req, const transport::RequestId& id) {
-          {
-            std::lock_guard l(self->inbox_);
-            self->sendGoals_.emplace_back(req, id);
-          }
-          if (self->wake_) self->wake_();
-        });
+        p, base + "send_goal", a->queueInto(a->sendGoals_));
     if (!send) return Error{send.error()};
-    auto cancel = transport::
-        ServiceServer<msgs::action_msgs::CancelGoal_Request, msgs::action_msgs::CancelGoal_Response>::create(
-            p, base + "cancel_goal", [self](const auto& req, const transport::RequestId& id) {
-              std::lock_guard l(self->inbox_);
-              self->cancels_.emplace_back(req, id);
-            });
+    auto cancel =
+        transport::ServiceServer<msgs::action_msgs::CancelGoal_Request,
+                                 msgs::action_msgs::CancelGoal_Response>::create(p, base + "cancel_goal",
+                                                                                 a->queueInto(a->cancels_));
     if (!cancel) return Error{cancel.error()};
     auto result =
         transport::ServiceServer<typename T::GetResultRequest, typename T::GetResultResponse>::create(
-            p, base + "get_result", [self](const auto& req, const transport::RequestId& id) {
-              std::lock_guard l(self->inbox_);
-              self->results_.emplace_back(req, id);
-            });
+            p, base + "get_result", a->queueInto(a->results_));
     if (!result) return Error{result.error()};
     auto feedback = p.createPublisher<typename T::FeedbackMessage>(
         base + "feedback", transport::qos(transport::QosProfile::kCommand));
@@ -154,9 +142,8 @@ class ActionServer {
         heldResults_.emplace(token, rid);
       }
     }
-    const std::size_t before = table_.statusList().size();
-    table_.expire(now_s);
-    if (changed || table_.statusList().size() != before) publishStatus();
+    if (table_.expire(now_s) > 0) changed = true;
+    if (changed) publishStatus();
     return ev;
   }
 
@@ -184,6 +171,18 @@ class ActionServer {
 
  private:
   explicit ActionServer(double result_timeout_s) : table_(result_timeout_s) {}
+
+  // One service's callback, on a DDS thread: queue the request, then wake the loop.
+  template <class Req>
+  auto queueInto(std::deque<std::pair<Req, transport::RequestId>>& queue) {
+    return [this, &queue](const Req& req, const transport::RequestId& id) {
+      {
+        std::lock_guard l(inbox_);
+        queue.emplace_back(req, id);
+      }
+      if (wake_) wake_();
+    };
+  }
 
   void answer(const Answer& a, const transport::RequestId& rid, std::vector<std::string>& errors) {
     typename T::GetResultResponse rep;

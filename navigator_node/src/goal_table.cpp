@@ -99,8 +99,8 @@ std::optional<Answer> GoalTable::result(const GoalId& id, Token token) {
   return std::nullopt;
 }
 
-void GoalTable::expire(double now_s) {
-  std::erase_if(goals_, [&](const auto& kv) {
+std::size_t GoalTable::expire(double now_s) {
+  return std::erase_if(goals_, [&](const auto& kv) {
     return isTerminal(kv.second.state) && now_s - kv.second.ended_at_s > resultTimeout_;
   });
 }

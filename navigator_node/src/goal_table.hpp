@@ -84,8 +84,9 @@ class GoalTable {
   // get_result: answered now when the goal has ended (or is unknown: STATUS_UNKNOWN), else held.
   std::optional<Answer> result(const GoalId& id, Token token);
 
-  // Drops ended goals older than the result timeout; their held requests were answered when they ended.
-  void expire(double now_s);
+  // Drops ended goals older than the result timeout (their held requests were answered when they ended);
+  // returns how many it dropped.
+  std::size_t expire(double now_s);
 
   std::optional<GoalState> state(const GoalId& id) const;
   // Every goal held, ended ones included until they expire (what the status topic carries), oldest first.

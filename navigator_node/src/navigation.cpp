@@ -41,6 +41,10 @@ Step Navigation::target(std::size_t index, double now_s) {
   return s;
 }
 
+std::string Navigation::whichPose() const {
+  return poses_.size() > 1 ? fmt::format("pose {} of {}: ", index_, poses_.size()) : "";
+}
+
 Step Navigation::finishWith(GoalState state, std::uint16_t code, std::string msg) {
   active_ = false;
   canceling_ = false;
@@ -80,9 +84,8 @@ Step Navigation::step(double now_s, const PlannerView& planner, const RobotView&
     return s;
   }
   if (planner.heard && planner.refused_goal_stamp == targetStamp_) {
-    const std::string which = poses_.size() > 1 ? fmt::format("pose {} of {}: ", index_, poses_.size()) : "";
     return finishWith(GoalState::kAborted, kErrorUnknown,
-                      which + "the planner refused it: " + planner.refused_goal_reason);
+                      whichPose() + "the planner refused it: " + planner.refused_goal_reason);
   }
   if (now_s - started_ > params_.timeout_s) {
     return finishWith(GoalState::kAborted, kErrorTimeout,
@@ -92,11 +95,9 @@ Step Navigation::step(double now_s, const PlannerView& planner, const RobotView&
   if (about_this && (planner.status == kNoPath || planner.status == kInvalidGoal)) {
     if (noPathSince_ < 0.0) noPathSince_ = now_s;
     if (now_s - noPathSince_ > params_.no_path_timeout_s) {
-      const std::string which =
-          poses_.size() > 1 ? fmt::format("pose {} of {}: ", index_, poses_.size()) : "";
       return finishWith(
           GoalState::kAborted, kErrorUnknown,
-          fmt::format("{}no path for {:.0f} s: {}", which, params_.no_path_timeout_s, planner.reason));
+          fmt::format("{}no path for {:.0f} s: {}", whichPose(), params_.no_path_timeout_s, planner.reason));
     }
   } else if (about_this) {
     noPathSince_ = -1.0;

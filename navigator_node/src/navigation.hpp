@@ -78,6 +78,7 @@ class Navigation {
  private:
   Step target(std::size_t index, double now_s);
   Step finishWith(GoalState state, std::uint16_t code, std::string msg);
+  std::string whichPose() const;  // "pose 1 of 3: " for several poses, "" for one
 
   NavigationParams params_;
   std::vector<Pose> poses_;

@@ -1,7 +1,9 @@
 """The host's external interface and packet counters: what every deployment test watches, since none of its
 traffic may leave this machine."""
 import re
+import socket
 import subprocess
+import threading
 
 
 def external_interface():
@@ -34,7 +36,6 @@ class ExternalWatch:
     PACKET_OUTGOING = 4
 
     def __init__(self, interface, own_prefixes=("10.231.", "10.88.", "10.89.")):
-        import threading
         self.interface = interface
         self.own = tuple(own_prefixes)
         self.sent = self.received = self.ours = 0
@@ -44,8 +45,6 @@ class ExternalWatch:
         self._sock = None
 
     def __enter__(self):
-        import socket
-        import threading
         if self.interface is None:
             return self
         self._sock = socket.socket(socket.AF_PACKET, socket.SOCK_RAW, socket.ntohs(self.ETH_P_ALL))
@@ -67,7 +66,6 @@ class ExternalWatch:
             self._sock.close()
 
     def _run(self):
-        import socket
         while not self._stop.is_set():
             try:
                 data, addr = self._sock.recvfrom(65535)

@@ -572,11 +572,14 @@ case_big_map_cyclonedds = lambda: big_map("cyclonedds", 153, drive=False)  # noq
 # ---- Nav2's actions (issue 21): a ROS 2-style action client (tests/tools/action_client.cpp) drives the
 # navigator, which gives the planner its targets. Domains 200-201.
 
+RESULT = re.compile(r"^RESULT (-?\d+) (\d+) ?(.*)$", re.M)
+
+
 def action_client(ns, name, args, timeout_s):
     client = ns.start(name, "action_client", list(args) + ["--timeout-s", str(timeout_s)])
     code = wait_exit(client, timeout_s + 30)
     out = client.output()
-    m = re.search(r"^RESULT (-?\d+) (\d+) ?(.*)$", out, re.M)
+    m = RESULT.search(out)
     assert code == 0 and m, f"{name}: no result (exit {code}):\n{out[-3000:]}"
     return int(m.group(1)), int(m.group(2)), m.group(3), out
 
@@ -628,7 +631,7 @@ def case_navigate_to_pose():
         status, code, msg, _ = action_client(ns, "client-second", ["to", "9", "5"], 120)
         assert status == SUCCEEDED, f"the preempting goal: status {status}: {msg}"
         wait_exit(first, 30)
-        m = re.search(r"^RESULT (-?\d+) (\d+) ?(.*)$", first.output(), re.M)
+        m = RESULT.search(first.output())
         assert m and int(m.group(1)) == ABORTED and "preempted" in m.group(3), f"first goal: {first.output()[-500:]}"
         s = sim_at_rest(ns)
         assert s["collisions"] == 0, f"collisions: {s}"

@@ -243,11 +243,8 @@ class Reader final : public detail::ReaderBase, public fdds::DataReaderListener 
   }
   void on_liveliness_changed(fdds::DataReader*, const fdds::LivelinessChangedStatus& s) override {
     if (!events_.on_liveliness_changed) return;
-    LivelinessChangedStatus out{
-        s.alive_count, s.not_alive_count, s.alive_count_change, s.not_alive_count_change, {}};
-    for (std::size_t k = 0; k < out.last_writer.bytes.size(); ++k)
-      out.last_writer.bytes[k] = s.last_publication_handle.value[k];
-    events_.on_liveliness_changed(out);
+    events_.on_liveliness_changed({s.alive_count, s.not_alive_count, s.alive_count_change,
+                                   s.not_alive_count_change, idOf(s.last_publication_handle)});
   }
   void on_requested_incompatible_qos(fdds::DataReader*,
                                      const fdds::RequestedIncompatibleQosStatus& s) override {

@@ -89,15 +89,22 @@ class Graph {
   virtual void remove(const WriterId& guid, bool reader) = 0;
 };
 
+// Polls `done` every `period` until it holds; false after the timeout.
+template <class Done>
+bool pollUntil(Done done, std::chrono::milliseconds timeout,
+               std::chrono::milliseconds period = std::chrono::milliseconds(5)) {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  while (!done()) {
+    if (std::chrono::steady_clock::now() >= end) return false;
+    std::this_thread::sleep_for(period);
+  }
+  return true;
+}
+
 // Polls until `count` remote endpoints are matched; false after the timeout.
 template <class Endpoint>
 bool waitForMatch(const Endpoint& e, std::chrono::milliseconds timeout, int count) {
-  const auto end = std::chrono::steady_clock::now() + timeout;
-  while (e.matchedCount() < count) {
-    if (std::chrono::steady_clock::now() >= end) return false;
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  return true;
+  return pollUntil([&] { return e.matchedCount() >= count; }, timeout);
 }
 
 }  // namespace detail

@@ -87,15 +87,11 @@ class ServiceServer {
   // writer are discovered one by one), then replies. A client that is gone is an error naming it.
   Expected<void> reply(const RequestId& id, const Rep& rep,
                        std::chrono::milliseconds match_wait = std::chrono::milliseconds(100)) {
-    if (detail::isReaderGuid(id.client)) {
-      const auto end = std::chrono::steady_clock::now() + match_wait;
-      while (!replies_->matchedWith(id.client)) {
-        if (std::chrono::steady_clock::now() >= end) {
-          return Error{"the client's reply reader " + id.client.str() + " is not matched on " +
-                       replies_->topic() + ": reply dropped"};
-        }
-        std::this_thread::sleep_for(std::chrono::milliseconds(2));
-      }
+    if (detail::isReaderGuid(id.client) &&
+        !detail::pollUntil([&] { return replies_->matchedWith(id.client); }, match_wait,
+                           std::chrono::milliseconds(2))) {
+      return Error{"the client's reply reader " + id.client.str() + " is not matched on " +
+                   replies_->topic() + ": reply dropped"};
     }
     auto seq = replies_->publishRelated(rep, RelatedSample{id.client, id.sequence});
     if (!seq) return Error{seq.error()};
@@ -160,12 +156,7 @@ class ServiceClient {
   // service_is_ready). The server's side may match a moment later; a reply waits for it.
   bool serverReady() const { return requests_->matchedCount() > 0 && replies_->matchedCount() > 0; }
   bool waitForServer(std::chrono::milliseconds timeout) const {
-    const auto end = std::chrono::steady_clock::now() + timeout;
-    while (!serverReady()) {
-      if (std::chrono::steady_clock::now() >= end) return false;
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    }
-    return true;
+    return detail::pollUntil([this] { return serverReady(); }, timeout);
   }
   WriterId replyReaderGuid() const { return readerGuid_; }
   WriterId requestWriterGuid() const { return writerGuid_; }
